@@ -1,150 +1,98 @@
 """The executor: runs a traced program for one sample in a number format, counting 68000 cycles.
 
-The soft formats are reached through their kernels' ``run_op(op, a, b)`` (result,
-second result, the routine's clocks where the model is exact) and, for ieee32,
-the fitted cost model of lb1sf68; the table of the code around each call comes
-with the format (:mod:`emulator.arith`).
-
-Slots: ``rf`` holds the reals of the float64 format, ``rw`` the 32-bit words of
-the soft formats (held in int64), ``iv`` the 68000's integers.  Every operation
-adds its cycles in one place: the format's cost model for REAL operations
-(runtime call and the code around it), the inline-code table for the rest, at
-the clocks of the branch path the operation takes.
-``op_sum``/``op_min``/``op_max`` accumulate each operation's cycles over steps
-(the listing and the per-block budget read them).
+``executor_for(fmt)`` gives the kernel compiled for one format unit
+(:mod:`emulator.step_kernel`, specialised by :func:`emulator.jitcache.specialize`):
+``execute(table, code, rw, iv, inline_cost, acc) -> cycles``.  :class:`Machine`
+bundles everything one run of a program needs (the format, its prepared table,
+the slots, the accumulators) and is what ``evaluate``, ``run_steps``, the
+closed loop and verify-step use.
 """
 from __future__ import annotations
 
-import math
+from collections import namedtuple
+from dataclasses import dataclass
 
 import numpy as np
-from numba import njit
 
-from emulator import ops as O
-from emulator.formats import F64, FFP, IEEE32
-from emulator.formats import float64 as f64
-from emulator.costs import ieee32_model
-from emulator.costs.statements import inline_path
-from emulator.formats.ffp import kernels as ffp
-from emulator.formats.ieee32 import kernels as ieee
+from emulator import formats
+from emulator.formats.unit import FLAGS, N_FLAGS, NumberFormat
+from emulator.jitcache import specialize
 
+__all__ = ["Accumulators", "new_accumulators", "executor_for", "Machine", "machine"]
 
-@njit(cache=True)
-def _wrap32(x):
-    return ((x + 0x80000000) & 0xFFFFFFFF) - 0x80000000
-
-
-@njit(cache=True)
-def _integer_op(op, a, b, c):
-    """Inline 68000 integer code (same in every format)."""
-    if op == O.IADD:
-        return _wrap32(a + b)
-    if op == O.ISUB:
-        return _wrap32(a - b)
-    if op == O.IDIFF16:
-        d = (a - b) & 0xFFFF
-        return d - 0x10000 if d >= 0x8000 else d
-    if op == O.IAND:
-        return a & b
-    if op == O.IXOR:
-        return a ^ b
-    if op == O.ICLAMP:
-        return min(max(a, b), c)
-    if op == O.IMOV:
-        return a
-    if op == O.ILT:
-        return 1 if a < 0 else 0
-    if op == O.IEQ0:
-        return 1 if a == 0 else 0
-    return 0
+Accumulators = namedtuple("Accumulators", [
+    "op_sum", "op_min", "op_max",      # clocks per operation over the steps run
+    "op_flags",                        # exception events per (operation, FLAGS bit)
+    "ranges",                          # bool: log the slot ranges below
+    "real_lo", "real_hi", "int_lo", "int_hi"])
+Accumulators.__doc__ = """What the executor adds up over the steps it runs (numpy arrays)."""
 
 
-@njit(cache=True, error_model="numpy")
-def _f64_real(op, x, y):
-    """One REAL operation of the float64 format on scalars (SINCOS: the sine)."""
-    if op == O.ADD:
-        return x + y
-    if op == O.SUB:
-        return x - y
-    if op == O.MUL:
-        return x * y
-    if op == O.DIV:
-        return x / y                  # IEEE division (numpy error model: no exception)
-    if op == O.NEG:
-        return -x
-    if op == O.ABS:
-        return abs(x)
-    return math.sin(x)
+def new_accumulators(n_ops: int, n_real: int = 0, n_int: int = 0, ranges: bool = False):
+    """Fresh :class:`Accumulators` for a program of ``n_ops`` operations and its slots."""
+    big = np.iinfo(np.int64).max
+    return Accumulators(np.zeros(n_ops, np.int64), np.full(n_ops, big, np.int64),
+                        np.zeros(n_ops, np.int64), np.zeros((n_ops, N_FLAGS), np.int64),
+                        bool(ranges), np.full(n_real, np.inf), np.full(n_real, -np.inf),
+                        np.full(n_int, big, np.int64), np.full(n_int, -big - 1, np.int64))
 
 
-@njit(cache=True, error_model="numpy")
-def execute(fmt, code, rf, rw, iv, real_table, inline_cost, op_sum, op_min, op_max):
-    """Run ``code`` once; return the step's 68000 cycles.
+def executor_for(fmt):
+    """The module holding ``execute`` compiled for format ``fmt`` (a name or a unit)."""
+    unit = formats.get(fmt)
+    zero = np.zeros(1, unit.word_dtype)[0]
+    return specialize("emulator.step_kernel",
+                      {"real_op": unit.real_op, "value": unit.value, "ZERO": zero},
+                      unit.jit_key)
 
-    Helpers take and return scalars only: numba passes arrays to a call as
-    whole structures, which costs more than the operations themselves.
+
+@dataclass
+class Machine:
+    """One program loaded into the emulated board in one number format.
+
+    ``rw``/``iv`` are the slots (at power-up after :func:`machine`); ``step()`` runs the
+    program once and returns its clocks.
     """
-    total = 0
-    for k in range(code.shape[0]):
-        op = code[k, 0]
-        d, a, b, c = code[k, 1], code[k, 2], code[k, 3], code[k, 4]
-        if op < 16:
-            if fmt == F64:
-                cy = 0
-                if op == O.CMP:
-                    iv[d] = f64.cmp(rf[a], rf[b])
-                elif op == O.F2I:
-                    iv[d] = f64.to_int(rf[a])
-                elif op == O.I2F:
-                    rf[d] = float(iv[a])
-                else:
-                    rf[d] = _f64_real(op, rf[a], rf[b])
-                    if op == O.SINCOS:
-                        rf[c] = math.cos(rf[a])
-            else:
-                x = iv[a] if op == O.I2F else rw[a]
-                y = rw[b] if op <= O.DIV or op == O.CMP else np.int64(0)
-                if fmt == IEEE32:
-                    r, second, _ = ieee.run_op(op, x, y)
-                    cy = ieee32_model.cycles(real_table, op, x, y)
-                else:
-                    r, second, routine = ffp.run_op(op, x, y)
-                    cy = np.int64(real_table[op, 0, 0]) + routine
-                if op == O.CMP or op == O.F2I:
-                    iv[d] = r
-                else:
-                    rw[d] = r
-                    if op == O.SINCOS:
-                        rw[c] = second
-        else:
-            if op == O.RSEL:
-                src = b if iv[a] != 0 else c
-                rf[d] = rf[src]
-                rw[d] = rw[src]
-                path = inline_path(op, iv[a], 0, 0)
-            elif op == O.RLOAD:
-                src = a + min(max(iv[b], 0), c - 1)
-                rf[d] = rf[src]
-                rw[d] = rw[src]
-                path = inline_path(op, 0, iv[b], c)
-            elif op == O.RMOV:
-                rf[d] = rf[a]
-                rw[d] = rw[a]
-                path = 0
-            else:
-                path = inline_path(op, iv[a], iv[b], iv[c])
-                iv[d] = _integer_op(op, iv[a], iv[b], iv[c])
-            cy = inline_cost[op, path]          # the branch path this operation takes
-        op_sum[k] += cy
-        if cy < op_min[k]:
-            op_min[k] = cy
-        if cy > op_max[k]:
-            op_max[k] = cy
-        total += cy
-    return total
+    unit: NumberFormat
+    program: object
+    table: np.ndarray
+    code: np.ndarray
+    rw: np.ndarray
+    iv: np.ndarray
+    inline_cost: np.ndarray
+    acc: Accumulators
+    kernel: object
+
+    def step(self) -> int:
+        return int(self.kernel.execute(self.table, self.code, self.rw, self.iv,
+                                       self.inline_cost, self.acc))
+
+    def reals(self, slots) -> np.ndarray:
+        """The values of real ``slots`` now (decoded)."""
+        return np.asarray(self.unit.decode(self.rw[np.asarray(slots, np.int64)]), dtype=float)
+
+    def exceptions(self) -> dict:
+        """Exception events so far, per name (every name of :data:`FLAGS`)."""
+        totals = self.acc.op_flags.sum(axis=0)
+        return {name: int(totals[i]) for i, name in enumerate(FLAGS)}
 
 
-def new_accumulators(n_ops: int):
-    """(op_sum, op_min, op_max) ready for :func:`execute`."""
-    return (np.zeros(n_ops, np.int64), np.full(n_ops, np.iinfo(np.int64).max, np.int64),
-            np.zeros(n_ops, np.int64))
+def initial_words(unit: NumberFormat, program) -> np.ndarray:
+    """The real slots at power-up: the program's initial values encoded in ``unit``."""
+    rw = np.zeros(len(program.real_init), unit.word_dtype)
+    if len(rw):
+        rw[:] = unit.encode(program.real_init)
+    return rw
+
+
+def machine(program, fmt, ranges: bool = False) -> Machine:
+    """``program`` loaded in format ``fmt`` (checked: its opcodes must be the format's)."""
+    unit = formats.get(fmt)
+    unit.check(program)
+    acc = new_accumulators(program.n_ops, len(program.real_init), len(program.int_init), ranges)
+    return Machine(unit, program, unit.prepare(program), np.ascontiguousarray(program.code),
+                   initial_words(unit, program), program.int_init.copy(), unit.inline_cost(),
+                   acc, executor_for(unit))
+
+
+__all__ += ["initial_words"]

@@ -34,3 +34,38 @@ if "NUMBA_CACHE_DIR" not in os.environ:
     os.environ["NUMBA_CACHE_DIR"] = os.path.join(base, "smc68k", "numba", source_hash())
     if "numba" in sys.modules:   # numba read its configuration already: tell it too
         sys.modules["numba"].config.CACHE_DIR = os.environ["NUMBA_CACHE_DIR"]
+
+
+def specialize(module_name: str, bindings: dict, key: str):
+    """A private copy of module ``module_name`` whose globals ``bindings`` are set before its
+    jitted functions compile, with its own numba cache folder ``key``.
+
+    Numba freezes a global into the compiled code and caches the result by source file
+    and signature; a generic kernel that calls a format's kernel through a global (the
+    executor calling ``real_op``) therefore needs one compiled copy per format, kept in a
+    folder of its own so that copies of the same source never share a cache entry.  The
+    copy is registered in ``sys.modules`` under ``<module_name>__<key>`` (numba's cache
+    reloads a function's environment by its module name).
+    """
+    import importlib.util
+
+    import numba
+
+    name = f"{module_name}__{key.replace('-', '_').replace('.', '_')}"
+    if name in sys.modules:
+        return sys.modules[name]
+    origin = importlib.util.find_spec(module_name).origin
+    spec = importlib.util.spec_from_file_location(name, origin)
+    module = importlib.util.module_from_spec(spec)
+    module.__dict__.update(bindings)
+    sys.modules[name] = module
+    saved = numba.config.CACHE_DIR
+    numba.config.CACHE_DIR = os.path.join(saved or os.environ["NUMBA_CACHE_DIR"], "units", key)
+    try:
+        spec.loader.exec_module(module)
+    except BaseException:
+        del sys.modules[name]
+        raise
+    finally:
+        numba.config.CACHE_DIR = saved
+    return module

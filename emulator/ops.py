@@ -1,44 +1,124 @@
-"""Opcodes of the traced firmware program.
+"""The opcode table of the traced firmware program: one row per opcode, everything derived from it.
 
-One flat namespace of small integers, shared by the tracer, the executor, the
-number formats and their cost models.  Real opcodes act on words of the active
-number format; integer opcodes act on the 68000's own 16/32-bit integers and
-cost the same in every format.
+An opcode is a small integer.  Its row (:class:`OpSpec`) says what the tracer,
+the executor, the budget, the listing, the code generator and verify-step need
+to know: its name, the kind of each operand (``a``, ``b``, ``c``), what it
+writes, and its class:
+
+- ``RUNTIME``: one call into the REAL runtime of the active number format (its
+  cost comes from that format's cost model);
+- ``INLINE``: a short 68000 sequence over integers or a move of REAL words (its
+  cost is the same in every format, from the inline table).
+
+Operand kinds: ``REAL`` (a real slot), ``INT`` (an integer slot), ``TABLE`` (the
+first real slot of a ROM table), ``COUNT`` (a constant: the table's length), or
+``None`` (no operand).  A result is ``REAL`` or ``INT``; ``second`` names the
+operand field that receives a second REAL result (SINCOS: the cosine in ``c``).
+
+The module-level numpy arrays (``IS_RUNTIME``, ``WRITES_INT``, ...) are the
+same facts for numba kernels (global arrays are frozen into compiled code).
 """
+from __future__ import annotations
 
-# --- real (number-format) operations: each is one call into the REAL runtime
-ADD = 0   # a + b
-SUB = 1   # a - b
-MUL = 2   # a * b
-DIV = 3   # a / b
-NEG = 4   # -a
-ABS = 5   # |a|
-CMP = 6   # compare a, b -> integer (-1, 0, 1); LT and SGN are built from it
-I2F = 7   # integer -> real
-F2I = 8   # real -> integer, truncated toward zero, saturated to int32
-SINCOS = 9  # runtime sine and cosine of a (formats whose runtime has one)
+from dataclasses import dataclass
 
-REAL_OPS = (ADD, SUB, MUL, DIV, NEG, ABS, CMP, I2F, F2I, SINCOS)
-REAL_NAMES = ("add", "sub", "mul", "div", "neg", "abs", "cmp", "i2f", "f2i", "sincos")
+import numpy as np
 
-# --- integer and data-movement operations (inline 68000 code)
-IADD = 16    # a + b (32-bit, wrapping)
-ISUB = 17    # a - b (32-bit, wrapping)
-IDIFF16 = 18  # (a - b) mod 2^16, sign-extended: wrap-safe encoder difference
-IAND = 19    # a & b
-IXOR = 20    # a ^ b
-ICLAMP = 21  # min(max(a, b), c)
-IMOV = 22    # integer copy (state update)
-RSEL = 23    # real select: a if integer cond != 0 else b  (cond, a, b)
-RMOV = 24    # real copy (state update)
-ILT = 25     # integer a < 0 -> 1 else 0 (test of a CMP result)
-IEQ0 = 26    # integer a == 0 -> 1 else 0
-RLOAD = 27   # real load from a ROM table: slot[a + clamp(iv[b], 0, c - 1)]
+__all__ = ["OpSpec", "TABLE", "SPECS", "NAMES", "BY_NAME", "N_OPCODES", "RUNTIME", "INLINE",
+           "REAL", "INT", "COUNT", "RUNTIME_OPS", "RUNTIME_NAMES", "INLINE_OPS", "IS_RUNTIME", "WRITES_INT",
+           "is_runtime", "spec", "real_operands", "int_operands"]
 
-NAMES = {ADD: "add", SUB: "sub", MUL: "mul", DIV: "div", NEG: "neg", ABS: "abs",
-         CMP: "cmp", I2F: "i2f", F2I: "f2i", SINCOS: "sincos",
-         IADD: "iadd", ISUB: "isub", IDIFF16: "idiff16", IAND: "iand", IXOR: "ixor",
-         ICLAMP: "iclamp", IMOV: "imov", RSEL: "rsel", RMOV: "rmov", ILT: "ilt", IEQ0: "ieq0",
-         RLOAD: "rload"}
-BY_NAME = {v: k for k, v in NAMES.items()}
+RUNTIME, INLINE = "runtime", "inline"
+REAL, INT, TABLE_BASE, COUNT = "real", "int", "table", "count"
+
+
+@dataclass(frozen=True)
+class OpSpec:
+    """One opcode: ``operands`` are the kinds of (a, b, c); ``writes`` the kind of ``dst``."""
+    code: int
+    name: str
+    operands: tuple
+    writes: str
+    cls: str
+    second: str | None = None      # operand field holding a second REAL result
+    doc: str = ""
+
+    @property
+    def runtime(self) -> bool:
+        return self.cls == RUNTIME
+
+
+_R, _I = REAL, INT
+TABLE = (
+    # --- REAL operations: one call into the number format's runtime each
+    OpSpec(0, "add", (_R, _R, None), _R, RUNTIME, doc="a + b"),
+    OpSpec(1, "sub", (_R, _R, None), _R, RUNTIME, doc="a - b"),
+    OpSpec(2, "mul", (_R, _R, None), _R, RUNTIME, doc="a * b"),
+    OpSpec(3, "div", (_R, _R, None), _R, RUNTIME, doc="a / b"),
+    OpSpec(4, "neg", (_R, None, None), _R, RUNTIME, doc="-a"),
+    OpSpec(5, "abs", (_R, None, None), _R, RUNTIME, doc="|a|"),
+    OpSpec(6, "cmp", (_R, _R, None), _I, RUNTIME, doc="-1, 0, 1 as a <, =, > b (2: unordered)"),
+    OpSpec(7, "i2f", (_I, None, None), _R, RUNTIME, doc="integer -> real"),
+    OpSpec(8, "f2i", (_R, None, None), _I, RUNTIME,
+           doc="real -> integer, truncated toward zero, saturated to int32"),
+    OpSpec(9, "sincos", (_R, None, None), _R, RUNTIME, second="c",
+           doc="sine of a into dst, cosine into c (formats whose runtime has the routine)"),
+    # --- inline 68000 code: integers, and moves of REAL words
+    OpSpec(16, "iadd", (_I, _I, None), _I, INLINE, doc="a + b (32-bit, wrapping)"),
+    OpSpec(17, "isub", (_I, _I, None), _I, INLINE, doc="a - b (32-bit, wrapping)"),
+    OpSpec(18, "idiff16", (_I, _I, None), _I, INLINE,
+           doc="(a - b) mod 2^16, sign-extended: the wrap-safe encoder difference"),
+    OpSpec(19, "iand", (_I, _I, None), _I, INLINE, doc="a & b"),
+    OpSpec(20, "ixor", (_I, _I, None), _I, INLINE, doc="a ^ b"),
+    OpSpec(21, "iclamp", (_I, _I, _I), _I, INLINE, doc="min(max(a, b), c)"),
+    OpSpec(22, "imov", (_I, None, None), _I, INLINE, doc="integer copy (state update)"),
+    OpSpec(23, "rsel", (_I, _R, _R), _R, INLINE, doc="b if the integer a != 0 else c"),
+    OpSpec(24, "rmov", (_R, None, None), _R, INLINE, doc="real copy (state update)"),
+    OpSpec(25, "ilt", (_I, None, None), _I, INLINE, doc="1 if the integer a < 0 else 0"),
+    OpSpec(26, "ieq0", (_I, None, None), _I, INLINE, doc="1 if the integer a == 0 else 0"),
+    OpSpec(27, "rload", (TABLE_BASE, _I, COUNT), _R, INLINE,
+           doc="ROM table entry a + clamp(b, 0, c - 1) (an indexed MOVE.L)"),
+)
+
+SPECS = {s.code: s for s in TABLE}
+NAMES = {s.code: s.name for s in TABLE}
+BY_NAME = {s.name: s.code for s in TABLE}
 N_OPCODES = 32
+RUNTIME_OPS = tuple(s.code for s in TABLE if s.runtime)
+INLINE_OPS = tuple(s.code for s in TABLE if not s.runtime)
+RUNTIME_NAMES = tuple(NAMES[o] for o in RUNTIME_OPS)
+
+# the same facts as arrays indexed by opcode, for jitted code
+IS_RUNTIME = np.zeros(N_OPCODES, np.bool_)
+IS_RUNTIME[list(RUNTIME_OPS)] = True
+WRITES_INT = np.zeros(N_OPCODES, np.bool_)
+WRITES_INT[[s.code for s in TABLE if s.writes == INT]] = True
+
+# opcode constants, named as in the table (ADD, SUB, ..., RLOAD)
+globals().update({s.name.upper(): s.code for s in TABLE})
+ADD: int; SUB: int; MUL: int; DIV: int; NEG: int; ABS: int; CMP: int; I2F: int; F2I: int
+SINCOS: int; IADD: int; ISUB: int; IDIFF16: int; IAND: int; IXOR: int; ICLAMP: int; IMOV: int
+RSEL: int; RMOV: int; ILT: int; IEQ0: int; RLOAD: int
+__all__ += [s.name.upper() for s in TABLE]
+
+assert max(SPECS) < N_OPCODES and len(SPECS) == len(TABLE)
+
+
+def spec(op) -> OpSpec:
+    """The row of opcode ``op`` (an int or a name); KeyError for an unknown one."""
+    return SPECS[BY_NAME[op] if isinstance(op, str) else int(op)]
+
+
+def is_runtime(op) -> bool:
+    """True for a REAL runtime call, False for inline code."""
+    return spec(op).runtime
+
+
+def real_operands(op) -> tuple:
+    """The operand fields (``"a"``, ``"b"``, ``"c"``) of ``op`` that read real slots."""
+    return tuple(f for f, k in zip("abc", spec(op).operands) if k == REAL)
+
+
+def int_operands(op) -> tuple:
+    """The operand fields of ``op`` that read integer slots."""
+    return tuple(f for f, k in zip("abc", spec(op).operands) if k == INT)

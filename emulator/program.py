@@ -12,10 +12,11 @@ dependent choice is an operation (``select``, ``abs``, ``clamp``, ``sgn``).
 """
 from __future__ import annotations
 
+import json
 import os
 import sys
 from contextlib import contextmanager
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 from numba import njit
@@ -26,6 +27,9 @@ _FIRMWARE_DIR = os.path.normpath(
     os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "firmware"))
 
 _EMULATOR_DIR = os.path.dirname(os.path.abspath(__file__))
+
+__all__ = ["Program", "Tracer", "Real", "Int", "TraceError", "latched", "SLOT_KINDS",
+           "C_OP", "C_DST", "C_A", "C_B", "C_C", "C_BLOCK", "C_LINE"]
 
 # columns of Program.code
 C_OP, C_DST, C_A, C_B, C_C, C_BLOCK, C_LINE = range(7)
@@ -127,6 +131,10 @@ def latched(value, bits):
     return value
 
 
+# what a slot is (Program.real_kind / int_kind)
+SLOT_KINDS = ("const", "table", "state", "input", "value")
+
+
 @dataclass
 class Program:
     """A traced firmware step.
@@ -134,7 +142,13 @@ class Program:
     ``code`` is an int32 array with one row per operation and the columns
     ``C_OP, C_DST, C_A, C_B, C_C, C_BLOCK, C_LINE``.  Real slots and integer
     slots are numbered separately; ``real_init``/``int_init`` give every slot's
-    value at power-up (constants and initial state).
+    value at power-up (constants and initial state).  Per slot: its kind
+    (:data:`SLOT_KINDS`), the index into ``lines`` of the firmware line that
+    made it (-1 for none), and a name where the firmware gave one (a probe, an
+    input, :meth:`Tracer.name`).  ``capabilities``: what the tracer was allowed
+    to use (``"sincos"``: the runtime's own routine).  ``real_range``/``int_range``:
+    each slot's observed (min, max) after a run with range logging
+    (:meth:`with_ranges`), else None.
     """
     code: np.ndarray
     real_init: np.ndarray          # float64, one per real slot
@@ -146,7 +160,29 @@ class Program:
     latches: dict                  # state slot -> (input slot, sign bits) set at power-up
     blocks: list                   # block names, indexed by C_BLOCK
     lines: list                    # (path, line) indexed by C_LINE
-    native_sincos: bool = False
+    capabilities: frozenset = frozenset()
+    real_kind: list = field(default_factory=list)
+    int_kind: list = field(default_factory=list)
+    real_line: np.ndarray = None   # int32 index into lines, -1 for none
+    int_line: np.ndarray = None
+    names: dict = field(default_factory=dict)   # ("real"|"int", slot) -> name
+    real_range: np.ndarray = None  # (n_real, 2) float64
+    int_range: np.ndarray = None   # (n_int, 2) int64
+
+    def __post_init__(self):
+        self.capabilities = frozenset(self.capabilities)
+        if self.real_line is None:
+            self.real_line = np.full(len(self.real_init), -1, np.int32)
+        if self.int_line is None:
+            self.int_line = np.full(len(self.int_init), -1, np.int32)
+        if not self.real_kind:
+            self.real_kind = ["const" if c else "value" for c in self.real_is_const]
+        if not self.int_kind:
+            self.int_kind = ["value"] * len(self.int_init)
+
+    @property
+    def native_sincos(self) -> bool:
+        return "sincos" in self.capabilities
 
     def power_up(self, iv) -> None:
         """The board's initialisation: set the latched state from the inputs in ``iv``."""
@@ -161,16 +197,79 @@ class Program:
         names, counts = np.unique(self.code[:, C_OP], return_counts=True)
         return {O.NAMES[int(n)]: int(c) for n, c in zip(names, counts)}
 
+    def where(self, line_index: int) -> str:
+        """``path:line`` of an index into ``lines`` (``-`` for none)."""
+        if line_index < 0:
+            return "-"
+        path, line = self.lines[int(line_index)]
+        return f"{path}:{line}"
+
+    def slot_name(self, kind: str, slot: int) -> str:
+        """The firmware's name of a slot, or its kind and line (``value@firmware/law.py:31``)."""
+        name = self.names.get((kind, int(slot)))
+        if name:
+            return name
+        kinds = self.real_kind if kind == "real" else self.int_kind
+        line = (self.real_line if kind == "real" else self.int_line)[int(slot)]
+        return f"{kinds[int(slot)]}@{self.where(line)}"
+
+    def with_ranges(self, real_lo, real_hi, int_lo, int_hi) -> "Program":
+        """A copy carrying each slot's observed range (constants: their value)."""
+        rr = np.stack([np.asarray(real_lo, float), np.asarray(real_hi, float)], axis=1)
+        ir = np.stack([np.asarray(int_lo, np.int64), np.asarray(int_hi, np.int64)], axis=1)
+        never = rr[:, 0] > rr[:, 1]                     # never written: its power-up value
+        rr[never] = self.real_init[never, None]
+        inever = ir[:, 0] > ir[:, 1]
+        ir[inever] = self.int_init[inever, None]
+        return replace(self, real_range=rr, int_range=ir)
+
+    # -- a file of plain arrays (Trace.save) -----------------------------------
+    def to_arrays(self, prefix: str = "program.") -> dict:
+        """numpy arrays (no objects) and one JSON string that :meth:`from_arrays` reads back."""
+        meta = {"inputs": self.inputs, "outputs": self.outputs,
+                "probes": {k: list(v) for k, v in self.probes.items()},
+                "latches": [[int(d), int(s), int(b)] for d, (s, b) in self.latches.items()],
+                "blocks": self.blocks, "lines": [list(x) for x in self.lines],
+                "capabilities": sorted(self.capabilities),
+                "real_kind": self.real_kind, "int_kind": self.int_kind,
+                "names": [[k, int(sl), n] for (k, sl), n in self.names.items()]}
+        out = {"code": self.code, "real_init": self.real_init, "int_init": self.int_init,
+               "real_is_const": self.real_is_const, "real_line": self.real_line,
+               "int_line": self.int_line, "meta": np.array(json.dumps(meta, sort_keys=True))}
+        if self.real_range is not None:
+            out["real_range"], out["int_range"] = self.real_range, self.int_range
+        return {prefix + k: v for k, v in out.items()}
+
+    @classmethod
+    def from_arrays(cls, arrays, prefix: str = "program.") -> "Program":
+        get = lambda k: arrays[prefix + k]  # noqa: E731
+        meta = json.loads(str(get("meta")))
+        has_range = (prefix + "real_range") in arrays
+        return cls(code=np.asarray(get("code"), np.int32), real_init=np.asarray(get("real_init")),
+                   int_init=np.asarray(get("int_init"), np.int64),
+                   real_is_const=np.asarray(get("real_is_const"), bool),
+                   inputs=meta["inputs"], outputs=meta["outputs"],
+                   probes={k: tuple(v) for k, v in meta["probes"].items()},
+                   latches={d: (s, b) for d, s, b in meta["latches"]},
+                   blocks=meta["blocks"], lines=[tuple(x) for x in meta["lines"]],
+                   capabilities=frozenset(meta["capabilities"]), real_kind=meta["real_kind"],
+                   int_kind=meta["int_kind"], real_line=np.asarray(get("real_line"), np.int32),
+                   int_line=np.asarray(get("int_line"), np.int32),
+                   names={(k, sl): n for k, sl, n in meta["names"]},
+                   real_range=np.asarray(get("real_range")) if has_range else None,
+                   int_range=np.asarray(get("int_range"), np.int64) if has_range else None)
+
 
 @dataclass
 class Tracer:
     """Records the firmware's operations into a :class:`Program`.
 
-    ``native_sincos`` says whether the REAL runtime of the target has its own
-    sine/cosine routine (one ``SINCOS`` call) or whether the firmware's
-    runtime library builds them from the primitive operations.
+    ``capabilities``: what the target's REAL runtime offers beyond the primitive
+    operations (the number format's ``capabilities``); ``"sincos"`` means it has
+    its own sine/cosine routine (one ``SINCOS`` call), otherwise the firmware's
+    runtime library builds them from the primitives.
     """
-    native_sincos: bool = False
+    capabilities: frozenset = frozenset()
     _code: list = field(default_factory=list)
     _real_init: list = field(default_factory=list)
     _real_const: list = field(default_factory=list)
@@ -184,16 +283,45 @@ class Tracer:
     _blocks: list = field(default_factory=lambda: ["main"])
     _block: int = 0
     _lines: dict = field(default_factory=dict)
+    _real_kind: list = field(default_factory=list)
+    _int_kind: list = field(default_factory=list)
+    _real_line: list = field(default_factory=list)
+    _int_line: list = field(default_factory=list)
+    _names: dict = field(default_factory=dict)
+
+    def __post_init__(self):
+        self.capabilities = frozenset(self.capabilities)
+
+    @property
+    def native_sincos(self) -> bool:
+        """True when the runtime has its own sine/cosine routine."""
+        return "sincos" in self.capabilities
 
     # -- slots -------------------------------------------------------------
-    def _new_real(self, init=0.0, const=False) -> Real:
+    def _line_index(self) -> int:
+        where = _firmware_line()
+        return self._lines.setdefault(where, len(self._lines))
+
+    def _new_real(self, init=0.0, const=False, kind=None) -> Real:
         self._real_init.append(float(init))
         self._real_const.append(const)
+        self._real_kind.append(kind or ("const" if const else "value"))
+        self._real_line.append(-1 if const else self._line_index())
         return Real(self, len(self._real_init) - 1)
 
-    def _new_int(self, init=0) -> Int:
+    def _new_int(self, init=0, kind="value") -> Int:
         self._int_init.append(int(init))
+        self._int_kind.append(kind)
+        self._int_line.append(-1 if kind in ("const", "input") else self._line_index())
         return Int(self, len(self._int_init) - 1)
+
+    def name(self, value, name: str):
+        """Give ``value`` a name (shown by the listing, the range log and the scaling); returns it."""
+        if isinstance(value, Real):
+            self._names.setdefault(("real", value.slot), name)
+        elif isinstance(value, Int):
+            self._names.setdefault(("int", value.slot), name)
+        return value
 
     def real(self, x) -> Real:
         """A traced real, or a ROM constant for a Python number."""
@@ -220,7 +348,7 @@ class Tracer:
             if not -2**31 <= n < 2**31:
                 raise TraceError(f"integer constant {n} does not fit 32 bits")
             if n not in self._int_consts:
-                self._int_consts[n] = self._new_int(n)
+                self._int_consts[n] = self._new_int(n, kind="const")
             return self._int_consts[n]
         raise TraceError(f"cannot use {type(n).__name__} as an integer")
 
@@ -232,8 +360,9 @@ class Tracer:
         """An integer the board writes before each step (a port or the tick count)."""
         if name in self._inputs:
             return Int(self, self._inputs[name])
-        v = self._new_int(0)
+        v = self._new_int(0, kind="input")
         self._inputs[name] = v.slot
+        self._names[("int", v.slot)] = name
         return v
 
     def output(self, name: str, value: Int) -> None:
@@ -245,7 +374,9 @@ class Tracer:
         if isinstance(value, Real):
             self._probes[name] = ("real", value.slot)
         else:
-            self._probes[name] = ("int", self.int_(value).slot)
+            value = self.int_(value)
+            self._probes[name] = ("int", value.slot)
+        self.name(value, name)
 
     def state_int(self, init: int = 0, latch: str | None = None, signed_bits: int = 0) -> Int:
         """A RAM integer that keeps its value from one step to the next.
@@ -254,14 +385,14 @@ class Tracer:
         input (the encoder reading taken before the first sample): a copy, or with
         ``signed_bits`` the reading sign-extended from that many bits.
         """
-        v = self._new_int(init)
+        v = self._new_int(init, kind="state")
         if latch is not None:
             self._latches[v.slot] = (self.input(latch).slot, int(signed_bits))
         return v
 
     def state_real(self, init: float = 0.0) -> Real:
         """A RAM real that keeps its value from one step to the next."""
-        return self._new_real(init)
+        return self._new_real(init, kind="state")
 
     def store(self, state, value) -> None:
         """``state := value`` (a copy into a persistent variable)."""
@@ -283,9 +414,7 @@ class Tracer:
 
     # -- operations ----------------------------------------------------------
     def _emit(self, opcode, dst, a=0, b=0, c=0):
-        where = _firmware_line()
-        line = self._lines.setdefault(where, len(self._lines))
-        self._code.append((opcode, dst, a, b, c, self._block, line))
+        self._code.append((opcode, dst, a, b, c, self._block, self._line_index()))
 
     def emit_real(self, opcode, a, b) -> Real:
         r = self._new_real()
@@ -348,7 +477,7 @@ class Tracer:
             raise TraceError("empty ROM table")
         base = len(self._real_init)
         for v in values:
-            self._new_real(v, const=True)
+            self._new_real(v, const=True, kind="table")
         return (base, len(values))
 
     def lookup(self, table, index) -> Real:
@@ -376,5 +505,7 @@ class Tracer:
             int_init=np.array(self._int_init, dtype=np.int64),
             real_is_const=np.array(self._real_const, dtype=bool),
             inputs=dict(self._inputs), outputs=dict(self._outputs),
-            probes=dict(self._probes), latches=dict(self._latches), blocks=list(self._blocks), lines=lines,
-            native_sincos=self.native_sincos)
+            probes=dict(self._probes), latches=dict(self._latches), blocks=list(self._blocks),
+            lines=lines, capabilities=self.capabilities, real_kind=list(self._real_kind),
+            int_kind=list(self._int_kind), real_line=np.array(self._real_line, np.int32),
+            int_line=np.array(self._int_line, np.int32), names=dict(self._names))

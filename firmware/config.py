@@ -113,6 +113,19 @@ class FirmwareConfig:
         positive("l1", self.l1)
         positive("g", self.g)
 
+    # -- the firmware interface (emulator.firmware_api) ---------------------------
+    name = "smc"
+
+    @property
+    def home(self) -> tuple:
+        """The joint angles at power-up: the trajectory's start."""
+        return self.trajectory.start
+
+    def trace(self, fw, board) -> None:
+        """One sample of the sliding-mode controller (firmware.step.control_step)."""
+        from firmware.step import control_step
+        control_step(fw, self, board)
+
     def eq37_holds(self, alpha_beta_eta) -> bool:
         """Eq. 37: β̂_i >= (1 + δ_i/ε_i) |α_i| for the given (α, β, η)."""
         return all(b >= (1.0 + d / e) * abs(a) for b, d, e, a in

@@ -1,13 +1,15 @@
 """One timer interrupt of the controller: the Pascal program's main step.
 
 sensors -> trajectory -> errors -> regressor -> switching -> law -> output.
-Written once over the emulator's traced values; :func:`build` traces it into
-a :class:`emulator.program.Program` for a given runtime.
+Written once over the emulator's traced values (the firmware interface of
+:mod:`emulator.firmware_api`); :func:`build` traces it into a
+:class:`emulator.program.Program` for a given runtime.
 """
 from __future__ import annotations
 
+from emulator import firmware_api
 from emulator.peripherals import BoardConfig
-from emulator.program import Program, Tracer
+from emulator.program import Program
 from firmware import law, output, regressor, sensors, trajectory
 from firmware.config import FirmwareConfig
 
@@ -52,8 +54,6 @@ def control_step(fw, cfg: FirmwareConfig, board: BoardConfig) -> None:
         fw.probe(name, value)
 
 
-def build(cfg: FirmwareConfig, board: BoardConfig, native_sincos: bool) -> Program:
-    """Trace :func:`control_step` once into a program."""
-    fw = Tracer(native_sincos=native_sincos)
-    control_step(fw, cfg, board)
-    return fw.program()
+def build(cfg: FirmwareConfig, board: BoardConfig, capabilities=frozenset()) -> Program:
+    """Trace :func:`control_step` once into a program (``capabilities``: the format's)."""
+    return firmware_api.build(cfg, board, capabilities)

@@ -6,7 +6,8 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from emulator.errors import ConfigError, nonnegative, positive, require
-from emulator.formats import IDS
+from emulator import formats
+from emulator.firmware_api import is_firmware
 from emulator.peripherals import BoardConfig
 from firmware.config import FirmwareConfig
 from hostsim.arm_params import ArmParams
@@ -57,19 +58,25 @@ class Scenario:
         require(isinstance(self.substeps, (int, np.integer)) and 1 <= self.substeps <= 10000,
                 "substeps", "an integer from 1 to 10000", self.substeps)
         nonnegative("transient_s", self.transient_s)
-        require(self.arith in IDS, "arith", f"one of {', '.join(IDS)}", self.arith)
+        formats.get(self.arith)          # a registered format (ConfigError naming them if not)
 
 
 @dataclass(frozen=True)
 class Config:
-    """Everything a run depends on; the same Config gives a bit-identical trace."""
+    """Everything a run depends on; the same Config gives a bit-identical trace.
+
+    ``firmware``: any firmware (emulator.firmware_api); the default is the paper's
+    sliding-mode law with Table IV (:class:`firmware.config.FirmwareConfig`).
+    """
     arm: ArmParams = field(default_factory=ArmParams)
     board: BoardConfig = field(default_factory=BoardConfig)
     firmware: FirmwareConfig = field(default_factory=FirmwareConfig)
     scenario: Scenario = field(default_factory=Scenario)
 
     def __post_init__(self):
-        for name, kind in (("arm", ArmParams), ("board", BoardConfig),
-                           ("firmware", FirmwareConfig), ("scenario", Scenario)):
+        for name, kind in (("arm", ArmParams), ("board", BoardConfig), ("scenario", Scenario)):
             require(isinstance(getattr(self, name), kind), name, f"a {kind.__name__}",
                     type(getattr(self, name)).__name__)
+        require(is_firmware(self.firmware), "firmware",
+                "a firmware (emulator.firmware_api: name, home, trace(fw, board))",
+                type(self.firmware).__name__)

@@ -1,113 +1,58 @@
 """The closed loop: the plant and the board, tied through counts, codes and time.
 
-Each timer tick k (time t_k = k·T):
-1. the encoder ports latch the plant's angles (16-bit counts);
-2. the firmware step runs on the emulated 68000 and takes ``cycles``;
-3. the D/A codes are written at t_k + cycles / f_clk: until then the plant
-   keeps the previous voltages (ARCHITECTURE.md, "One sample period");
-4. if the step was longer than the period, the ticks inside it are missed and
-   the next sample is the first tick after the computation ends (an overrun).
-
-The whole run is one numba kernel, so the loop costs no Python per sample.
+:func:`loop_for` gives the loop kernel (:mod:`hostsim.loop_kernel`) compiled for
+one number format; the records below are its arguments, so the kernel takes a
+few grouped values instead of dozens of positionals.  The whole run is numba:
+no Python per sample (:func:`hostsim.simulate.simulate` calls it in chunks, to
+show progress).
 """
 from __future__ import annotations
 
-import math
+from collections import namedtuple
 
 import numpy as np
-from numba import njit
 
-from emulator.executor import execute
-from emulator.program import latched
-from emulator.peripherals import dac12_volts, encoder16, next_tick
-from hostsim.plant import rk4_advance
+from emulator.executor import executor_for
+from emulator.formats import get as get_format
+from emulator.jitcache import specialize
+from hostsim.loop_kernel import DIVERGED, DIVERGENCE_BOUND, FULL, OK
 
-OK, DIVERGED = 0, 1
-DIVERGENCE_BOUND = 1e6   # |angle| (rad) or |speed| (rad/s) beyond which the plant has diverged
+__all__ = ["MachineRec", "Ports", "World", "LoopBoard", "Outputs", "LoopState", "loop_for",
+           "new_outputs", "new_state", "OK", "DIVERGED", "FULL", "DIVERGENCE_BOUND"]
+
+MachineRec = namedtuple("MachineRec", ["table", "code", "rw", "iv", "inline_cost", "acc"])
+MachineRec.__doc__ = "The program loaded in one format (emulator.executor.Machine's arrays)."
+Ports = namedtuple("Ports", ["enc_slot", "tick_slot", "dac_slot", "latch_dst", "latch_src",
+                             "latch_bits", "real_probe", "int_probe"])
+Ports.__doc__ = "Where the board's ports and the probes are in the program's slots."
+World = namedtuple("World", ["plants", "phase_tick", "dist"])
+World.__doc__ = ("The plant parameter vector per phase (from tick phase_tick[i] on), and the "
+                 "disturbance u_r (2, 3).")
+LoopBoard = namedtuple("LoopBoard", ["home", "counts_per_rad", "dac_mid", "dac_volts",
+                                     "period_s", "budget_cycles", "clock_hz", "substeps"])
+LoopBoard.__doc__ = "The board's scales and timing, and the plant's RK4 substeps."
+Outputs = namedtuple("Outputs", ["t", "ticks", "x", "counts", "codes", "cycles", "real_probes",
+                                 "int_probes"])
+Outputs.__doc__ = "One row per sample."
+LoopState = namedtuple("LoopState", ["x", "v", "x_prev", "counters"])
+LoopState.__doc__ = ("Plant state, held D/A voltages, the state at the last sample, and "
+                     "(tick, samples, overruns, phase, powered).")
 
 
-@njit(cache=True)
-def _advance(p, dist, x, v, t0, t1, h):
-    """RK4 from t0 to t1 in equal steps no longer than h (nothing for an empty interval)."""
-    if t1 > t0:
-        n = max(1, int(math.ceil((t1 - t0) / h - 1e-9)))
-        rk4_advance(p, dist, x, v, t0, t1, n)
+def loop_for(fmt):
+    """The module holding ``closed_loop`` compiled for format ``fmt``."""
+    unit = get_format(fmt)
+    return specialize("hostsim.loop_kernel", {"execute": executor_for(unit).execute},
+                      unit.jit_key)
 
 
-@njit(cache=True)
-def _diverged(x):
-    for i in range(4):
-        if not (abs(x[i]) < DIVERGENCE_BOUND):    # catches NaN and inf too
-            return True
-    return False
+def new_outputs(n_rows: int, n_real_probes: int, n_int_probes: int, word_dtype) -> Outputs:
+    return Outputs(np.zeros(n_rows), np.zeros(n_rows, np.int64), np.zeros((n_rows, 4)),
+                   np.zeros((n_rows, 2), np.int64), np.zeros((n_rows, 2), np.int64),
+                   np.zeros(n_rows, np.int64), np.zeros((n_rows, n_real_probes), word_dtype),
+                   np.zeros((n_rows, n_int_probes), np.int64))
 
 
-@njit(cache=True)
-def closed_loop(fmt, code, rf, rw, iv, real_table, inline_cost,
-                enc_slot, tick_slot, dac_slot, latch_dst, latch_src, latch_bits, probe_is_real,
-                probe_slot,
-                plants, phase_tick, dist, x,
-                home, counts_per_rad, dac_mid, dac_volts, period_s, budget_cycles, clock_hz,
-                substeps, n_ticks,
-                t_out, x_out, counts_out, codes_out, cycles_out, ticks_out, probe_f, probe_w,
-                op_sum, op_min, op_max):
-    """Run samples until ``n_ticks`` timer ticks have passed.
-
-    Writes one row per sample into the output arrays and returns
-    (samples done, status, overruns).  ``x`` holds the final (or last finite)
-    plant state.  ``plants[i]`` is the plant parameter vector from tick
-    ``phase_tick[i]`` on (a payload change lands at a tick).
-    """
-    h = period_s / substeps
-    v = np.zeros(2)
-    for j in range(2):                        # power-up: amplifiers at the mid code, 0 V
-        v[j] = dac12_volts(dac_mid, dac_mid, dac_volts)
-    v_new = np.zeros(2)
-    x_prev = x.copy()
-    tick = 0
-    n = 0
-    overruns = 0
-    phase = 0
-    first = True
-    while tick < n_ticks:
-        while phase + 1 < phase_tick.shape[0] and phase_tick[phase + 1] <= tick:
-            phase += 1
-        p = plants[phase]
-        t_k = tick * period_s
-        for j in range(2):
-            counts_out[n, j] = encoder16(x[j], home[j], counts_per_rad)
-            iv[enc_slot[j]] = counts_out[n, j]
-        iv[tick_slot] = tick
-        if first:
-            for i in range(latch_dst.shape[0]):     # power-up (Program.power_up)
-                iv[latch_dst[i]] = latched(iv[latch_src[i]], latch_bits[i])
-            first = False
-        cycles = execute(fmt, code, rf, rw, iv, real_table, inline_cost, op_sum, op_min, op_max)
-        for j in range(2):
-            codes_out[n, j] = iv[dac_slot[j]]
-            v_new[j] = dac12_volts(iv[dac_slot[j]], dac_mid, dac_volts)
-        for i in range(probe_slot.shape[0]):
-            if probe_is_real[i]:
-                probe_f[n, i] = rf[probe_slot[i]]
-                probe_w[n, i] = rw[probe_slot[i]]
-            else:
-                probe_f[n, i] = iv[probe_slot[i]]
-                probe_w[n, i] = iv[probe_slot[i]]
-        t_out[n] = t_k
-        ticks_out[n] = tick
-        cycles_out[n] = cycles
-        x_out[n, :] = x
-        step = next_tick(cycles, budget_cycles)
-        if step > 1:
-            overruns += 1
-        t_write = t_k + cycles / clock_hz
-        t_next = (tick + step) * period_s
-        x_prev[:] = x
-        _advance(p, dist, x, v, t_k, min(t_write, t_next), h)
-        _advance(p, dist, x, v_new, t_write, t_next, h)
-        v[:] = v_new
-        n += 1
-        tick += step
-        if _diverged(x):
-            return n, DIVERGED, overruns
-    return n, OK, overruns
+def new_state(x0, volts0) -> LoopState:
+    x = np.array(x0, dtype=np.float64)
+    return LoopState(x, np.array(volts0, dtype=np.float64), x.copy(), np.zeros(5, np.int64))

@@ -1,4 +1,4 @@
-"""``simulate(config) -> Trace``: the paper's experiment in the loop, as one function."""
+"""``simulate(config) -> Trace``: the paper's experiment (or any firmware) in the loop, as one function."""
 from __future__ import annotations
 
 from dataclasses import fields, replace
@@ -6,22 +6,24 @@ from functools import lru_cache
 
 import numpy as np
 
-from emulator.arith import arithmetic
+import firmware as firmware_pkg
+from emulator import formats
 from emulator.errors import ConfigError
-from emulator.executor import new_accumulators
-from firmware.step import build
+from emulator.executor import machine
+from emulator.firmware_api import TRACKING_PROBES, build
 from hostsim import loop
 from hostsim.config import Config, Scenario
-from hostsim.trace import Trace
+from hostsim.trace import OpCycles, Trace
 
-PROBES = ("qd1", "qd2", "s1", "s2", "u1", "u2", "v1", "v2", "varphi1", "varphi2", "varphi3",
-          "theta1", "theta2", "omega1", "omega2")
+__all__ = ["simulate", "program_for", "CHUNK_SAMPLES"]
+
+CHUNK_SAMPLES = 2000    # samples per call of the loop kernel (progress is reported between)
 
 
 @lru_cache(maxsize=32)
-def program_for(firmware, board, native_sincos):
-    """The traced firmware step (traced once per configuration)."""
-    return build(firmware, board, native_sincos)
+def program_for(firmware, board, capabilities=frozenset()):
+    """The traced firmware step (traced once per firmware, board and format capabilities)."""
+    return build(firmware, board, frozenset(capabilities))
 
 
 def _plant_phases(cfg: Config):
@@ -33,14 +35,7 @@ def _plant_phases(cfg: Config):
     return plants, np.array(ticks, np.int64)
 
 
-def simulate(config: Config | None = None, **scenario) -> Trace:
-    """Run the closed loop.
-
-    ``simulate(Config(...))`` or ``simulate(payload_kg=0.0, duration_s=4.0, arith="ieee32")``
-    (keywords are :class:`Scenario` fields, applied to the default Config).
-    The run stops early, with ``trace.status`` saying when and why, if the
-    plant diverges; the samples up to then are kept.
-    """
+def _config(config, firmware, scenario) -> Config:
     cfg = config if config is not None else Config()
     unknown = set(scenario) - {f.name for f in fields(Scenario)}
     if unknown:
@@ -48,72 +43,113 @@ def simulate(config: Config | None = None, **scenario) -> Trace:
                           f"a Scenario field ({', '.join(f.name for f in fields(Scenario))})")
     if scenario:
         cfg = replace(cfg, scenario=replace(cfg.scenario, **scenario))
+    if firmware is not None:
+        cfg = replace(cfg, firmware=firmware_pkg.get(firmware))
+    return cfg
+
+
+def simulate(config: Config | None = None, *, firmware=None, log_ranges: bool = False,
+             progress=None, **scenario) -> Trace:
+    """Run the closed loop.
+
+    Parameters
+    ----------
+    config : Config, optional
+        The whole configuration (default: the paper's experiment).
+    firmware : str or firmware, optional
+        Replaces ``config.firmware``: ``"smc"``, ``"pd"``, ``"MODULE:FUNCTION"`` or an
+        object of the firmware interface (emulator.firmware_api).
+    log_ranges : bool
+        Record every slot's min and max over the run (``trace.program.real_range``).
+    progress : callable, optional
+        ``progress(samples_done, samples_total)`` between chunks of the loop.
+    **scenario
+        :class:`Scenario` fields applied to the config, e.g. ``payload_kg=0.0,
+        duration_s=4.0, arith="ieee32"``.
+
+    Returns
+    -------
+    Trace
+        The run; it stops early, with ``trace.status`` saying when and why, if the
+        plant diverges, and keeps the samples up to then.
+    """
+    cfg = _config(config, firmware, scenario)
     sc, board = cfg.scenario, cfg.board
-    ar = arithmetic(sc.arith)
-    prog = program_for(cfg.firmware, board, ar.native_sincos)
-    rf, rw, iv = ar.initial_slots(prog)
-    code = np.ascontiguousarray(prog.code)
+    unit = formats.get(sc.arith)
+    prog = program_for(cfg.firmware, board, unit.capabilities)
+    m = machine(prog, unit, ranges=log_ranges)
 
-    probe_names = [n for n in PROBES]
-    probe_is_real = np.array([prog.probes[n][0] == "real" for n in probe_names])
-    probe_slot = np.array([prog.probes[n][1] for n in probe_names], np.int64)
-    latch_dst = np.array(list(prog.latches.keys()), np.int64)
-    latch_src = np.array([src for src, _ in prog.latches.values()], np.int64)
-    latch_bits = np.array([bits for _, bits in prog.latches.values()], np.int64)
-    enc_slot = np.array([prog.inputs["encoder1"], prog.inputs["encoder2"]], np.int64)
-    dac_slot = np.array([prog.outputs["dac1"], prog.outputs["dac2"]], np.int64)
+    real_names = [n for n, (kind, _) in prog.probes.items() if kind == "real"]
+    int_names = [n for n, (kind, _) in prog.probes.items() if kind != "real"]
+    latches = list(prog.latches.items())
+    ports = loop.Ports(
+        np.array([prog.inputs.get("encoder1", 0), prog.inputs.get("encoder2", 0)], np.int64),
+        np.int64(prog.inputs.get("tick", 0)),
+        np.array([prog.outputs["dac1"], prog.outputs["dac2"]], np.int64),
+        np.array([d for d, _ in latches], np.int64), np.array([s for _, (s, _) in latches], np.int64),
+        np.array([b for _, (_, b) in latches], np.int64),
+        np.array([prog.probes[n][1] for n in real_names], np.int64),
+        np.array([prog.probes[n][1] for n in int_names], np.int64))
+    if not prog.inputs:        # a firmware that reads no port: give the slots somewhere to go
+        m.iv = np.concatenate([m.iv, np.zeros(1, np.int64)])
+        ports = ports._replace(enc_slot=np.full(2, len(m.iv) - 1, np.int64),
+                               tick_slot=np.int64(len(m.iv) - 1))
     plants, phase_tick = _plant_phases(cfg)
-    home = np.array(cfg.firmware.trajectory.start)
-    x = np.array([home[0] + sc.initial_offset[0], home[1] + sc.initial_offset[1], 0.0, 0.0])
-
+    home = np.array(cfg.firmware.home, dtype=float)
+    world = loop.World(plants, phase_tick, np.asarray(sc.disturbance, dtype=float))
+    lboard = loop.LoopBoard(home, float(board.counts_per_rad), np.int64(board.dac_mid),
+                            float(board.dac_volts), float(board.period_s),
+                            np.int64(board.budget_cycles), float(board.clock_hz),
+                            np.int64(sc.substeps))
     n_ticks = int(np.ceil(sc.duration_s / board.period_s - 1e-9))
-    t_out = np.zeros(n_ticks)
-    ticks_out = np.zeros(n_ticks, np.int64)
-    x_out = np.zeros((n_ticks, 4))
-    counts = np.zeros((n_ticks, 2), np.int64)
-    codes = np.zeros((n_ticks, 2), np.int64)
-    cycles = np.zeros(n_ticks, np.int64)
-    probe_f = np.zeros((n_ticks, len(probe_names)))
-    probe_w = np.zeros((n_ticks, len(probe_names)), np.int64)
-    op_sum, op_min, op_max = new_accumulators(prog.n_ops)
+    out = loop.new_outputs(n_ticks, len(real_names), len(int_names), unit.word_dtype)
+    state = loop.new_state([home[0] + sc.initial_offset[0], home[1] + sc.initial_offset[1],
+                            0.0, 0.0], [0.0, 0.0])             # power-up: 0 V until the first write
+    rec = loop.MachineRec(m.table, m.code, m.rw, m.iv, m.inline_cost, m.acc)
+    kernel = loop_kernel = loop.loop_for(unit)
+    status = loop.OK
+    stop = 0
+    while stop < n_ticks:
+        stop = min(n_ticks, stop + CHUNK_SAMPLES)
+        status = kernel.closed_loop(rec, ports, world, lboard, out, state, stop)
+        if progress is not None:
+            progress(int(min(state.counters[loop_kernel.TICK], n_ticks)), n_ticks)
+        if status == loop.DIVERGED:
+            break
+    n = int(state.counters[loop_kernel.N])
+    return _trace(cfg, unit, prog, m, out, state, n, status, real_names, int_names, log_ranges)
 
-    n, status, overruns = loop.closed_loop(
-        ar.fmt, code, rf, rw, iv, ar.real_table, ar.inline_cost,
-        enc_slot, prog.inputs["tick"], dac_slot, latch_dst, latch_src, latch_bits, probe_is_real,
-        probe_slot,
-        plants, phase_tick, np.asarray(sc.disturbance, dtype=float), x,
-        home, board.counts_per_rad, board.dac_mid, board.dac_volts, board.period_s,
-        board.budget_cycles, board.clock_hz, sc.substeps, n_ticks,
-        t_out, x_out, counts, codes, cycles, ticks_out, probe_f, probe_w,
-        op_sum, op_min, op_max)
 
-    probes = {}
-    for i, name in enumerate(probe_names):
-        if probe_is_real[i] and ar.name != "float64":
-            probes[name] = np.asarray(ar.decode(probe_w[:n, i]), dtype=float)
-        else:
-            probes[name] = probe_f[:n, i]
-    pair = lambda a, b: np.stack([probes[a], probes[b]], axis=1)  # noqa: E731
-    q = x_out[:n, :2]
-    qd = pair("qd1", "qd2")
+def _trace(cfg, unit, prog, m, out, state, n, status, real_names, int_names, log_ranges):
+    board, sc = cfg.board, cfg.scenario
+    probes = {name: np.asarray(unit.decode(out.real_probes[:n, i]), dtype=float)
+              for i, name in enumerate(real_names)}
+    probes.update({name: out.int_probes[:n, i].astype(float) for i, name in enumerate(int_names)})
+    q = out.x[:n, :2]
+    qd = np.stack([probes[p] for p in TRACKING_PROBES], axis=1) if all(
+        p in probes for p in TRACKING_PROBES) else np.full((n, 2), np.nan)
     text = "ok"
     if status == loop.DIVERGED:
-        t_fail = (ticks_out[n - 1] + 1) * board.period_s if n else 0.0
-        text = (f"plant diverged at t = {t_fail:.3f} s (after sample {n - 1} at "
-                f"t = {t_out[n - 1]:.3f} s): state q = ({x[0]:.4g}, {x[1]:.4g}) rad, "
-                f"q' = ({x[2]:.4g}, {x[3]:.4g}) rad/s")
-    volts = (codes[:n] - board.dac_mid) * (board.dac_volts / board.dac_mid)
-    trace = Trace(
-        t=t_out[:n], ticks=ticks_out[:n], q=q, qdot=x_out[:n, 2:], qd=qd, error=q - qd,
-        counts=counts[:n], codes=codes[:n], volts=volts, cycles=cycles[:n],
-        s=pair("s1", "s2"), u=pair("u1", "u2"), v=pair("v1", "v2"),
-        varphi=np.stack([probes["varphi1"], probes["varphi2"], probes["varphi3"]], axis=1),
-        theta_fw=pair("theta1", "theta2"), omega_fw=pair("omega1", "omega2"),
-        overruns=int(overruns), status=text,
-        meta={"arith": ar.name, "payload_kg": sc.payload_kg, "period_s": board.period_s,
-              "clock_hz": board.clock_hz, "budget_cycles": board.budget_cycles,
-              "transient_s": sc.transient_s, "dac_max": board.dac_max,
-              "switching": cfg.firmware.switching, "factored": cfg.firmware.factored})
-    trace.op_cycles = (op_sum, op_min, op_max, n)
-    trace.program = prog
-    return trace
+        x = state.x
+        t_last = out.t[n - 1]
+        t_next = state.counters[0] * board.period_s
+        text = (f"plant diverged between t = {t_last:.3f} s (sample {n - 1}) and t = "
+                f"{t_next:.3f} s; last finite state, at t = {t_last:.3f} s: q = ({x[0]:.4g}, "
+                f"{x[1]:.4g}) rad, q' = ({x[2]:.4g}, {x[3]:.4g}) rad/s")
+    codes = out.codes[:n]
+    volts = (codes - board.dac_mid) * (board.dac_volts / board.dac_mid)
+    if log_ranges:
+        prog = prog.with_ranges(m.acc.real_lo, m.acc.real_hi, m.acc.int_lo, m.acc.int_hi)
+    acc = m.acc
+    return Trace(
+        t=out.t[:n], ticks=out.ticks[:n], q=q, qdot=out.x[:n, 2:], qd=qd, error=q - qd,
+        counts=out.counts[:n], codes=codes, volts=volts, cycles=out.cycles[:n], probes=probes,
+        program=prog, op_cycles=OpCycles(acc.op_sum, acc.op_min, acc.op_max, n),
+        op_flags=acc.op_flags, final_state=state.x.copy(), overruns=int(state.counters[2]),
+        status=text,
+        meta={"arith": unit.name, "firmware": cfg.firmware.name, "payload_kg": sc.payload_kg,
+              "period_s": board.period_s, "clock_hz": board.clock_hz,
+              "budget_cycles": board.budget_cycles, "transient_s": sc.transient_s,
+              "dac_max": board.dac_max, "dac_volts": board.dac_volts,
+              "switching": getattr(cfg.firmware, "switching", None),
+              "factored": getattr(cfg.firmware, "factored", None), "code_profile": "gcc"})

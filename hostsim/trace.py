@@ -1,4 +1,4 @@
-"""The result of a run: plain arrays, a summary, and a file that loads without pickle."""
+"""The result of a run: declared arrays, the program that ran, a summary, a file without pickle."""
 from __future__ import annotations
 
 import json
@@ -6,20 +6,49 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-ARRAYS = ("t", "ticks", "q", "qdot", "qd", "error", "counts", "codes", "volts", "cycles",
-          "s", "u", "v", "varphi", "theta_fw", "omega_fw")
+from emulator.formats.unit import FLAGS
+from emulator.program import Program
+
+__all__ = ["Trace", "OpCycles", "ARRAYS"]
+
+ARRAYS = ("t", "ticks", "q", "qdot", "qd", "error", "counts", "codes", "volts", "cycles")
+
+
+@dataclass
+class OpCycles:
+    """Clocks of each operation of the program over the steps of a run: sum, min, max."""
+    sum: np.ndarray
+    min: np.ndarray
+    max: np.ndarray
+    steps: int
+
+    @property
+    def mean(self) -> np.ndarray:
+        return self.sum / max(self.steps, 1)
+
+
+def _pair(probes, a, b, n):
+    if a in probes and b in probes:
+        return np.stack([probes[a], probes[b]], axis=1)
+    return np.full((n, 2), np.nan)
 
 
 @dataclass
 class Trace:
     """One run, one row per sample.
 
-    ``t`` sample times (s); ``q``, ``qdot`` the plant's angles/speeds at the sample;
-    ``qd`` desired angles; ``error`` = q − q_d (the true tracking error);
-    ``counts`` encoder port readings; ``codes`` D/A codes; ``volts`` their
-    output; ``cycles`` 68000 cycles of each step; ``s``, ``u``, ``v``, ``varphi``,
-    ``theta_fw``, ``omega_fw`` as the firmware computed them (decoded from its
-    number format).  ``status`` is "ok" or says why the run stopped.
+    ``t`` sample times (s); ``ticks`` their timer ticks; ``q``, ``qdot`` the plant's
+    angles/speeds at the sample; ``qd`` desired angles (the firmware's probes
+    ``qd1``, ``qd2``; NaN without them); ``error`` = q − q_d (the true tracking
+    error); ``counts`` encoder port readings; ``codes`` D/A codes; ``volts`` their
+    output; ``cycles`` 68000 cycles of each step; ``probes`` every value the
+    firmware probed, decoded from its number format (``s``, ``u``, ``v``,
+    ``varphi``, ``theta_fw``, ``omega_fw`` are the paper's law's, as properties).
+    ``program``: the traced program that ran; ``op_cycles``: its clocks per
+    operation; ``op_flags``: its exception events per (operation, flag of
+    :data:`emulator.formats.unit.FLAGS`); ``status`` is "ok" or says why the run
+    stopped; ``final_state``: the plant state after the last sample (the last
+    finite one when the plant diverged).
     """
     t: np.ndarray
     ticks: np.ndarray
@@ -31,12 +60,11 @@ class Trace:
     codes: np.ndarray
     volts: np.ndarray
     cycles: np.ndarray
-    s: np.ndarray
-    u: np.ndarray
-    v: np.ndarray
-    varphi: np.ndarray
-    theta_fw: np.ndarray
-    omega_fw: np.ndarray
+    probes: dict = field(default_factory=dict)
+    program: Program | None = None
+    op_cycles: OpCycles | None = None
+    op_flags: np.ndarray | None = None
+    final_state: np.ndarray | None = None
     overruns: int = 0
     status: str = "ok"
     meta: dict = field(default_factory=dict)
@@ -45,19 +73,77 @@ class Trace:
     def steps(self) -> int:
         return int(self.t.shape[0])
 
+    # the paper's law's probes, as arrays per joint
+    @property
+    def s(self):
+        return _pair(self.probes, "s1", "s2", self.steps)
+
+    @property
+    def u(self):
+        return _pair(self.probes, "u1", "u2", self.steps)
+
+    @property
+    def v(self):
+        return _pair(self.probes, "v1", "v2", self.steps)
+
+    @property
+    def theta_fw(self):
+        return _pair(self.probes, "theta1", "theta2", self.steps)
+
+    @property
+    def omega_fw(self):
+        return _pair(self.probes, "omega1", "omega2", self.steps)
+
+    @property
+    def varphi(self):
+        names = ("varphi1", "varphi2", "varphi3")
+        if all(n in self.probes for n in names):
+            return np.stack([self.probes[n] for n in names], axis=1)
+        return np.full((self.steps, 3), np.nan)
+
+    def exceptions(self) -> dict:
+        """Exception events of the run per name (zero when none)."""
+        if self.op_flags is None or not len(self.op_flags):
+            return {name: 0 for name in FLAGS}
+        totals = self.op_flags.sum(axis=0)
+        return {name: int(totals[i]) for i, name in enumerate(FLAGS)}
+
+    # -- file ------------------------------------------------------------------
     def save(self, path) -> None:
-        """Write ``path`` (.npz): numeric arrays plus the metadata as a JSON string."""
-        meta = dict(self.meta, overruns=self.overruns, status=self.status)
-        np.savez(path, meta=np.array(json.dumps(meta, sort_keys=True)),
-                 **{k: getattr(self, k) for k in ARRAYS})
+        """Write ``path`` (.npz): every declared field as plain arrays, metadata as JSON."""
+        meta = dict(self.meta, overruns=self.overruns, status=self.status,
+                    probes=sorted(self.probes))
+        arrays = {k: getattr(self, k) for k in ARRAYS}
+        arrays.update({f"probe.{k}": v for k, v in self.probes.items()})
+        if self.program is not None:
+            arrays.update(self.program.to_arrays())
+        if self.op_cycles is not None:
+            arrays.update({"op_cycles.sum": self.op_cycles.sum, "op_cycles.min": self.op_cycles.min,
+                           "op_cycles.max": self.op_cycles.max,
+                           "op_cycles.steps": np.array(self.op_cycles.steps)})
+        if self.op_flags is not None:
+            arrays["op_flags"] = self.op_flags
+        if self.final_state is not None:
+            arrays["final_state"] = self.final_state
+        np.savez(path, meta=np.array(json.dumps(meta, sort_keys=True)), **arrays)
 
     @classmethod
     def load(cls, path) -> "Trace":
         with np.load(path, allow_pickle=False) as z:
-            meta = json.loads(str(z["meta"]))
-            arrays = {k: z[k] for k in ARRAYS}
-        return cls(**arrays, overruns=meta.pop("overruns"), status=meta.pop("status"), meta=meta)
+            arrays = {k: z[k] for k in z.files}
+        meta = json.loads(str(arrays.pop("meta")))
+        probes = {k: arrays[f"probe.{k}"] for k in meta.pop("probes", [])}
+        program = Program.from_arrays(arrays) if "program.code" in arrays else None
+        op_cycles = None
+        if "op_cycles.sum" in arrays:
+            op_cycles = OpCycles(arrays["op_cycles.sum"], arrays["op_cycles.min"],
+                                 arrays["op_cycles.max"], int(arrays["op_cycles.steps"]))
+        return cls(**{k: arrays[k] for k in ARRAYS}, probes=probes, program=program,
+                   op_cycles=op_cycles, op_flags=arrays.get("op_flags"),
+                   final_state=arrays.get("final_state"), overruns=meta.pop("overruns"),
+                   status=meta.pop("status"), meta=meta)
 
+    # -- figures -----------------------------------------------------------------
     def summary(self, transient_s: float | None = None) -> dict:
         """The figures of ``smc68k run``; per-joint lists are [joint 1, joint 2]."""
         if transient_s is None:
@@ -76,6 +162,7 @@ class Trace:
         cyc = self.cycles
         return {
             "arith": self.meta.get("arith"),
+            "firmware": self.meta.get("firmware"),
             "payload_kg": self.meta.get("payload_kg"),
             "steps": self.steps,
             "status": self.status,
@@ -93,4 +180,5 @@ class Trace:
                        "mean": float(cyc.mean()) if self.steps else 0.0,
                        "max": int(cyc.max()) if self.steps else 0},
             "overruns": self.overruns,
+            "exceptions": self.exceptions(),
         }

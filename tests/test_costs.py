@@ -118,7 +118,7 @@ def test_inline_table():
         assert arr[op] == e["cycles"] == max(p["cycles"] for p in e["paths"])
         assert 0 < low[op] <= arr[op]
         assert inline.cycles(ops.NAMES[op]) == arr[op]
-    assert (arr[list(ops.REAL_OPS)] == -1).all()
+    assert (arr[list(ops.RUNTIME_OPS)] == -1).all()
     assert arr[ops.IMOV] == 36      # MOVE.L abs.L,abs.L
     with pytest.raises(ConfigError):
         inline.cycles("add")

@@ -277,7 +277,7 @@ def test_runtime_constants_match_the_model():
 @given(pairs(), st.integers(-2 ** 31, 2 ** 31 - 1))
 def test_cycles_within_the_derived_worst_case(ab, i):
     a, b = ab
-    for op in ops.REAL_OPS:
+    for op in ops.RUNTIME_OPS:
         x = i if op == ops.I2F else a
         c = ffp.routine_cycles(op, x, b)
         assert 0 < c <= ffp.wcet(op)

@@ -770,7 +770,7 @@ def test_kernels_are_callable_from_numba():
 def test_kernel_names_cover_the_real_opcodes():
     # every REAL opcode but SINCOS (a runtime routine, not a format primitive) has its kernel
     names = {"abs": "abs_", "i2f": "from_int", "f2i": "to_int"}
-    for op in ops.REAL_OPS:
+    for op in ops.RUNTIME_OPS:
         name = ops.NAMES[op]
         if name != "sincos":
             assert callable(getattr(kernels, names.get(name, name)))

@@ -35,7 +35,7 @@ def _program(arith="ffp", **fw):
 # --- code generation, no ISS needed ---------------------------------------------------------
 def test_sfcalls_statements_are_the_lb1sf68_calls():
     st = codegen.sfcalls_statements()
-    assert set(st) == set(O.REAL_OPS) - {O.SINCOS}
+    assert set(st) == set(O.RUNTIME_OPS) - {O.SINCOS}
     for op, text in st.items():
         assert "sf_" not in text and "in_a" in text and text.endswith("in_r")
         assert "rts" not in text

@@ -1,7 +1,7 @@
 """Fit the per-class linear cost model of one routine to measured clocks.
 
 ``routine clocks ≈ coef[class, 0] + Σ coef[class, 1 + i] · f_i`` with the class and
-features of :mod:`emulator.costs.ieee32_features`.  Each class is fitted by least
+features of :mod:`emulator.formats.ieee32.features`.  Each class is fitted by least
 squares on its own samples (the minimum-norm solution when a class does not
 exercise every feature); coefficients are rounded to 1e-4 so that a
 regeneration writes the same table on every machine.
@@ -11,7 +11,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from .ieee32_features import N_CLASSES, N_FEATURES, features
+from emulator.formats.ieee32.features import N_CLASSES, N_FEATURES, features
 
 __all__ = ["feature_matrix", "fit_classes", "predict"]
 

@@ -13,29 +13,25 @@ integer operations), the static worst case; ``load_inline(worst=False)`` the fas
 """
 from __future__ import annotations
 
-import functools
-import json
 from pathlib import Path
 
 import numpy as np
 
 from emulator import ops
+from emulator.costs import tables
+from emulator.costs.statements import INLINE, MAX_PATHS, inline_path
 from emulator.errors import ConfigError
 
-__all__ = ["INLINE_PATH", "INLINE_OPS", "load_inline", "load_paths", "load_json", "cycles"]
+__all__ = ["INLINE_PATH", "INLINE_OPS", "MAX_PATHS", "load_inline", "load_paths", "load_json",
+           "cycles", "path_label"]
 
 INLINE_PATH = Path(__file__).resolve().parent / "m68000_inline.json"
-INLINE_OPS = (ops.IADD, ops.ISUB, ops.IDIFF16, ops.IAND, ops.IXOR, ops.ICLAMP, ops.IMOV,
-              ops.RSEL, ops.RMOV, ops.ILT, ops.IEQ0, ops.RLOAD)
+INLINE_OPS = ops.INLINE_OPS
 
 
-@functools.lru_cache(maxsize=4)
 def load_json(path: str | None = None) -> dict:
     """The inline table as stored (sequence text and clocks per path)."""
-    p = Path(path) if path else INLINE_PATH
-    if not p.exists():
-        raise FileNotFoundError(f"{p}: no inline cost table; run `smc68k calibrate`")
-    return json.loads(p.read_text())
+    return tables.load(Path(path) if path else INLINE_PATH, "inline cost")
 
 
 def load_inline(path: str | None = None, worst: bool = True) -> np.ndarray:
@@ -53,7 +49,6 @@ def load_inline(path: str | None = None, worst: bool = True) -> np.ndarray:
 def load_paths(path: str | None = None) -> np.ndarray:
     """int64 clocks per (opcode, branch path), paths in the order of ``statements.INLINE``
     (the index :func:`emulator.costs.statements.inline_path` gives); -1 where none."""
-    from emulator.costs.statements import INLINE, MAX_PATHS
     doc = load_json(str(path) if path else None)
     out = np.full((ops.N_OPCODES, MAX_PATHS), -1, np.int64)
     for op, (_, paths) in INLINE.items():
@@ -70,3 +65,8 @@ def cycles(op) -> int:
         names = [ops.NAMES[o] for o in INLINE_OPS]
         raise ConfigError("op", f"an inline integer opcode {names}", op)
     return int(load_inline()[code])
+
+
+def path_label(op: int, a: int, b: int, c: int) -> str:
+    """The label (in ``statements.INLINE``) of the branch path inline ``op`` takes on a, b, c."""
+    return INLINE[op][1][inline_path(op, a, b, c)][0]

@@ -2,8 +2,8 @@
 
 ``INLINE``: each inline opcode as m68k-linux-gnu-gcc -m68000 -O2 emits it for 32-bit
 variables in memory, with the operand values that take each of its branch paths.
-``FFP_CALLS``: the statement compiled code wraps around each FFP routine.  (The
-lb1sf68 call statements are the assembly of ``emulator/iss/sfcalls.s``.)
+(The statements around each runtime call belong to the number format: FFP's in
+``emulator/formats/ffp/costs.py``, lb1sf68's in ``emulator/iss/sfcalls.s``.)
 ``smc68k calibrate`` runs these texts on the instruction-level 68000 to make the
 tables; ``emulator.iss.codegen`` compiles whole programs from them; the executor
 charges the clocks of the branch path each operation takes (:func:`inline_path`).
@@ -40,23 +40,6 @@ INLINE = {
                 "move.l 0(a0,d0.l),in_r",
                 [("0 <= i < n", 0, 1, 4), ("i >= n", 0, 9, 4), ("i < 0", 0, -1 & 0xFFFFFFFF, 4)]),
 }
-
-
-# The statement compiled code wraps around each FFP routine (register convention of
-# firmware/runtime/ffp: a in D0, b in D1, results in D0 (and D1 for sincos)).
-FFP_CALLS = {
-    ops.ADD: ("add", "move.l in_a,d0; move.l in_b,d1; jsr ffp_add; move.l d0,in_r"),
-    ops.SUB: ("sub", "move.l in_a,d0; move.l in_b,d1; jsr ffp_sub; move.l d0,in_r"),
-    ops.MUL: ("mul", "move.l in_a,d0; move.l in_b,d1; jsr ffp_mul; move.l d0,in_r"),
-    ops.DIV: ("div", "move.l in_a,d0; move.l in_b,d1; jsr ffp_div; move.l d0,in_r"),
-    ops.CMP: ("cmp", "move.l in_a,d0; move.l in_b,d1; jsr ffp_cmp; move.l d0,in_r"),
-    ops.NEG: ("neg", "move.l in_a,d0; jsr ffp_neg; move.l d0,in_r"),
-    ops.ABS: ("abs", "move.l in_a,d0; jsr ffp_abs; move.l d0,in_r"),
-    ops.I2F: ("i2f", "move.l in_a,d0; jsr ffp_from_int; move.l d0,in_r"),
-    ops.F2I: ("f2i", "move.l in_a,d0; jsr ffp_to_int; move.l d0,in_r"),
-    ops.SINCOS: ("sincos", "move.l in_a,d0; jsr ffp_sincos; move.l d0,in_r; move.l d1,in_s"),
-}
-
 
 
 MAX_PATHS = max(len(paths) for _, paths in INLINE.values())

@@ -1,12 +1,59 @@
-"""Number formats of the target.
+"""Number formats of the target, and their registry.
 
-Each format is a small self-contained module: encode/decode between Python
-floats and the target's words, jitted scalar operations on those words, and a
-cost model (68000 cycles of each operation for given operands).  The executor
-dispatches on the integer id below.
+Each format is one unit (:class:`emulator.formats.unit.NumberFormat`): its
+words, its jitted kernels, its cost model, its capabilities and exception flags.
+The rest of the emulator reaches a format only through :func:`get`.
+
+Built in: ``float64`` (the host, the ideal reference), ``ffp`` (Motorola Fast
+Floating Point, the project's own 68000 runtime) and ``ieee32`` (binary32 as
+libgcc's lb1sf68 computes it).  A user's format registers itself with
+:func:`register`.
+
+>>> from emulator import formats
+>>> formats.get("ffp").capabilities
+frozenset({'sincos'})
 """
 from __future__ import annotations
 
-F64, IEEE32, FFP = 0, 1, 2
-IDS = {"float64": F64, "ieee32": IEEE32, "ffp": FFP}
+import importlib
 
+from emulator.errors import ConfigError
+
+from .unit import NumberFormat
+
+__all__ = ["NumberFormat", "get", "register", "names", "BUILTIN"]
+
+# name -> module whose ``UNIT`` is the format (imported on first use)
+BUILTIN = {"float64": "emulator.formats.float64.unit", "ffp": "emulator.formats.ffp.unit",
+           "ieee32": "emulator.formats.ieee32.unit"}
+_REGISTRY: dict = {}
+
+
+def register(unit: NumberFormat, replace: bool = False) -> NumberFormat:
+    """Make ``unit`` available by its name (``replace`` to re-register the same name)."""
+    if not isinstance(unit, NumberFormat):
+        raise ConfigError("unit", "a NumberFormat", type(unit).__name__)
+    if not unit.name or not unit.name.replace("_", "").isalnum():
+        raise ConfigError("unit.name", "a non-empty identifier", unit.name)
+    if unit.real_op is None or unit.value is None:
+        raise ConfigError(f"{unit.name}.real_op", "a jitted kernel (and .value)", None)
+    if not replace and (unit.name in _REGISTRY or unit.name in BUILTIN):
+        raise ConfigError("unit.name", "a name not yet registered", unit.name)
+    _REGISTRY[unit.name] = unit
+    return unit
+
+
+def names() -> tuple:
+    """The names of the formats available now (built-in first)."""
+    return tuple(BUILTIN) + tuple(n for n in _REGISTRY if n not in BUILTIN)
+
+
+def get(name) -> NumberFormat:
+    """The format called ``name`` (a NumberFormat passes through)."""
+    if isinstance(name, NumberFormat):
+        return name
+    if name not in _REGISTRY:
+        if name not in BUILTIN:
+            raise ConfigError("arith", f"one of {', '.join(names())}", name)
+        _REGISTRY[name] = importlib.import_module(BUILTIN[name]).UNIT
+    return _REGISTRY[name]

@@ -36,7 +36,7 @@ def _horner(z, coeffs):
 def sincos(fw, x):
     """(sin x, cos x) of the REAL ``x``."""
     with fw.block("runtime"):
-        if fw.native_sincos:
+        if "sincos" in fw.capabilities:
             return fw.sincos(x)
         kx = x * TWO_OVER_PI
         k = fw.to_int(kx + fw.select(fw.lt(kx, 0.0), -0.5, 0.5))

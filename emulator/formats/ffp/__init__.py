@@ -46,8 +46,8 @@ __all__ = ["NAME", "WORD_BITS", "LARGEST", "ONE", "kernels", "encode", "decode",
            "wcet", "motorola_cycles", "OP_NAMES", "MOTOROLA_US"]
 
 _api = WordAPI(kernels, "FFP words: integers 0 .. 2**32 - 1")
-# op names accepted by cycles()/wcet(): emulator.ops.REAL_NAMES and the kernel names
-OP_NAMES = dict(zip(O.REAL_NAMES, O.REAL_OPS))
+# op names accepted by cycles()/wcet(): emulator.ops.RUNTIME_NAMES and the kernel names
+OP_NAMES = dict(zip(O.RUNTIME_NAMES, O.RUNTIME_OPS))
 OP_NAMES.update({"abs_": O.ABS, "from_int": O.I2F, "to_int": O.F2I})
 
 
@@ -124,17 +124,17 @@ def _opcode(op):
         if op not in OP_NAMES:
             raise ConfigError("op", f"one of {sorted(OP_NAMES)}", op)
         return OP_NAMES[op]
-    require(op in O.REAL_OPS, "op", f"a REAL opcode {O.REAL_OPS}", op)
+    require(op in O.RUNTIME_OPS, "op", f"a REAL opcode {O.RUNTIME_OPS}", op)
     return int(op)
 
 
 def cycles(op, a, b=0):
     """68000 clocks of REAL op on a, b as the executor charges them: the call statement
-    (operand loads, ``JSR abs.L``, result stores; measured, emulator/costs/ffp_calls.json)
+    (operand loads, ``JSR abs.L``, result stores; measured, ffp_calls.json beside this file)
     plus the routine (:func:`routine_cycles`).  The same call shape as ieee32.cycles.
     """
-    from emulator.costs import ffp_model
-    return routine_cycles(op, a, b) + int(ffp_model.load_table()[_opcode(op), 0, 0])
+    from . import costs
+    return routine_cycles(op, a, b) + int(costs.load_table()[_opcode(op)])
 
 
 def routine_cycles(op, a, b=0):
@@ -162,7 +162,7 @@ def wcet(op):
 
 def motorola_cycles(op):
     """Motorola's documented average for op at 8 MHz, in clocks (None if not documented)."""
-    name = op if isinstance(op, str) else O.REAL_NAMES[O.REAL_OPS.index(op)]
+    name = op if isinstance(op, str) else O.RUNTIME_NAMES[O.RUNTIME_OPS.index(op)]
     name = {"abs_": "abs", "from_int": "i2f", "to_int": "f2i"}.get(name, name)
     us = MOTOROLA_US.get(name)
     return None if us is None else int(round(us * 8))

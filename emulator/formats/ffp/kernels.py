@@ -82,39 +82,42 @@ def wcet_op(op):
 
 
 @njit(cache=True)
-def run_op(op, a, b):
-    """(result, second result, clocks) of REAL opcode ``op``, each routine walked once.
+def _rvc(core):
+    """(result, V, clocks) of a ``*_core`` as (result, 0, clocks, V)."""
+    r, v, c = core
+    return r, 0, c, v
 
-    The executor's entry: the result is a word, or an integer for CMP and F2I; the
-    second result is the cosine of SINCOS (0 otherwise); clocks as :func:`cycles_op`.
+
+@njit(cache=True)
+def run_op(op, a, b):
+    """(result, second result, clocks, V) of REAL opcode ``op``, each routine walked once.
+
+    The format unit's entry: the result is a word, or an integer for CMP and F2I;
+    the second result is the cosine of SINCOS (0 otherwise); clocks as
+    :func:`cycles_op`; V as the routine leaves it (overflow, a / 0, F2I saturation).
     """
     if op == O.ADD:
-        r, _, c = add_core(a, b, 0)
-        return r, 0, c
+        return _rvc(add_core(a, b, 0))
     if op == O.SUB:
-        r, _, c = add_core(a, b ^ 0x80, SUB_ENTRY)
-        return r, 0, c
+        return _rvc(add_core(a, b ^ 0x80, SUB_ENTRY))
     if op == O.MUL:
-        r, _, c = mul_core(a, b)
-        return r, 0, c
+        return _rvc(mul_core(a, b))
     if op == O.DIV:
-        r, _, c = div_core(a, b)
-        return r, 0, c
+        return _rvc(div_core(a, b))
     if op == O.CMP:
         r, c = cmp_core(a, b)
-        return r, 0, c
+        return r, 0, c, 0
     if op == O.I2F:
         r, c = from_int_core(a)
-        return r, 0, c
+        return r, 0, c, 0
     if op == O.F2I:
-        r, _, c = to_int_core(a)
-        return r, 0, c
+        return _rvc(to_int_core(a))
     if op == O.SINCOS:
         s, co, c = sincos_core(a)
-        return s, co, c
+        return s, co, c, 0
     if op == O.NEG:
-        return neg(a), 0, cycles_neg(a)
-    return abs_(a), 0, cycles_abs(a)
+        return neg(a), 0, cycles_neg(a), 0
+    return abs_(a), 0, cycles_abs(a), 0
 
 
 @njit(cache=True)

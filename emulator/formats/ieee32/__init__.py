@@ -92,10 +92,7 @@ def decode(words):
 
 
 def cycles(op, a, b=0):
-    """Hook for the cost model: 68000 cycles of REAL opcode ``op`` on words ``a``, ``b``.
-
-    The model is not part of this format package; it lives in
-    ``emulator.costs.ieee32`` (written separately) and is looked up on call.
-    """
-    from emulator.costs import ieee32 as model  # imported late: the cost model may use this package
-    return model.cycles(op, a, b)
+    """68000 clocks of REAL opcode ``op`` (or its name) on words ``a``, ``b``: the call statement
+    and the lb1sf68 routine, as the cost model (:mod:`.costs`) charges them."""
+    from .costs import py_cycles
+    return py_cycles(op, a, b)

@@ -24,10 +24,12 @@ it for the 68000) and counted here with integer arithmetic, without running it:
 ``__floatsisf`` / ``__fixsfsi`` (ours, emulator/iss/sfconv.s)
     the normalising shifts and the rounding path / the shift count.
 
-Every function returns ``(class, f0 .. f9)``; the cost model (ieee32_model) is
+Every function returns ``(class, f0 .. f9)``; the cost model (:mod:`.costs`) is
 ``coef[class, 0] + sum(coef[class, 1 + i] * f_i)``, fitted per class on the ISS.
 """
 from numba import njit
+
+from emulator import ops as O
 
 N_FEATURES = 10
 N_CLASSES = 8
@@ -305,20 +307,20 @@ def features(opcode, a, b):
     Opcodes without a data-dependent routine (NEG, ABS: inline code) give class 0
     and no features; unknown opcodes give class -1.
     """
-    if opcode == 0:
+    if opcode == O.ADD:
         return add_features(a, b)
-    if opcode == 1:
+    if opcode == O.SUB:
         return sub_features(a, b)
-    if opcode == 2:
+    if opcode == O.MUL:
         return mul_features(a, b)
-    if opcode == 3:
+    if opcode == O.DIV:
         return div_features(a, b)
-    if opcode == 4 or opcode == 5:
+    if opcode == O.NEG or opcode == O.ABS:
         return (0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0)
-    if opcode == 6:
+    if opcode == O.CMP:
         return cmp_features(a, b)
-    if opcode == 7:
+    if opcode == O.I2F:
         return i2f_features(a)
-    if opcode == 8:
+    if opcode == O.F2I:
         return f2i_features(a)
     return (-1, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0)

@@ -1,7 +1,8 @@
 """The host's float64: ideal arithmetic, the reference every target format is compared with.
 
-Its words are Python/numpy floats; it has no 68000 runtime, so every operation
-costs 0 cycles and the D/A write lands at the sample instant.
+Its words are the floats themselves; it has no 68000 runtime, so every operation
+costs 0 cycles and the D/A write lands at the sample instant.  Division follows
+IEEE 754 (x / 0 is an infinity or NaN, no exception raised on the host).
 """
 from __future__ import annotations
 
@@ -9,6 +10,8 @@ import math
 
 import numpy as np
 from numba import njit
+
+__all__ = ["NAME", "encode", "decode", "cmp", "to_int"]
 
 NAME = "float64"
 
@@ -21,13 +24,9 @@ def decode(w):
     return np.asarray(w, dtype=np.float64) if np.ndim(w) else float(w)
 
 
-def cycles(op, a=0.0, b=0.0) -> int:
-    """68000 cycles of ``op`` on (a, b): none, this format runs on the host."""
-    return 0
-
-
 @njit(cache=True)
 def cmp(a, b):
+    """-1, 0, 1 as a <, =, > b; 2 when unordered (a NaN)."""
     if a < b:
         return -1
     if a > b:

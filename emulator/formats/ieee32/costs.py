@@ -4,9 +4,9 @@ One operation costs the statement around the call (operand loads, pushes,
 ``JSR abs.L``, ``ADDQ`` stack cleanup, result store; measured, see
 emulator/iss/sfcalls.s) plus the routine itself, first instruction through
 ``RTS``.  The routine's part is ``coef[class, 0] + Σ coef[class, 1 + i] · f_i``
-with the path class and loop counts of :mod:`.ieee32_features`, fitted on the
-instruction-level 68000 by ``smc68k calibrate`` and stored in
-``emulator/costs/lb1sf68.json`` (with its provenance).  NEG and ABS are inline
+with the path class and loop counts of :mod:`.features`, fitted on the
+instruction-level 68000 by ``smc68k calibrate`` and stored in ``lb1sf68.json``
+beside this file (with its provenance).  NEG and ABS are inline
 (``add.l #$80000000`` / ``bclr #31``): a constant.  SINCOS has no lb1sf68
 routine: it is unsupported here (-1).
 
@@ -23,16 +23,16 @@ cache never holds a stale table).  :func:`py_cycles` is the checked Python form.
 from __future__ import annotations
 
 import functools
-import json
 from pathlib import Path
 
 import numpy as np
 from numba import njit
 
 from emulator import ops
+from emulator.costs import tables
 from emulator.errors import ConfigError
 
-from .ieee32_features import N_CLASSES, N_FEATURES, features
+from .features import N_CLASSES, N_FEATURES, features
 
 __all__ = ["TABLE_PATH", "load_table", "load_json", "cycles", "wcet", "py_cycles", "py_wcet",
            "META", "SUPPORTED", "WRAPPER", "WCET", "MIN", "MEAN"]
@@ -44,13 +44,9 @@ META = N_CLASSES
 SUPPORTED, WRAPPER, WCET, MIN, MEAN = range(5)
 
 
-@functools.lru_cache(maxsize=4)
 def load_json(path: str | None = None) -> dict:
     """The cost table as stored (provenance, per-op classes, statistics)."""
-    p = Path(path) if path else TABLE_PATH
-    if not p.exists():
-        raise FileNotFoundError(f"{p}: no ieee32 cost table; run `smc68k calibrate`")
-    return json.loads(p.read_text())
+    return tables.load(Path(path) if path else TABLE_PATH, "ieee32 (lb1sf68) cost")
 
 
 def load_table(path: str | None = None) -> np.ndarray:
@@ -102,14 +98,14 @@ def wcet(table, opcode):
 
 
 @functools.lru_cache(maxsize=1)
-def _default_table() -> np.ndarray:
+def _default_table() -> np.ndarray:   # the Python helpers only; runs pass their table
     return load_table()
 
 
 def _opcode(op) -> int:
     code = ops.BY_NAME.get(op) if isinstance(op, str) else op
-    if not isinstance(code, (int, np.integer)) or code not in ops.REAL_OPS:
-        raise ConfigError("op", f"a REAL opcode or name {ops.REAL_NAMES}", op)
+    if not isinstance(code, (int, np.integer)) or code not in ops.RUNTIME_OPS:
+        raise ConfigError("op", f"a REAL opcode or name {ops.RUNTIME_NAMES}", op)
     return int(code)
 
 

@@ -1,0 +1,94 @@
+"""The FFP format as a unit: the project's 68000 runtime, its exact cycle model, its V flag.
+
+Exception events: **overflow** where the routine sets V (a result beyond the
+largest magnitude, saturated; F2I beyond int32, saturated); **divzero** for a / 0
+(the routine gives the largest magnitude of a's sign and sets V);
+**underflow** where a non-zero exact result comes out as +0 (the runtime gives no
+indication on the 68000: the emulator sees it, the firmware cannot).
+"""
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+from numba import njit
+
+from emulator import ops as O
+from emulator.formats.unit import DIVZERO, OVERFLOW, UNDERFLOW, NumberFormat
+
+from . import codec, costs, kernels
+
+__all__ = ["FFP", "UNIT", "real_op", "value", "RUNTIME_DIR"]
+
+RUNTIME_DIR = Path(__file__).resolve().parents[3] / "firmware" / "runtime" / "ffp"
+_SIGN = 0x80
+
+
+@njit(cache=True)
+def _underflow(op, x, y, r):
+    """A +0 result where the exact result is not zero."""
+    if r != 0 or x == 0:
+        return False
+    if op == O.MUL or op == O.DIV:
+        return y != 0
+    if op == O.ADD:
+        return y != 0 and x != (y ^ _SIGN)
+    if op == O.SUB:
+        return x != y
+    return False
+
+
+@njit(cache=True)
+def real_op(table, k, op, x, y, n):
+    """One REAL operation: the routine's result and V, the call statement plus routine clocks."""
+    a = n if op == O.I2F else x
+    r, second, c, v = kernels.run_op(op, a, y)
+    flags = 0
+    if v:
+        flags = DIVZERO if (op == O.DIV and y == 0) else OVERFLOW
+    elif _underflow(op, x, y, r):
+        flags = UNDERFLOW
+    word, integer = np.int64(r), np.int64(0)
+    if O.WRITES_INT[op]:
+        word, integer = np.int64(0), np.int64(r)
+    return word, integer, np.int64(second), np.int64(table[op]) + c, np.int64(flags)
+
+
+@njit(cache=True)
+def value(w):
+    m = w >> 8
+    if m == 0:
+        return 0.0
+    v = float(m) * 2.0 ** ((w & 0x7F) - 88)
+    return -v if w & _SIGN else v
+
+
+class FFP(NumberFormat):
+    name = "ffp"
+    description = ("Motorola Fast Floating Point, the board's REAL: the project's 68000 runtime "
+                   "(firmware/runtime/ffp), bit- and cycle-exact")
+    capabilities = frozenset({"sincos"})
+    exceptions = ("overflow", "underflow", "divzero")
+    real_op = real_op
+    value = value
+
+    def encode(self, x):
+        return np.asarray(codec.encode(np.asarray(x, dtype=np.float64)), dtype=np.int64)
+
+    def decode(self, w):
+        return np.asarray(codec.decode(np.asarray(w, dtype=np.int64)), dtype=np.float64)
+
+    def prepare(self, program=None):
+        return costs.load_table()
+
+    def wcet(self, table, op):
+        return int(costs.wcet(table, op))
+
+    def call_statements(self):
+        return {op: seq for op, (_, seq) in costs.CALLS.items()}
+
+    def runtime_sources(self):
+        return sorted(RUNTIME_DIR.glob("*.s"))
+
+
+UNIT = FFP()

@@ -1,0 +1,124 @@
+"""The ieee32 format as a unit: binary32 as libgcc's lb1sf68 computes it, and its fitted costs.
+
+Exception events, read from the operands and the result (lb1sf68 keeps no
+sticky flags a caller could test, so these are what IEEE 754 would have raised):
+**overflow** a result with exponent 255 from finite operands (an infinity, or
+the NaN pattern of lb1sf68's add carry, specialize.py item 2); **divzero** a
+finite non-zero number divided by zero; **invalid** a NaN from operands that are
+not NaNs (inf - inf, 0 · inf, 0 / 0, inf / inf), and F2I of a NaN or of a value
+beyond int32 (saturated); **underflow** a product or quotient of finite non-zero
+operands that comes out subnormal or zero (IEEE 754's tininess, without its
+inexact condition).  lb1sf68 has no sine/cosine routine: the firmware builds them
+from the primitives (firmware/runtime/mathlib.py).
+"""
+from __future__ import annotations
+
+import numpy as np
+from numba import njit
+
+from emulator import ops as O
+from emulator.formats.unit import DIVZERO, INVALID, OVERFLOW, UNDERFLOW, NumberFormat
+
+from . import codec, costs, kernels
+from .fields import EXP_MAX, FRAC_BITS, FRAC_MASK, MAG_MASK
+
+__all__ = ["IEEE32", "UNIT", "real_op", "value", "events"]
+
+
+@njit(cache=True)
+def events(op, x, y, r):
+    """The exception events of ``r = x op y`` (ADD, SUB, MUL, DIV) as a bit set."""
+    ex, ey, er = x >> FRAC_BITS & EXP_MAX, y >> FRAC_BITS & EXP_MAX, r >> FRAC_BITS & EXP_MAX
+    fin_x, fin_y = ex != EXP_MAX, ey != EXP_MAX
+    nan_in = (not fin_x and x & FRAC_MASK != 0) or (not fin_y and y & FRAC_MASK != 0)
+    zero_x, zero_y = x & MAG_MASK == 0, y & MAG_MASK == 0
+    if op == O.DIV and fin_x and zero_y:
+        return INVALID if zero_x else DIVZERO
+    if er == EXP_MAX:
+        if fin_x and fin_y:
+            return OVERFLOW
+        if r & FRAC_MASK != 0 and not nan_in:
+            return INVALID
+        return 0
+    if er == 0 and (op == O.MUL or op == O.DIV) and fin_x and fin_y and not (zero_x or zero_y):
+        return UNDERFLOW
+    return 0
+
+
+@njit(cache=True)
+def real_op(table, k, op, x, y, n):
+    """One REAL operation: lb1sf68's result, the fitted clocks of statement and routine."""
+    z = np.int64(0)
+    flags = z
+    word, integer = z, z
+    if op == O.I2F:
+        word = np.int64(kernels.from_int(n))
+        return word, z, z, costs.cycles(table, op, n, y), z
+    if op == O.CMP:
+        integer = np.int64(kernels.cmp(x, y))
+    elif op == O.F2I:
+        integer = np.int64(kernels.to_int(x))
+        e = x >> FRAC_BITS & EXP_MAX
+        if e >= 127 + 31 and not (x == 0xCF000000):        # NaN, inf, |x| >= 2^31 (not -2^31)
+            flags = np.int64(INVALID)
+    elif op == O.NEG:
+        word = np.int64(kernels.neg(x))
+    elif op == O.ABS:
+        word = np.int64(kernels.abs_(x))
+    else:
+        if op == O.ADD:
+            word = np.int64(kernels.add(x, y))
+        elif op == O.SUB:
+            word = np.int64(kernels.sub(x, y))
+        elif op == O.MUL:
+            word = np.int64(kernels.mul(x, y))
+        else:
+            word = np.int64(kernels.div(x, y))
+        flags = np.int64(events(op, x, y, word))
+    return word, integer, z, costs.cycles(table, op, x, y), flags
+
+
+@njit(cache=True)
+def value(w):
+    s = -1.0 if w >> 31 else 1.0
+    e = w >> FRAC_BITS & EXP_MAX
+    f = w & FRAC_MASK
+    if e == EXP_MAX:
+        return s * np.inf if f == 0 else np.nan
+    if e == 0:
+        return s * f * 2.0 ** -149
+    return s * (f | (1 << FRAC_BITS)) * 2.0 ** (e - 150)
+
+
+class IEEE32(NumberFormat):
+    name = "ieee32"
+    description = ("IEEE 754 binary32 as libgcc's 68000 soft-float (lb1sf68) computes it, "
+                   "costs fitted on the instruction-level 68000")
+    opcodes = frozenset(O.RUNTIME_OPS) - {O.SINCOS}
+    exceptions = ("overflow", "underflow", "invalid", "divzero")
+    real_op = real_op
+    value = value
+
+    def encode(self, x):
+        return np.asarray(codec.encode(np.asarray(x, dtype=np.float64)), dtype=np.int64)
+
+    def decode(self, w):
+        return np.asarray(codec.decode(np.asarray(w, dtype=np.int64)), dtype=np.float64)
+
+    def prepare(self, program=None):
+        return costs.load_table()
+
+    def wcet(self, table, op):
+        return int(costs.wcet(table, op))
+
+    def call_statements(self):
+        from emulator.iss import codegen
+        return codegen.sfcalls_statements()
+
+    def runtime_sources(self):
+        from emulator.iss import lb1sf68
+        rewritten, _ = lb1sf68.sources()
+        return [*rewritten, *lb1sf68.our_sources()]
+
+
+UNIT = IEEE32()

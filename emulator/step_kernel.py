@@ -1,0 +1,130 @@
+"""The executor's kernel, compiled once per number format (see :func:`emulator.executor.executor_for`).
+
+This module is a template: ``real_op``, ``value`` and ``ZERO`` (the format's
+kernel, its word-to-real kernel and its zero word) are globals that
+:func:`emulator.jitcache.specialize` sets in a private copy of it before
+compiling.  Nothing here knows a format by name.
+
+Slots: ``rw`` holds the words of the real slots (the format's ``word_dtype``),
+``iv`` the 68000's integers.  Every operation adds its clocks in one place:
+the format's ``real_op`` for RUNTIME opcodes (the call and the code around it),
+``inline_cost`` for the rest, at the clocks of the branch path it takes.
+"""
+import numpy as np
+from numba import njit
+
+from emulator import ops as O
+from emulator.costs.statements import inline_path
+
+__all__ = ["execute"]
+
+_IS_RUNTIME = O.IS_RUNTIME
+_WRITES_INT = O.WRITES_INT
+_READS_X = np.array([O.SPECS[o].operands[0] == O.REAL if o in O.SPECS else False
+                     for o in range(O.N_OPCODES)])
+_READS_Y = np.array([O.SPECS[o].operands[1] == O.REAL if o in O.SPECS else False
+                     for o in range(O.N_OPCODES)])
+_SECOND_C = np.array([O.SPECS[o].second == "c" if o in O.SPECS else False
+                      for o in range(O.N_OPCODES)])
+
+
+@njit(cache=True)
+def _wrap32(x):
+    return ((x + 0x80000000) & 0xFFFFFFFF) - 0x80000000
+
+
+@njit(cache=True)
+def _integer_op(op, a, b, c):
+    """Inline 68000 integer code (the same in every format)."""
+    if op == O.IADD:
+        return _wrap32(a + b)
+    if op == O.ISUB:
+        return _wrap32(a - b)
+    if op == O.IDIFF16:
+        d = (a - b) & 0xFFFF
+        return d - 0x10000 if d >= 0x8000 else d
+    if op == O.IAND:
+        return a & b
+    if op == O.IXOR:
+        return a ^ b
+    if op == O.ICLAMP:
+        return min(max(a, b), c)
+    if op == O.IMOV:
+        return a
+    if op == O.ILT:
+        return 1 if a < 0 else 0
+    return 1 if a == 0 else 0          # IEQ0
+
+
+@njit(cache=True)
+def _log_real(acc, slot, w):
+    v = value(w)  # noqa: F821  (bound per format)
+    if v < acc.real_lo[slot]:
+        acc.real_lo[slot] = v
+    if v > acc.real_hi[slot]:
+        acc.real_hi[slot] = v
+
+
+@njit(cache=True)
+def _log_int(acc, slot, v):
+    if v < acc.int_lo[slot]:
+        acc.int_lo[slot] = v
+    if v > acc.int_hi[slot]:
+        acc.int_hi[slot] = v
+
+
+@njit(cache=True, error_model="numpy")
+def execute(table, code, rw, iv, inline_cost, acc):
+    """Run ``code`` once on the slots; return the step's 68000 clocks.
+
+    ``table``: the format's prepared table; ``acc``: an
+    :class:`emulator.executor.Accumulators` (per-operation clocks and exception
+    events, and the slot ranges when ``acc.ranges`` is on).
+    """
+    total = 0
+    for k in range(code.shape[0]):
+        op = code[k, 0]
+        d, a, b, c = code[k, 1], code[k, 2], code[k, 3], code[k, 4]
+        if _IS_RUNTIME[op]:
+            x = rw[a] if _READS_X[op] else ZERO  # noqa: F821
+            y = rw[b] if _READS_Y[op] else ZERO  # noqa: F821
+            n = iv[a] if not _READS_X[op] else 0
+            r, ir, second, cy, flags = real_op(table, k, op, x, y, n)  # noqa: F821
+            if _WRITES_INT[op]:
+                iv[d] = ir
+            else:
+                rw[d] = r
+                if _SECOND_C[op]:
+                    rw[c] = second
+            if flags != 0:
+                for bit in range(acc.op_flags.shape[1]):
+                    if (flags >> bit) & 1:
+                        acc.op_flags[k, bit] += 1
+        else:
+            if op == O.RSEL:
+                rw[d] = rw[b] if iv[a] != 0 else rw[c]
+                path = inline_path(op, iv[a], 0, 0)
+            elif op == O.RLOAD:
+                rw[d] = rw[a + min(max(iv[b], 0), c - 1)]
+                path = inline_path(op, 0, iv[b], c)
+            elif op == O.RMOV:
+                rw[d] = rw[a]
+                path = 0
+            else:
+                path = inline_path(op, iv[a], iv[b], iv[c])
+                iv[d] = _integer_op(op, iv[a], iv[b], iv[c])
+            cy = inline_cost[op, path]          # the branch path this operation takes
+        if acc.ranges:
+            if _WRITES_INT[op]:
+                _log_int(acc, d, iv[d])
+            else:
+                _log_real(acc, d, rw[d])
+                if _SECOND_C[op]:
+                    _log_real(acc, c, rw[c])
+        acc.op_sum[k] += cy
+        if cy < acc.op_min[k]:
+            acc.op_min[k] = cy
+        if cy > acc.op_max[k]:
+            acc.op_max[k] = cy
+        total += cy
+    return total
