@@ -42,8 +42,9 @@ class TraceError(TypeError):
 def _firmware_line():
     """(path, line) of the source line that emitted the current operation.
 
-    The innermost frame in ``firmware/``; for code traced from elsewhere (a test,
-    a user's routine) the innermost frame outside the emulator package.
+    The innermost frame in ``firmware/`` (its path relative to the project); for
+    code traced from elsewhere (a test, a user's law) the innermost frame outside
+    the emulator package (its absolute path).
     """
     f = sys._getframe(1)
     outside = None
@@ -53,7 +54,7 @@ def _firmware_line():
             rel = os.path.relpath(path, os.path.dirname(_FIRMWARE_DIR))
             return rel.replace(os.sep, "/"), f.f_lineno
         if outside is None and not path.startswith(_EMULATOR_DIR + os.sep):
-            outside = (os.path.basename(path), f.f_lineno)
+            outside = (path, f.f_lineno)
         f = f.f_back
     return outside or ("<unknown>", 0)
 

@@ -9,7 +9,7 @@ import subprocess
 import sys
 import time
 
-from emulator.formats import IDS
+from emulator import formats
 
 
 def realtime_factor(arith: str, duration_s: float, repeats: int) -> tuple[float, float, int]:
@@ -41,25 +41,16 @@ def add_args(p):
     p.add_argument("--duration", type=float, default=40.0, metavar="S",
                    help="simulated seconds per timed run (default %(default)s)")
     p.add_argument("--repeats", type=int, default=5, help="timed runs per format, best kept")
-    p.add_argument("--arith", action="append", choices=tuple(IDS),
+    p.add_argument("--arith", action="append", choices=formats.names(),
                    help="formats to time (default: all available)")
     p.add_argument("--no-cli", action="store_true", help="skip the warm `smc68k run` timing")
-
-
-def _available(name):
-    try:
-        from emulator.arith import arithmetic
-        arithmetic(name)
-        return True
-    except (ImportError, FileNotFoundError):
-        return False
 
 
 def main(args) -> int:
     from emulator.errors import positive, require
     positive("duration", args.duration)
     require(args.repeats >= 1, "repeats", "an integer >= 1", args.repeats)
-    names = args.arith or [n for n in IDS if _available(n)]
+    names = args.arith or list(formats.available())
     rows = {}
     for name in names:
         rows[name] = realtime_factor(name, args.duration, args.repeats)

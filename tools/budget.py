@@ -11,8 +11,8 @@ import os
 
 import numpy as np
 
+from emulator import formats
 from emulator import ops as O
-from emulator.arith import arithmetic
 from emulator.program import C_BLOCK, C_LINE, C_OP
 from hostsim.simulate import simulate
 from tools.report import Report, Table
@@ -20,19 +20,36 @@ from tools.report import Report, Table
 _ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
 
-def profile(cfg):
-    """(trace, program, mean cycles per op, max per op, static worst case per op)."""
-    trace = simulate(cfg)
+def profile(cfg=None, trace=None, log_ranges=False):
+    """(trace, program, mean cycles per op, max per op, static worst case per op).
+
+    From a fresh run of ``cfg``, or from a saved ``trace`` (it carries its program,
+    its per-operation clocks and the name of its format).
+    """
+    trace = simulate(cfg, log_ranges=log_ranges) if trace is None else trace
+    if trace.program is None or trace.op_cycles is None:
+        raise ValueError("trace: it holds no program or per-operation clocks (saved by an older "
+                         "smc68k?); run it again")
     prog = trace.program
-    op_sum, op_min, op_max, n = trace.op_cycles
-    wcet = arithmetic(cfg.scenario.arith).op_wcet(prog)
-    return trace, prog, op_sum / max(n, 1), op_max, wcet
+    wcet = formats.get(trace.meta["arith"]).op_wcet(prog)
+    return trace, prog, trace.op_cycles.mean, trace.op_cycles.max, wcet
 
 
-def budget_report(cfg, profiled=None) -> Report:
-    """The budget of ``cfg``'s step (``profiled``: a :func:`profile` result to reuse)."""
-    trace, prog, mean, _, wcet = profiled or profile(cfg)
-    board = cfg.board
+class _Board:
+    """The clock and period a trace was run with (its metadata)."""
+
+    def __init__(self, meta):
+        self.clock_hz = float(meta["clock_hz"])
+        self.period_s = float(meta["period_s"])
+        self.budget_cycles = int(meta["budget_cycles"])
+
+
+def budget_report(cfg=None, profiled=None, trace=None) -> Report:
+    """The budget of ``cfg``'s step, or of a saved ``trace`` (``profiled``: a :func:`profile`
+    result to reuse)."""
+    trace, prog, mean, _, wcet = profiled or profile(cfg, trace)
+    board = _Board(trace.meta)
+    arith = trace.meta["arith"]
     budget = board.budget_cycles
     total_wcet = int(wcet.sum())
     cyc = trace.cycles
@@ -43,17 +60,17 @@ def budget_report(cfg, profiled=None) -> Report:
         if not sel.any():
             continue
         blocks.append({"name": name, "ops": int(sel.sum()),
-                       "calls": int((prog.code[sel, C_OP] < 16).sum()),
+                       "calls": int(O.IS_RUNTIME[prog.code[sel, C_OP]].sum()),
                        "wcet_cycles": int(wcet[sel].sum()),
                        "mean_cycles": float(mean[sel].sum())})
     fits = total_wcet <= budget
     data = {
-        "arith": cfg.scenario.arith, "clock_hz": board.clock_hz, "period_s": board.period_s,
+        "arith": arith, "firmware": trace.meta.get("firmware"), "clock_hz": board.clock_hz, "period_s": board.period_s,
         "budget_cycles": budget, "wcet_cycles": total_wcet, "observed": observed,
         "fits": fits, "utilization": total_wcet / budget, "margin_cycles": budget - total_wcet,
         "observed_max_utilization": observed["max"] / budget,
         "max_sample_rate_hz": (board.clock_hz / total_wcet) if total_wcet else None,
-        "overruns": trace.overruns, "steps": trace.steps, "factored": cfg.firmware.factored,
+        "overruns": trace.overruns, "steps": trace.steps, "factored": trace.meta.get("factored"),
         "blocks": blocks, "ops": prog.opcode_counts(),
     }
     rate = data["max_sample_rate_hz"]
@@ -72,14 +89,41 @@ def budget_report(cfg, profiled=None) -> Report:
                f"({100 * data['utilization']:.1f} %), margin {budget - total_wcet:,} cycles; "
                + (f"highest sample rate the worst case allows: {rate:,.1f} Hz "
                   f"(period {1e3 / rate:.2f} ms)" if rate else "no 68000 cost in this format"))
-    title = (f"smc68k budget: arith {cfg.scenario.arith}, {board.clock_hz / 1e6:g} MHz, "
-             f"period {board.period_s * 1e3:g} ms")
+    title = (f"smc68k budget: firmware {trace.meta.get('firmware')}, arith {arith}, "
+             f"{board.clock_hz / 1e6:g} MHz, period {board.period_s * 1e3:g} ms, code profile "
+             f"{trace.meta.get('code_profile', 'gcc')}")
     return Report(title, data, [summary, per_block], [verdict])
 
 
-def listing_report(cfg) -> Report:
-    """Every firmware line with its operations and their cycles, like a compiler listing."""
-    trace, prog, mean, mx, wcet = profile(cfg)
+def _source(path, line):
+    full = path if os.path.isabs(path) else os.path.join(_ROOT, path)
+    return linecache.getline(full, line).strip()
+
+
+def ranges_table(prog) -> Table:
+    """Every slot the program computes or keeps, with its observed range (a range-logged run)."""
+    rows = []
+    for kind, ranges, kinds in (("real", prog.real_range, prog.real_kind),
+                                ("int", prog.int_range, prog.int_kind)):
+        lines = prog.real_line if kind == "real" else prog.int_line
+        for slot in range(len(kinds)):
+            if kinds[slot] in ("const", "table"):
+                continue
+            lo, hi = ranges[slot]
+            rows.append([f"{kind} {slot}", prog.slot_name(kind, slot), kinds[slot],
+                         prog.where(lines[slot]), lo, hi])
+    return Table("value ranges over the run", ["slot", "name", "kind", "line", "min", "max"], rows)
+
+
+def listing_report(cfg=None, trace=None, ranges=False) -> Report:
+    """Every firmware line with its operations and their cycles, like a compiler listing.
+
+    From a fresh run of ``cfg`` or a saved ``trace``; ``ranges``: also every value's
+    observed range (the run is range-logged).
+    """
+    trace, prog, mean, mx, wcet = profile(cfg, trace, log_ranges=ranges)
+    if ranges and prog.real_range is None:
+        raise ValueError("trace: it was not range-logged; run the listing from a configuration")
     rows = []
     for k in range(prog.n_ops):
         op = prog.code[k]
@@ -89,7 +133,7 @@ def listing_report(cfg) -> Report:
     rows.sort(key=lambda r: (r[0], r[1], r[2]))
     out, data = [], []
     for (path, line), group in _groupby(rows):
-        src = linecache.getline(os.path.join(_ROOT, path), line).strip()
+        src = _source(path, line)
         ops = [r[3] for r in group]
         counts = {n: ops.count(n) for n in dict.fromkeys(ops)}
         out.append([f"{path}:{line}", group[0][4], " ".join(f"{n}×{c}" if c > 1 else n
@@ -102,8 +146,16 @@ def listing_report(cfg) -> Report:
                                                   "worst cyc", "source"], out)
     total = Table("total", ["ops", "mean cycles", "worst case"],
                   [[prog.n_ops, float(mean.sum()), int(wcet.sum())]])
-    return Report(f"smc68k listing: arith {cfg.scenario.arith}", {"arith": cfg.scenario.arith,
-                                                                    "lines": data}, [table, total])
+    arith = trace.meta["arith"]
+    tables = [table, total]
+    out_data = {"arith": arith, "firmware": trace.meta.get("firmware"), "lines": data}
+    if ranges:
+        rt = ranges_table(prog)
+        tables.append(rt)
+        out_data["ranges"] = [dict(zip(["slot", "name", "kind", "line", "min", "max"], r))
+                              for r in rt.rows]
+    return Report(f"smc68k listing: firmware {trace.meta.get('firmware')}, arith {arith}",
+                  out_data, tables)
 
 
 def _groupby(rows):

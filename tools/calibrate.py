@@ -1,19 +1,27 @@
 """``smc68k calibrate``: measure the 68000 cost tables on the instruction-level 68000.
 
-Writes two tables (deterministic: no dates, sorted keys; the same options give
-the same files):
+Writes three tables into a directory: by default the user's
+(``~/.local/share/smc68k/costs``, emulator.costs.tables.user_dir), or ``--out DIR``,
+or with ``--package`` into the package itself (its read-only defaults: for the
+project's maintainers).  A run reads a user's tables only when told to
+(``SMC68K_COSTS=DIR`` or ``--costs DIR``).  The measured content is
+deterministic (the same options give the same tables); each file's
+``provenance`` records how it was made (command, seed and sample counts, the
+cross-toolchain and machine68k versions, the date).
 
-- ``emulator/costs/lb1sf68.json``: the ieee32 REAL operations as compiled code
+- ``lb1sf68.json`` (package: emulator/formats/ieee32/): the ieee32 REAL operations as compiled code
   calls GCC's lb1sf68 (rewritten for the 68000, see emulator/iss/lb1sf68.py).
   Per operation: the call statement and its clocks, the fitted per-class model
-  (emulator/costs/ieee32_model.py), measured mean/min/max, Musashi's total
+  (emulator/formats/ieee32/costs.py), measured mean/min/max, Musashi's total
   beside the exact one, the worst case found, and the model's error on the
   calibration sample.  Samples: ``--samples`` seeded operand pairs
   (emulator/costs/sampling.py) plus the directed boundary cases, plus a seeded
   worst-case search (``--search`` bit-flip steps from the slowest cases found).
-- ``emulator/costs/m68000_inline.json``: the inline integer opcodes
+- ``m68000_inline.json`` (package: emulator/costs/): the inline integer opcodes
   (IADD .. IEQ0) as the 68000 code a compiler emits for them, each with its
   instruction sequence, clocks per branch path, and the maximum.
+- ``ffp_calls.json`` (package: emulator/formats/ffp/): the statement around each
+  FFP routine call (emulator/formats/ffp/costs.py ``CALLS``).
 
 It also checks that emulator.formats.ieee32 equals the runtime bit for bit on
 every sample (NaN results: NaN-ness only; CMP: lb1sf68's __cmpsf2 gives 1 where
@@ -30,29 +38,48 @@ from pathlib import Path
 import numpy as np
 
 from emulator import ops
-from emulator.costs.statements import FFP_CALLS, INLINE
+from emulator.costs import inline as inline_costs
+from emulator.costs.statements import INLINE
+from emulator.formats.ffp import costs as ffp_costs
+from emulator.formats.ieee32 import costs as ieee32_costs
 
-__all__ = ["main", "INLINE", "calibrate_ieee32", "calibrate_inline", "compare_results"]
+__all__ = ["main", "INLINE", "calibrate_ieee32", "calibrate_inline", "calibrate_ffp_calls",
+           "compare_results", "PACKAGE_TABLES"]
 
-COSTS = Path(__file__).resolve().parents[1] / "emulator" / "costs"
-DEFAULT_OUT = COSTS / "lb1sf68.json"
-DEFAULT_INLINE_OUT = COSTS / "m68000_inline.json"
-DEFAULT_FFP_OUT = COSTS / "ffp_calls.json"
+# file name -> its read-only default in the package
+PACKAGE_TABLES = {p.name: p for p in (ieee32_costs.TABLE_PATH, inline_costs.INLINE_PATH,
+                                      ffp_costs.TABLE_PATH)}
 MEASURED_OPS = (ops.ADD, ops.SUB, ops.MUL, ops.DIV, ops.NEG, ops.ABS, ops.CMP, ops.I2F, ops.F2I)
 
-def _provenance(samples: int, seed: int, search: int) -> dict:
+def _made_by(command: str) -> dict:
+    """How a table was made: the command, the tools' versions, the date."""
+    import datetime
     from importlib import metadata
 
-    from emulator.iss import lb1sf68, toolchain
+    from emulator.iss import toolchain
 
     try:
         m68k = metadata.version("machine68k")
     except metadata.PackageNotFoundError:  # pragma: no cover
         m68k = ""
+    try:
+        ours = metadata.version("smc68k")
+    except metadata.PackageNotFoundError:  # pragma: no cover
+        ours = ""
+    return {"command": command, "smc68k": ours, "machine68k": m68k,
+            "packages": toolchain.package_versions(),
+            "timing_model": "emulator.iss.timing (MC68000 user manual tables, exact MULU/MULS, "
+                            "DIVU/DIVS)",
+            "date": datetime.date.today().isoformat()}
+
+
+def _provenance(samples: int, seed: int, search: int) -> dict:
+    from emulator.iss import lb1sf68, toolchain
+
     return {
+        **_made_by(f"smc68k calibrate --samples {samples} --seed {seed} --search {search}"),
         "generator": f"smc68k calibrate --samples {samples} --seed {seed} --search {search}",
-        "packages": toolchain.package_versions(),
-        "machine68k": m68k,
+        "samples_per_op": samples, "seed": seed, "search_steps": search,
         "libgcc": toolchain.libgcc_path(),
         "objects": list(lb1sf68.OBJECTS),
         "rewrites": list(lb1sf68.sources()[1]),
@@ -122,7 +149,8 @@ def calibrate_ieee32(samples: int, seed: int, search: int, log=print) -> dict:
     bench = measure.Bench()
     doc = {"format": "ieee32",
            "library": "libgcc lb1sf68 (GCC soft-float for m68k), rewritten for the MC68000",
-           "model": "emulator.costs.ieee32_model (classes and features: ieee32_features)",
+           "model": "emulator.formats.ieee32.costs (classes and features: "
+                    "emulator.formats.ieee32.features)",
            "provenance": _provenance(samples, seed, search), "ops": {}}
     for op in MEASURED_OPS:
         t0 = time.perf_counter()
@@ -190,6 +218,8 @@ def calibrate_inline(log=print) -> dict:
     doc = {"cpu": "MC68000, no wait states",
            "source": "m68k-linux-gnu-gcc -m68000 -O2 output for 32-bit variables in memory "
                      "(absolute long addresses); clocks by emulator.iss.timing",
+           "provenance": {**_made_by("smc68k calibrate"),
+                          "paths_per_op": {ops.NAMES[o]: len(p) for o, (_, p) in INLINE.items()}},
            "ops": {}}
     for op, (seq, paths) in INLINE.items():
         measured = []
@@ -212,7 +242,7 @@ def calibrate_ffp_calls(log=print) -> dict:
 
     lines = ["\t.data", "\t.balign 4", "\t.globl in_a, in_b, in_r, in_s",
              "in_a:\t.long 0", "in_b:\t.long 0", "in_r:\t.long 0", "in_s:\t.long 0", "\t.text"]
-    for op, (name, seq) in FFP_CALLS.items():
+    for op, (name, seq) in ffp_costs.CALLS.items():
         lines += [f"\t.globl call_{name}", f"call_{name}:"]
         lines += ["\t" + part.strip() for part in seq.split(";")] + ["\trts"]
     img = toolchain.assemble(list(verify_ffp.sources()) + [("ffpcalls.s", "\n".join(lines) + "\n")])
@@ -222,8 +252,10 @@ def calibrate_ffp_calls(log=print) -> dict:
            "source": "statements as compiled code would call firmware/runtime/ffp on 32-bit "
                      "variables at absolute long addresses; clocks by emulator.iss.timing; "
                      "wrapper = statement - routine (entry through RTS) - the stub's own RTS",
+           "provenance": {**_made_by("smc68k calibrate"),
+                          "operands": {"a": f"{one:#010x}", "b": f"{two:#010x}", "i2f": 3}},
            "ops": {}}
-    for op, (name, seq) in FFP_CALLS.items():
+    for op, (name, seq) in ffp_costs.CALLS.items():
         a = 3 if op == ops.I2F else one
         r = board.call(f"call_{name}", memory={"in_a": a, "in_b": two})
         routine = int(kernels.cycles_op(op, a, two))
@@ -238,33 +270,61 @@ def _write(doc: dict, path: Path) -> None:
     path.write_text(json.dumps(doc, indent=1, sort_keys=True) + "\n")
 
 
+def _out_dir(args) -> Path | None:
+    """The directory to write, checked before any work (None with a message on failure)."""
+    import tempfile
+
+    from emulator.costs import tables
+
+    if args.package:
+        return None
+    d = Path(args.out) if args.out else tables.user_dir()
+    try:
+        d.mkdir(parents=True, exist_ok=True)
+        with tempfile.NamedTemporaryFile(dir=d):
+            pass
+    except OSError as exc:
+        raise SystemExit(f"smc68k calibrate: error: --out {str(d)!r}: must be a directory this "
+                         f"user can write ({exc.strerror or exc})") from None
+    return d
+
+
 def main(argv=None) -> int:
-    """Run the calibration; 0 on success, 2 if the ISS is not installed."""
+    """Run the calibration; 0 on success, 2 on bad options or if the ISS is not installed."""
     from emulator.iss import toolchain
 
     p = argparse.ArgumentParser(prog="smc68k calibrate", description=__doc__.splitlines()[0])
     p.add_argument("--samples", type=int, default=4000, help="random operand pairs per op")
     p.add_argument("--seed", type=int, default=1, help="seed of the operand sample")
     p.add_argument("--search", type=int, default=2000, help="worst-case search steps per op")
-    p.add_argument("--out", type=Path, default=DEFAULT_OUT, help="ieee32 cost table (JSON)")
-    p.add_argument("--inline-out", type=Path, default=DEFAULT_INLINE_OUT,
-                   help="inline integer opcode table (JSON)")
-    p.add_argument("--ffp-out", type=Path, default=DEFAULT_FFP_OUT,
-                   help="FFP call-statement table (JSON)")
+    where = p.add_mutually_exclusive_group()
+    where.add_argument("--out", metavar="DIR",
+                       help="directory for the three tables (default: the user's, "
+                            "~/.local/share/smc68k/costs; runs read it with --costs DIR)")
+    where.add_argument("--package", action="store_true",
+                       help="overwrite the package's default tables (maintainers)")
     args = p.parse_args(argv)
     if args.samples < 10 or args.search < 0:
         sys.stderr.write("smc68k calibrate: error: --samples must be >= 10, --search >= 0\n")
+        return 2
+    try:
+        out = _out_dir(args)
+    except SystemExit as exc:
+        sys.stderr.write(f"{exc}\n")
         return 2
     reason = toolchain.missing()
     if reason:
         sys.stderr.write(f"smc68k calibrate: cannot run the instruction-level 68000: {reason}\n")
         return 2
+    paths = {name: (out / name if out is not None else default)
+             for name, default in PACKAGE_TABLES.items()}
     t0 = time.perf_counter()
-    _write(calibrate_ieee32(args.samples, args.seed, args.search), args.out)
-    _write(calibrate_inline(), args.inline_out)
-    _write(calibrate_ffp_calls(), args.ffp_out)
-    print(f"wrote {args.out}, {args.inline_out} and {args.ffp_out} "
-          f"in {time.perf_counter() - t0:.1f} s")
+    _write(calibrate_ieee32(args.samples, args.seed, args.search), paths["lb1sf68.json"])
+    _write(calibrate_inline(), paths["m68000_inline.json"])
+    _write(calibrate_ffp_calls(), paths["ffp_calls.json"])
+    print(f"wrote {', '.join(str(v) for v in paths.values())} in {time.perf_counter() - t0:.1f} s")
+    if out is not None:
+        print(f"runs use them with --costs {out} (or SMC68K_COSTS={out})")
     return 0
 
 

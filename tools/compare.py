@@ -5,21 +5,13 @@ from dataclasses import replace
 
 import numpy as np
 
-from emulator.formats import IDS
+from emulator import formats
 from tools.budget import budget_report, profile
 from tools.report import Report, Table
 
 
 def available_formats():
-    from emulator.arith import arithmetic
-    names = []
-    for name in IDS:
-        try:
-            arithmetic(name)
-            names.append(name)
-        except (ImportError, FileNotFoundError):
-            pass
-    return names
+    return list(formats.available())
 
 
 def compare_report(cfg, names=None) -> Report:

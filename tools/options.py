@@ -4,7 +4,7 @@ from __future__ import annotations
 from dataclasses import replace
 
 from emulator.errors import ConfigError
-from emulator.formats import IDS
+from emulator import formats
 from emulator.peripherals import BoardConfig
 from firmware.config import SWITCHING_LAWS, FirmwareConfig, Trajectory434
 from hostsim.arm_params import ArmParams
@@ -42,7 +42,7 @@ _change.__name__ = "T:KG pair"
 
 def add_config_args(p, arith_default=DEFAULT_ARITH, duration=True):
     g = p.add_argument_group("scenario")
-    g.add_argument("--arith", default=arith_default, choices=tuple(IDS),
+    g.add_argument("--arith", default=arith_default, choices=formats.names(),
                    help=f"number format the firmware computes in (default {arith_default})")
     load = g.add_mutually_exclusive_group()
     load.add_argument("--no-load", action="store_true", help="run without the 2-kg payload")

@@ -10,13 +10,13 @@ every step: the D/A codes, every slot word (reals and integers), and the clocks
 of every operation.
 
 The executor charges an inline opcode the clocks of the branch path its operands
-take (emulator/costs/statements.py ``inline_path``), so per operation the ISS is
-held to the executor's clocks (the *path model*), and for ffp every step's total
-must equal the ISS's exactly.  Exit 0 when everything agrees (ffp: no mismatch of
-any kind, totals equal; ieee32, whose REAL costs are a fit: equal words and codes,
-every step's executor cycles within 2 % of the ISS; ``--strict``: equal totals for
-ieee32 too), and the static worst case bounds every step; 1 otherwise; 2 when the
-ISS cannot run or the options are wrong.
+take (emulator/costs/statements.py ``inline_path``); a format with an exact cost
+model (ffp) is held to the ISS's clocks in every operation and every step's total.
+Exit 0 when everything agrees (exact formats: no mismatch of any kind; a fitted cost
+model such as ieee32's: equal words and codes, inline clocks equal, every step's
+executor cycles within 2 % of the ISS; ``--strict``: equal totals too), and the
+static worst case bounds every step; 1 otherwise; 2 when the ISS cannot run or
+the options are wrong.
 """
 from __future__ import annotations
 
@@ -28,115 +28,72 @@ from dataclasses import replace
 import numpy as np
 
 from emulator import ops as O
-from emulator.program import latched, C_A, C_B, C_C, C_DST, C_LINE, C_OP, Program
+from emulator.firmware_api import INPUTS
+from emulator.program import latched, C_C, C_DST, C_LINE, C_OP, Program
 from tools.report import FORMATS, Report, Table
 
-__all__ = ["main", "statements", "inline_path", "inputs_from_trace", "run_executor", "run_iss",
+__all__ = ["main", "statements", "inputs_from_trace", "run_executor", "run_iss",
            "compare", "verify", "report", "IEEE32_TOLERANCE"]
 
 M32 = 0xFFFFFFFF
 IEEE32_TOLERANCE = 0.02        # ieee32: per-step |executor - ISS| / ISS
-INPUTS = ("encoder1", "encoder2", "tick")
 _EXAMPLES = 12
 
 
 # --- what the 68000 runs ----------------------------------------------------------------
-def statements(arith: str) -> dict[int, str]:
+def statements(arith) -> dict[int, str]:
     """``{opcode: statement}``: the texts the cost tables were measured with.
 
-    Inline opcodes: emulator.costs.statements.INLINE; REAL opcodes: its FFP_CALLS
-    (ffp) or the ``call_<op>`` bodies of emulator/iss/sfcalls.s (ieee32).
+    Inline opcodes: emulator.costs.statements.INLINE; RUNTIME opcodes: the format
+    unit's ``call_statements()`` (refused for a format without a 68000 runtime).
     """
-    from emulator.iss import codegen
-    from emulator.costs.statements import FFP_CALLS, INLINE
+    from emulator import formats
+    from emulator.costs.statements import INLINE
 
+    unit = formats.get(arith)
+    if not unit.has_68000_form:
+        raise ValueError(f"arith: {unit.name} is the host's format, not a 68000 one; verify-step "
+                         f"runs a format with a 68000 runtime")
     out = {op: seq for op, (seq, _) in INLINE.items()}
-    if arith == "ffp":
-        out.update({op: seq for op, (_, seq) in FFP_CALLS.items()})
-    elif arith == "ieee32":
-        out.update(codegen.sfcalls_statements())
-    else:
-        raise ValueError(f"arith: float64 is the host's format, not a 68000 one; verify-step "
-                         f"runs ffp or ieee32 (got {arith!r})")
+    out.update(unit.call_statements())
     return out
-
-
-def inline_path(op: int, a: int, b: int, c: int) -> str:
-    """The branch path (its label in emulator.costs.statements.INLINE) of an inline op.
-
-    ``a, b, c`` are the operand values as the sequence sees them (integer slots'
-    values; RLOAD: ``b`` the index, ``c`` the table length).
-    """
-    from emulator.costs import statements
-    if op not in statements.INLINE:
-        return ""
-    return statements.INLINE[op][1][statements.inline_path(op, a, b, c)][0]
-
-
-def _path_clocks() -> dict[int, dict[str, int]]:
-    from emulator.costs import inline
-    return {e["opcode"]: {p["path"]: int(p["cycles"]) for p in e["paths"]}
-            for e in inline.load_json()["ops"].values()}
 
 
 def inputs_from_trace(program: Program, trace) -> np.ndarray:
     """Port inputs per sample, columns :data:`INPUTS` (encoder counts, tick number)."""
-    if set(program.inputs) != set(INPUTS):
-        raise ValueError(f"program inputs {sorted(program.inputs)}: expected {sorted(INPUTS)}")
+    if not set(program.inputs) <= set(INPUTS):
+        raise ValueError(f"program inputs {sorted(program.inputs)}: expected some of {INPUTS}")
     return np.stack([trace.counts[:, 0], trace.counts[:, 1], trace.ticks], axis=1).astype(np.int64)
 
 
 # --- the executor, one operation at a time -----------------------------------------------
-def run_executor(program: Program, ar, inputs: np.ndarray) -> dict:
-    """Run ``program`` in ``ar`` (an :class:`emulator.arith.Arithmetic`) sample by sample.
+def run_executor(program: Program, fmt, inputs: np.ndarray) -> dict:
+    """Run ``program`` in format ``fmt`` sample by sample, one operation at a time.
 
-    Operation by operation through :func:`emulator.executor.execute` (one-row code
-    slices: the same kernel), to know the operands each inline op sees.  Returns
-    per sample: ``real``/``int`` slot words (32-bit), ``op_cycles`` (executor),
-    ``op_model`` (inline ops at the taken path's clocks), ``total``.
+    Through the same kernel as the closed loop (one-row code slices), so each
+    operation's clocks are known.  Returns per sample: ``real``/``int`` slot words
+    (32-bit), ``op_cycles`` (the executor's clocks of each operation), ``total``.
     """
-    from emulator.executor import execute, new_accumulators
+    from emulator.executor import machine
 
-    code = np.ascontiguousarray(program.code)
-    rows = [code[k:k + 1] for k in range(program.n_ops)]
-    rf, rw, iv = ar.initial_slots(program)
-    acc = new_accumulators(1)
-    paths = _path_clocks()
-    slots = [program.inputs[n] for n in INPUTS]
+    m = machine(program, fmt)
+    rows = [np.ascontiguousarray(program.code[k:k + 1]) for k in range(program.n_ops)]
+    slots = [program.inputs.get(name) for name in INPUTS]
     n, n_ops = len(inputs), program.n_ops
-    out = {"real": np.zeros((n, len(rw)), np.int64), "int": np.zeros((n, len(iv)), np.int64),
-           "op_cycles": np.zeros((n, n_ops), np.int64), "op_model": np.zeros((n, n_ops), np.int64)}
-    branchy = {O.RSEL, O.ICLAMP, O.ILT, O.IEQ0, O.RLOAD}
+    out = {"real": np.zeros((n, len(m.rw)), np.int64), "int": np.zeros((n, len(m.iv)), np.int64),
+           "op_cycles": np.zeros((n, n_ops), np.int64)}
     for s in range(n):
         for slot, v in zip(slots, inputs[s]):
-            iv[slot] = v
+            if slot is not None:
+                m.iv[slot] = v
         if s == 0:
-            program.power_up(iv)
+            program.power_up(m.iv)
         for k in range(n_ops):
-            op = int(code[k, C_OP])
-            label = None
-            if op in branchy:
-                a, b, c = int(code[k, C_A]), int(code[k, C_B]), int(code[k, C_C])
-                if op == O.RLOAD:
-                    label = inline_path(op, 0, int(iv[b]), c)
-                elif op == O.ICLAMP:
-                    label = inline_path(op, int(iv[a]), int(iv[b]), int(iv[c]))
-                else:                        # RSEL, ILT, IEQ0 test one integer
-                    label = inline_path(op, int(iv[a]), 0, 0)
-            cy = execute(ar.fmt, rows[k], rf, rw, iv, ar.real_table, ar.inline_cost, *acc)
-            out["op_cycles"][s, k] = cy
-            if op >= 16:
-                table = paths[op]
-                label = "" if label is None else label
-                if label not in table:
-                    raise KeyError(f"m68000_inline.json: {O.NAMES[op]} has no path {label!r}")
-                out["op_model"][s, k] = table[label]
-            else:
-                out["op_model"][s, k] = cy
-        out["real"][s] = rw & M32
-        out["int"][s] = iv & M32
+            out["op_cycles"][s, k] = m.kernel.execute(m.table, rows[k], m.rw, m.iv,
+                                                      m.inline_cost, m.acc)
+        out["real"][s] = m.rw.astype(np.int64) & M32
+        out["int"][s] = m.iv & M32
     out["total"] = out["op_cycles"].sum(axis=1)
-    out["model_total"] = out["op_model"].sum(axis=1)
     return out
 
 
@@ -165,7 +122,8 @@ def run_iss(compiled, inputs: np.ndarray, board=None) -> dict:
     addrs = np.arange(lo, hi, 4)
     s0 = (compiled.slots - lo) // 4
     s1 = (compiled.slots_end - lo) // 4
-    in_addr = [compiled.int_address(prog.inputs[n]) for n in INPUTS]
+    in_addr = [compiled.int_address(prog.inputs[n]) if n in prog.inputs else None
+               for n in INPUTS]
     latches = [(compiled.int_address(d), compiled.int_address(s), bits)
                for d, (s, bits) in prog.latches.items()]
     n, n_ops = len(inputs), prog.n_ops
@@ -178,7 +136,8 @@ def run_iss(compiled, inputs: np.ndarray, board=None) -> dict:
     for s in range(n):
         memory = dict(zip(addrs.tolist(), ram.tolist()))
         for a, v in zip(in_addr, inputs[s]):
-            memory[a] = int(v) & M32
+            if a is not None:
+                memory[a] = int(v) & M32
         if s == 0:
             for d, src, bits in latches:
                 memory[d] = latched(memory[src], bits) & M32
@@ -208,10 +167,9 @@ def _writers(program: Program) -> tuple[dict, dict]:
     """First operation writing each real / integer slot (for naming a mismatch)."""
     real, integer = {}, {}
     for k, row in enumerate(program.code):
-        op, d = int(row[C_OP]), int(row[C_DST])
-        dst_int = op in (O.CMP, O.F2I) or (op >= 16 and op not in (O.RSEL, O.RMOV, O.RLOAD))
-        (integer if dst_int else real).setdefault(d, k)
-        if op == O.SINCOS:
+        spec = O.spec(int(row[C_OP]))
+        (integer if spec.writes == O.INT else real).setdefault(int(row[C_DST]), k)
+        if spec.second == "c":
             real.setdefault(int(row[C_C]), k)
     return real, integer
 
@@ -227,8 +185,15 @@ def _rel(a, b):
     return float(a) / float(b) - 1.0 if b else float("nan")
 
 
-def compare(program: Program, ar, exe: dict, iss: dict, trace=None, strict=False) -> dict:
-    """Mismatches and cycle agreement of an executor run and an ISS run (plain data)."""
+def compare(program: Program, fmt, exe: dict, iss: dict, trace=None, strict=False) -> dict:
+    """Mismatches and cycle agreement of an executor run and an ISS run (plain data).
+
+    A format whose cost model is exact (``unit.exact_costs``) is held to the ISS's
+    clocks in every operation; a fitted one (ieee32) per step within
+    :data:`IEEE32_TOLERANCE`, and only its inline operations exactly.
+    """
+    from emulator import formats
+    unit = formats.get(fmt)
     n = len(exe["total"])
     w_real, w_int = _writers(program)
     examples = []
@@ -263,15 +228,15 @@ def compare(program: Program, ar, exe: dict, iss: dict, trace=None, strict=False
     if trace is not None:       # the executor re-run here must be the closed loop's
         rerun_bad = int((exe_codes != trace.codes[:n]).sum() + (exe["total"] != trace.cycles[:n]).sum())
 
-    op_bad = exe["op_model"] != iss["op_cycles"]
-    real_ops = program.code[:, C_OP] < 16
-    if ar.name == "ffp" or strict:      # ieee32: the REAL clocks are a fit, not exact
-        for s, k in zip(*np.nonzero(op_bad)):
-            example("operation clocks", s, k, exe["op_model"][s, k], iss["op_cycles"][s, k])
-            if len(examples) >= _EXAMPLES:
-                break
-    wcet = int(ar.op_wcet(program).sum())
-    body, total, model = iss["body"], exe["total"], exe["model_total"]
+    op_bad = exe["op_cycles"] != iss["op_cycles"]
+    runtime_ops = O.IS_RUNTIME[program.code[:, C_OP]]
+    checked = np.ones_like(runtime_ops) if (unit.exact_costs or strict) else ~runtime_ops
+    for s, k in zip(*np.nonzero(op_bad & checked[None, :])):
+        example("operation clocks", s, k, exe["op_cycles"][s, k], iss["op_cycles"][s, k])
+        if len(examples) >= _EXAMPLES:
+            break
+    wcet = int(unit.op_wcet(program).sum())
+    body, total = iss["body"], exe["total"]
     rel = (total - body) / body
     per_op = []
     for op in sorted(set(int(o) for o in program.code[:, C_OP])):
@@ -281,25 +246,21 @@ def compare(program: Program, ar, exe: dict, iss: dict, trace=None, strict=False
         per_op.append({"op": O.NAMES[op], "count": int(cols.sum()),
                        "iss_mean": float(i.mean()), "executor_mean": float(e.mean()),
                        "mean_abs_error": float(err.mean()), "max_abs_error": int(err.max()),
-                       "mismatches": int((exe["op_model"][:, cols] != i).sum())})
+                       "mismatches": int((e != i).sum())})
     result = {
-        "arith": ar.name, "samples": int(n), "ops": int(program.n_ops),
+        "arith": unit.name, "exact_costs": bool(unit.exact_costs), "samples": int(n), "ops": int(program.n_ops),
         "real_slots": int(exe["real"].shape[1]), "int_slots": int(exe["int"].shape[1]),
         "code_mismatches": code_bad,
         "real_word_mismatches": int(bad_r.sum()), "int_word_mismatches": int(bad_i.sum()),
         "samples_with_word_mismatches": int((bad_r.any(axis=1) | bad_i.any(axis=1)).sum()),
         "executor_rerun_mismatches": rerun_bad,
         "op_cycle_mismatches": int(op_bad.sum()),
-        "real_op_cycle_mismatches": int(op_bad[:, real_ops].sum()),
-        "inline_op_cycle_mismatches": int(op_bad[:, ~real_ops].sum()),
+        "runtime_op_cycle_mismatches": int(op_bad[:, runtime_ops].sum()),
+        "inline_op_cycle_mismatches": int(op_bad[:, ~runtime_ops].sum()),
         "cycles": {
             "iss_total": int(body.sum()), "executor_total": int(total.sum()),
-            "path_model_total": int(model.sum()),
             "iss_step_min": int(body.min()) if n else 0, "iss_step_max": int(body.max()) if n else 0,
             "steps_executor_equals_iss": int((total == body).sum()),
-            "steps_path_model_equals_iss": int((model == body).sum()),
-            "inline_surplus_mean": float((total - model).mean()) if n else 0.0,
-            "inline_surplus_max": int((total - model).max()) if n else 0,
             "executor_rel_error_mean": float(np.abs(rel).mean()) if n else 0.0,
             "executor_rel_error_max": float(np.abs(rel).max()) if n else 0.0,
             "executor_rel_error_signed_mean": float(rel.mean()) if n else 0.0,
@@ -324,10 +285,11 @@ def _ok(r: dict) -> bool:
     same = (r["code_mismatches"] == 0 and r["real_word_mismatches"] == 0
             and r["int_word_mismatches"] == 0 and r["executor_rerun_mismatches"] == 0
             and c["wcet_bounds_every_step"] and r["samples"] > 0)
-    if r["arith"] == "ffp":     # exact: every operation and every step's total
+    if r["exact_costs"]:     # exact: every operation and every step's total
         return bool(same and r["op_cycle_mismatches"] == 0
                     and c["steps_executor_equals_iss"] == r["samples"])
-    ok = same and c["executor_rel_error_max"] <= IEEE32_TOLERANCE
+    ok = (same and c["executor_rel_error_max"] <= IEEE32_TOLERANCE
+          and r["inline_op_cycle_mismatches"] == 0)
     if r["strict"]:
         ok = ok and c["steps_executor_equals_iss"] == r["samples"]
     return bool(ok)
@@ -335,12 +297,12 @@ def _ok(r: dict) -> bool:
 
 def _long_enough(config, samples: int):
     """``config`` with a duration that gives ``samples`` steps even when steps overrun."""
-    from emulator.arith import arithmetic
+    from emulator import formats
     from hostsim.simulate import program_for
 
-    ar = arithmetic(config.scenario.arith)
-    prog = program_for(config.firmware, config.board, ar.native_sincos)
-    ticks = max(1, -(-int(ar.op_wcet(prog).sum()) // config.board.budget_cycles))
+    unit = formats.get(config.scenario.arith)
+    prog = program_for(config.firmware, config.board, unit.capabilities)
+    ticks = max(1, -(-int(unit.op_wcet(prog).sum()) // config.board.budget_cycles))
     duration = samples * ticks * config.board.period_s
     return replace(config, scenario=replace(config.scenario, duration_s=duration))
 
@@ -352,24 +314,22 @@ def verify(config, samples: int | None = None, strict: bool = False, log=None) -
     enough for them, a step that overruns taking several ticks); None: every step of
     ``config``'s duration.
     """
-    from emulator.arith import arithmetic
     from emulator.iss import codegen
     from hostsim.simulate import simulate
 
     arith = config.scenario.arith
     stmts = statements(arith)                 # refuses float64 before anything runs
-    ar = arithmetic(arith)
     t0 = time.perf_counter()
     trace = simulate(config if samples is None else _long_enough(config, samples))
     prog = trace.program
     inputs = inputs_from_trace(prog, trace)[:samples]
     t1 = time.perf_counter()
     compiled = codegen.compile_step(prog, arith, stmts)
-    exe = run_executor(prog, ar, inputs)
+    exe = run_executor(prog, arith, inputs)
     t2 = time.perf_counter()
     iss = run_iss(compiled, inputs)
     t3 = time.perf_counter()
-    result = compare(prog, ar, exe, iss, trace=trace, strict=strict)
+    result = compare(prog, arith, exe, iss, trace=trace, strict=strict)
     n = len(inputs)
     result["status"] = trace.status
     result["ticks"] = int(trace.ticks[n - 1] + 1) if n else 0
@@ -387,7 +347,7 @@ def report(r: dict) -> Report:
     c = r["cycles"]
     words = (r["code_mismatches"] + r["real_word_mismatches"] + r["int_word_mismatches"]
              + r["executor_rerun_mismatches"])
-    clocks = (f"{r['op_cycle_mismatches']} operation clock mismatches" if r["arith"] == "ffp"
+    clocks = (f"{r['op_cycle_mismatches']} operation clock mismatches" if r["exact_costs"]
               else f"executor cycles within {100 * c['executor_rel_error_max']:.2f} % per step")
     if r["strict"]:
         clocks += f", executor = ISS in {c['steps_executor_equals_iss']} of {r['samples']} steps"
@@ -401,19 +361,14 @@ def report(r: dict) -> Report:
                   ["integer slot words", r["samples"] * r["int_slots"], r["int_word_mismatches"]],
                   ["executor re-run vs closed loop (codes, cycles)", 3 * r["samples"],
                    r["executor_rerun_mismatches"]],
-                  ["operation clocks vs path model (REAL ops)", "",
-                   r["real_op_cycle_mismatches"]],
-                  ["operation clocks vs path model (inline ops)", "",
-                   r["inline_op_cycle_mismatches"]]])
+                  ["operation clocks (runtime calls)", "", r["runtime_op_cycle_mismatches"]],
+                  ["operation clocks (inline code)", "", r["inline_op_cycle_mismatches"]]])
     n = max(r["samples"], 1)
     cyc = Table("clocks per step (step body: the operations, final RTS excluded)",
                 ["", "total", "per step", "vs ISS exact"],
                 [["ISS exact (emulator.iss.timing)", c["iss_total"], c["iss_total"] / n, "-"],
                  ["executor", c["executor_total"], c["executor_total"] / n,
                   f"{100 * _rel(c['executor_total'], c['iss_total']):+.3f} %"],
-                 ["path model (inline ops at the path taken)", c["path_model_total"],
-                  c["path_model_total"] / n,
-                  f"{100 * _rel(c['path_model_total'], c['iss_total']):+.3f} %"],
                  ["Musashi (step with RTS)", c["musashi_total"], c["musashi_total"] / n,
                   f"{100 * _rel(c['musashi_total'], c['iss_step_with_rts_total']):+.3f} % "
                   f"of exact with RTS"],
@@ -421,18 +376,15 @@ def report(r: dict) -> Report:
                   f"ISS max {c['iss_step_max']:,}"]])
     ops = Table("per opcode (clocks per operation, over all samples)",
                 ["op", "count", "ISS mean", "executor mean", "mean |err|", "max |err|",
-                 "vs path model"],
+                 "mismatches"],
                 [[p["op"], p["count"], p["iss_mean"], p["executor_mean"], p["mean_abs_error"],
                   p["max_abs_error"], p["mismatches"]] for p in r["per_op"]])
     notes = [f"steps where executor = ISS exactly: {c['steps_executor_equals_iss']} of "
-             f"{r['samples']}; path model = ISS: {c['steps_path_model_equals_iss']}",
-             f"executor surplus over the path model: "
-             f"{c['inline_surplus_mean']:.1f} clocks per step on average (max "
-             f"{c['inline_surplus_max']})",
+             f"{r['samples']}",
              f"executor vs ISS per step: mean |error| {100 * c['executor_rel_error_mean']:.3f} %, "
              f"max {100 * c['executor_rel_error_max']:.3f} %"
-             + (f" (ieee32 tolerance {100 * IEEE32_TOLERANCE:g} %)" if r["arith"] == "ieee32"
-                else ""),
+             + ("" if r["exact_costs"] else
+                f" (tolerance of a fitted cost model {100 * IEEE32_TOLERANCE:g} %)"),
              f"static worst case bounds every ISS step: {c['wcet_bounds_every_step']}",
              f"{c['instructions_per_step']:.0f} instructions per step"]
     if "seconds" in r:
@@ -480,12 +432,15 @@ def main(argv=None) -> int:
     if args.samples < 1:
         sys.stderr.write("smc68k verify-step: error: --samples: must be >= 1\n")
         return 2
-    if args.arith not in ("ffp", "ieee32"):
-        sys.stderr.write(f"smc68k verify-step: error: --arith {args.arith}: float64 is the "
-                         f"host's format, not a 68000 one; use ffp or ieee32\n")
+    from emulator import formats
+    unit = formats.get(args.arith)
+    if not unit.has_68000_form:
+        sys.stderr.write(f"smc68k verify-step: error: --arith {args.arith}: the host's format, "
+                         f"not a 68000 one; use one of "
+                         f"{', '.join(n for n in formats.names() if formats.get(n).has_68000_form)}\n")
         return 2
     from emulator.iss import toolchain
-    reason = toolchain.missing(libgcc=args.arith == "ieee32")
+    reason = toolchain.missing(libgcc="libgcc" in unit.runtime_needs)
     if reason:
         sys.stderr.write(f"smc68k verify-step: cannot run the instruction-level 68000: {reason}\n")
         return 2

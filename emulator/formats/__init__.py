@@ -21,7 +21,7 @@ from emulator.errors import ConfigError
 
 from .unit import NumberFormat
 
-__all__ = ["NumberFormat", "get", "register", "names", "BUILTIN"]
+__all__ = ["NumberFormat", "get", "register", "names", "available", "BUILTIN"]
 
 # name -> module whose ``UNIT`` is the format (imported on first use)
 BUILTIN = {"float64": "emulator.formats.float64.unit", "ffp": "emulator.formats.ffp.unit",
@@ -57,3 +57,16 @@ def get(name) -> NumberFormat:
             raise ConfigError("arith", f"one of {', '.join(names())}", name)
         _REGISTRY[name] = importlib.import_module(BUILTIN[name]).UNIT
     return _REGISTRY[name]
+
+
+def available() -> tuple:
+    """The formats whose cost tables load here (a missing table leaves a format out)."""
+    out = []
+    for name in names():
+        try:
+            unit = get(name)
+            unit.prepare(None)
+            out.append(name)
+        except (ImportError, FileNotFoundError):
+            pass
+    return tuple(out)

@@ -80,6 +80,8 @@ class NumberFormat:
     capabilities: frozenset = frozenset()
     exceptions: tuple = ()
     timed: bool = True
+    exact_costs: bool = True       # False: a fitted cost model (held to the ISS within a tolerance)
+    runtime_needs: tuple = ()      # parts of the cross toolchain its runtime is built from
 
     def __init_subclass__(cls, **kw):
         super().__init_subclass__(**kw)

@@ -7,14 +7,14 @@ state start with their power-up words in the chosen number format.  Every
 operation becomes exactly the statement its cost was measured with: the inline
 sequences and the call statements are given to :func:`step_source` as a table
 ``{opcode: statement}`` (the measured texts: emulator/costs/statements.py ``INLINE`` and
-``FFP_CALLS``, and :func:`sfcalls_statements` for lb1sf68), their operands
+the format unit's ``call_statements()``), their operands
 ``in_a, in_b, in_c, in_r, in_s, in_tab`` replaced by the slot variables.  Each
 operation starts at a label ``op_<k>`` (so clocks can be attributed to it); the
 routine ends in one ``RTS`` at ``step_end``.
 
-Formats: ``ffp`` links ``firmware/runtime/ffp/*.s``; ``ieee32`` links lb1sf68 as
-:func:`emulator.iss.lb1sf68.image` builds it (the firmware traced without a
-native sine/cosine).  ``float64`` has no 68000 form and is refused.
+The format is reached through its unit: its ``runtime_sources()`` are linked
+(ffp: ``firmware/runtime/ffp/*.s``; ieee32: lb1sf68 rewritten for the 68000), and
+a format without a 68000 runtime (float64) is refused.
 
 >>> c = compile_step(program, "ffp", statements)     # doctest: +SKIP
 >>> Board(c.image).call("step", memory={c.int_address(slot): count})  # doctest: +SKIP
@@ -34,34 +34,20 @@ from emulator.program import C_A, C_B, C_C, C_DST, C_LINE, C_OP, Program
 from . import toolchain
 from .toolchain import Image
 
-__all__ = ["FORMATS", "CompiledStep", "sfcalls_statements", "split_statement", "step_source",
+__all__ = ["CompiledStep", "sfcalls_statements", "split_statement", "step_source",
            "compile_step", "runtime_sources", "real_label", "int_label"]
 
-FORMATS = ("ffp", "ieee32")
 HERE = Path(__file__).resolve().parent
 FFP_RUNTIME = HERE.parents[1] / "firmware" / "runtime" / "ffp"
 SFCALLS = HERE / "sfcalls.s"
 M32 = 0xFFFFFFFF
 
-_BIN = ("r", "r", None, "r")
-# What each placeholder names, per opcode: (in_a, in_b, in_c, in_r) as "r" (real slot),
-# "i" (integer slot) or None (not an operand).  SINCOS: in_s is the second result
-# (the cosine, slot c); RLOAD: in_tab is the table's first entry (slot a), in_c its
-# length (a constant long of the program).
-_OPERANDS = {
-    O.ADD: _BIN, O.SUB: _BIN, O.MUL: _BIN, O.DIV: _BIN,
-    O.CMP: ("r", "r", None, "i"),
-    O.NEG: ("r", None, None, "r"), O.ABS: ("r", None, None, "r"),
-    O.I2F: ("i", None, None, "r"), O.F2I: ("r", None, None, "i"),
-    O.SINCOS: ("r", None, None, "r"),
-    O.IADD: ("i", "i", None, "i"), O.ISUB: ("i", "i", None, "i"),
-    O.IDIFF16: ("i", "i", None, "i"), O.IAND: ("i", "i", None, "i"),
-    O.IXOR: ("i", "i", None, "i"), O.ICLAMP: ("i", "i", "i", "i"),
-    O.IMOV: ("i", None, None, "i"), O.ILT: ("i", None, None, "i"),
-    O.IEQ0: ("i", None, None, "i"),
-    O.RSEL: ("i", "r", "r", "r"), O.RMOV: ("r", None, None, "r"),
-    O.RLOAD: (None, "i", None, "r"),
-}
+# What each placeholder names, per opcode, from the opcode table: (in_a, in_b, in_c, in_r)
+# as "r" (real slot), "i" (integer slot) or None.  SINCOS: in_s is the second result (slot c);
+# RLOAD: in_tab is the table's first entry (slot a), in_c its length (a constant long).
+_KIND = {O.REAL: "r", O.INT: "i"}
+_OPERANDS = {code: tuple(_KIND.get(k) for k in spec.operands) + (_KIND[spec.writes],)
+             for code, spec in O.SPECS.items()}
 _PLACEHOLDER = re.compile(r"\bin_(a|b|c|r|s|tab)\b")
 _LOCAL_DEF = re.compile(r"^(\d+):\s*")
 _LOCAL_REF = re.compile(r"(?<![\w.$])(\d+)([fb])\b")
@@ -152,23 +138,29 @@ def _localize(lines: list[str], k: int) -> list[str]:
     return out
 
 
-def _check_format(arith: str, program: Program) -> None:
-    if arith == "float64":
-        raise ValueError("arith: float64 is the host's format, not a 68000 one: the step can be "
-                         "compiled for ffp or ieee32 only")
-    if arith not in FORMATS:
-        raise ValueError(f"arith: must be one of {', '.join(FORMATS)} (got {arith!r})")
-    if arith == "ieee32" and program.native_sincos:
-        raise ValueError("program: traced with native_sincos=True, but lb1sf68 has no sine/cosine "
-                         "routine (trace ieee32 programs with native_sincos=False)")
+def _unit(arith):
+    """The format unit of ``arith``, refused unless it has a 68000 runtime."""
+    from emulator import formats
+    unit = formats.get(arith)
+    if not unit.has_68000_form:
+        raise ValueError(f"arith: {unit.name} is the host's format, not a 68000 one: the step can "
+                         f"be compiled for a format with a 68000 runtime only")
+    return unit
 
 
-def _words(arith: str, program: Program) -> tuple[np.ndarray, np.ndarray]:
+def _check_format(arith, program: Program) -> None:
+    from emulator.errors import ConfigError
+    try:
+        _unit(arith).check(program)
+    except ConfigError as exc:
+        raise ValueError(str(exc)) from None
+
+
+def _words(arith, program: Program) -> tuple[np.ndarray, np.ndarray]:
     """Power-up words of the real slots (encoded in ``arith``) and of the integer slots."""
-    from emulator.arith import arithmetic
-
-    _, rw, iv = arithmetic(arith).initial_slots(program)
-    return np.asarray(rw, np.int64) & M32, np.asarray(iv, np.int64) & M32
+    from emulator.executor import initial_words
+    rw = initial_words(_unit(arith), program)
+    return np.asarray(rw, np.int64) & M32, np.asarray(program.int_init, np.int64) & M32
 
 
 def _where(program: Program, k: int) -> str:
@@ -184,6 +176,7 @@ def step_source(program: Program, arith: str, statements: Mapping[int, str]) -> 
     """
     _check_format(arith, program)
     rw, iv = _words(arith, program)
+    arith = _unit(arith).name
     text = [f"| step of the traced firmware in {arith}, generated by emulator/iss/codegen.py",
             "\t.text", "\t.globl step, step_end, step_slots, step_slots_end", "step:"]
     lengths = []                      # RLOAD table lengths: (label, n)
@@ -198,7 +191,7 @@ def step_source(program: Program, arith: str, statements: Mapping[int, str]) -> 
         for key, kind, slot in zip(("a", "b", "c", "r"), kinds, (a, b, c, d)):
             if kind is not None:
                 names[key] = real_label(slot) if kind == "r" else int_label(slot)
-        if op == O.SINCOS:
+        if O.SPECS[op].second == "c":
             names["s"] = real_label(c)
         if op == O.RLOAD:
             names["tab"] = real_label(a)
@@ -226,15 +219,9 @@ def step_source(program: Program, arith: str, statements: Mapping[int, str]) -> 
     return "\n".join(text)
 
 
-def runtime_sources(arith: str) -> list:
-    """The REAL runtime to link with the step: paths or (name, text) pairs."""
-    if arith == "ffp":
-        return sorted(FFP_RUNTIME.glob("*.s"))
-    if arith == "ieee32":
-        from . import lb1sf68
-        rewritten, _ = lb1sf68.sources()
-        return [*rewritten, *lb1sf68.our_sources()]
-    raise ValueError(f"arith: must be one of {', '.join(FORMATS)} (got {arith!r})")
+def runtime_sources(arith) -> list:
+    """The REAL runtime to link with the step: paths or (name, text) pairs (the format's)."""
+    return _unit(arith).runtime_sources()
 
 
 @dataclasses.dataclass(frozen=True)
@@ -282,6 +269,7 @@ def compile_step(program: Program, arith: str, statements: Mapping[int, str],
                  base: int = 0x1000) -> CompiledStep:
     """Assemble ``step`` for ``arith`` and link it with that format's runtime."""
     src = step_source(program, arith, statements)
+    arith = _unit(arith).name
     image = toolchain.assemble([*runtime_sources(arith), ("step.s", src)], base=base)
     sym = image.symbols
     op_address = np.array([sym[f"op_{k}"] for k in range(program.n_ops)], np.int64)

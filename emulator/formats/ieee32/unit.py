@@ -96,6 +96,8 @@ class IEEE32(NumberFormat):
                    "costs fitted on the instruction-level 68000")
     opcodes = frozenset(O.RUNTIME_OPS) - {O.SINCOS}
     exceptions = ("overflow", "underflow", "invalid", "divzero")
+    exact_costs = False          # fitted per path class (costs.py)
+    runtime_needs = ("libgcc",)
     real_op = real_op
     value = value
 
