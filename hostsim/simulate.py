@@ -133,8 +133,8 @@ def _trace(cfg, unit, prog, m, out, state, n, status, real_names, int_names, log
         x = state.x
         t_last = out.t[n - 1]
         t_next = state.counters[0] * board.period_s
-        text = (f"plant diverged between t = {t_last:.3f} s (sample {n - 1}) and t = "
-                f"{t_next:.3f} s; last finite state, at t = {t_last:.3f} s: q = ({x[0]:.4g}, "
+        text = (f"plant diverged at t = {t_next:.3f} s (after sample {n - 1} at t = "
+                f"{t_last:.3f} s); last finite state, at that sample: q = ({x[0]:.4g}, "
                 f"{x[1]:.4g}) rad, q' = ({x[2]:.4g}, {x[3]:.4g}) rad/s")
     codes = out.codes[:n]
     volts = (codes - board.dac_mid) * (board.dac_volts / board.dac_mid)

@@ -13,7 +13,8 @@ import pytest
 from numba import njit
 
 from emulator import ops
-from emulator.costs import fit, ieee32_model, inline, sampling
+from emulator.costs import fit, inline, sampling
+from emulator.formats.ieee32 import costs as ieee32_model
 from emulator.errors import ConfigError
 from emulator.iss import toolchain
 
@@ -190,7 +191,7 @@ def test_ieee32_equals_lb1sf68_bit_for_bit(bench, op):
 @needs_iss
 def test_ffp_call_statements_reproduce():
     """The statement around each FFP routine, re-measured, equals the stored table."""
-    from emulator.costs import ffp_model
+    from emulator.formats.ffp import costs as ffp_model
     from tools.calibrate import calibrate_ffp_calls
     fresh = calibrate_ffp_calls(log=lambda *_: None)
     assert fresh["ops"] == ffp_model.load_json()["ops"]
@@ -199,12 +200,12 @@ def test_ffp_call_statements_reproduce():
 
 
 def test_ffp_cost_is_statement_plus_exact_routine():
-    from emulator.costs import ffp_model
+    from emulator.formats.ffp import costs as ffp_model
     from emulator.formats import ffp
     from emulator.formats.ffp import kernels
     table = ffp_model.load_table()
     a, b = ffp.encode(1.75), ffp.encode(-0.3)
     for op in (ops.ADD, ops.SUB, ops.MUL, ops.DIV, ops.CMP, ops.NEG, ops.ABS, ops.F2I, ops.SINCOS):
-        want = int(table[op, 0, 0]) + int(kernels.cycles_op(op, a, b))
+        want = int(table[op]) + int(kernels.cycles_op(op, a, b))
         assert ffp_model.cycles(table, op, a, b) == want > 0
         assert ffp_model.wcet(table, op) >= want

@@ -343,7 +343,7 @@ def test_verify_command_exit_status(capsys):
 
 
 def test_cycles_is_the_executors_charge_statement_plus_routine():
-    from emulator.costs import ffp_model
+    from emulator.formats.ffp import costs as ffp_model
     a, b = ffp.encode(1.25), ffp.encode(-3.5)
     for op in ("add", "mul", "div", "cmp", "sincos", "neg"):
         want = ffp_model.py_cycles(op, a, b)

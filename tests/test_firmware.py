@@ -149,7 +149,7 @@ def test_tracing_refuses_python_branches_and_names_the_line():
 def test_firmware_source_traces_cleanly_in_both_runtimes():
     from emulator.peripherals import BoardConfig
     from firmware.step import build
-    for native in (False, True):
+    for native in (frozenset(), frozenset({"sincos"})):
         prog = build(FirmwareConfig(), BoardConfig(), native)
         assert set(prog.blocks) >= {"sensors", "trajectory", "errors", "regressor", "switching",
                                     "law", "output"}

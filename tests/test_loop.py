@@ -43,6 +43,8 @@ def test_diverging_plant_stops_with_time_and_state_and_keeps_the_trace(tmp_path)
     tr = simulate(Config(scenario=Scenario(disturbance=((1e9, 0, 0), (0, 0, 0)))))
     assert tr.status.startswith("plant diverged at t = ")
     assert "q = (" in tr.status and 0 < tr.steps < 267
+    assert np.all(np.isfinite(tr.final_state))            # the last finite state, as promised
+    np.testing.assert_array_equal(tr.final_state[:2], tr.q[-1])
 
 
 def test_cli_diverging_run_says_when_exits_1_and_writes_the_trace(tmp_path, capsys):

@@ -26,13 +26,11 @@ def test_float64_expansion_is_accurate():
     """The same source in float64 (not the runtime the float64 run uses) is good to ~1e-9."""
     from emulator.program import Tracer
     for x in np.linspace(-8.0, 8.0, 401):
-        fw = Tracer(native_sincos=False)
+        fw = Tracer()                      # no runtime sine: the firmware's expansion
         a = fw.state_real(x)
         s, c = mathlib.sincos(fw, a)
         prog = fw.program()
-        from emulator.arith import arithmetic
-        from emulator.executor import execute, new_accumulators
-        ar = arithmetic("float64")
-        rf, rw, iv = ar.initial_slots(prog)
-        execute(0, prog.code, rf, rw, iv, ar.real_table, ar.inline_cost, *new_accumulators(prog.n_ops))
-        assert abs(rf[s.slot] - math.sin(x)) < 2e-9 and abs(rf[c.slot] - math.cos(x)) < 2e-9
+        from emulator.executor import machine
+        m = machine(prog, "float64")
+        m.step()
+        assert abs(m.rw[s.slot] - math.sin(x)) < 2e-9 and abs(m.rw[c.slot] - math.cos(x)) < 2e-9

@@ -5,9 +5,8 @@ import numpy as np
 from hypothesis import given, settings, strategies as st
 
 from emulator.evaluate import evaluate
-from emulator.executor import execute, new_accumulators
+from emulator.executor import machine
 from emulator.peripherals import BoardConfig, dac12_code, dac12_volts, diff16, encoder16
-from emulator.arith import arithmetic
 from emulator.program import Tracer, latched
 from firmware import output, sensors
 
@@ -23,16 +22,15 @@ def test_wrap_safe_difference_reconstructs_motion_exactly(start, steps):
     (th1, om1), (th2, om2) = sensors.joint_angles_and_speeds(fw, BOARD, (0.0, 0.0))
     fw.probe("th1", th1)
     prog = fw.program()
-    ar = arithmetic("float64")
-    rf, rw, iv = ar.initial_slots(prog)
-    acc = new_accumulators(prog.n_ops)
+    m = machine(prog, "float64")
+    rf, iv = m.rw, m.iv
     iv[prog.inputs["encoder1"]] = start
     prog.power_up(iv)
     true = 0
     for d in steps:
         true += d
         iv[prog.inputs["encoder1"]] = (start + true) & 0xFFFF
-        execute(ar.fmt, prog.code, rf, rw, iv, ar.real_table, ar.inline_cost, *acc)
+        m.step()
         slot = prog.probes["th1"][1]
         assert rf[slot] == (latched(start, 16) + true) * (1.0 / BOARD.counts_per_rad)
         assert diff16((start + true) & 0xFFFF, (start + true - d) & 0xFFFF) == d
@@ -80,7 +78,6 @@ def evaluate_code(v):
     x = fw.state_real(v)
     code = output.dac_code(fw, x, BOARD)
     prog = fw.program()
-    ar = arithmetic("float64")
-    rf, rw, iv = ar.initial_slots(prog)
-    execute(ar.fmt, prog.code, rf, rw, iv, ar.real_table, ar.inline_cost, *new_accumulators(prog.n_ops))
-    return iv[code.slot]
+    m = machine(prog, "float64")
+    m.step()
+    return m.iv[code.slot]

@@ -43,7 +43,7 @@ def test_number_formats_move_the_dac_codes_by_at_most_one(payload, offset, omega
                                                                     (0.0, 0.0, 0.0))))
     ref = simulate(cfg, arith="float64")
     readings = {"encoder1": ref.counts[:, 0], "encoder2": ref.counts[:, 1], "tick": ref.ticks}
-    for arith, native in (("ffp", True), ("ieee32", False)):
+    for arith, native in (("ffp", frozenset({"sincos"})), ("ieee32", frozenset())):
         out, cycles = run_steps(program_for(cfg.firmware, cfg.board, native), arith, readings)
         codes = np.stack([out["dac1"], out["dac2"]], axis=1)
         assert np.max(np.abs(codes - ref.codes)) <= 1, arith

@@ -2,8 +2,8 @@
 
 The code generator is checked on its own (placeholders, local labels, refusals);
 on the instruction-level 68000 (skipped when it is not installed) the step must
-reproduce the executor's words and codes bit for bit and the path model's clocks
-exactly (ffp), and a deliberately wrong statement must be caught.
+reproduce the executor's words and codes bit for bit and its clocks exactly in
+every operation (ffp), and a deliberately wrong statement must be caught.
 """
 import re
 from dataclasses import replace
@@ -12,7 +12,9 @@ import numpy as np
 import pytest
 
 from emulator import ops as O
-from emulator.arith import arithmetic
+from emulator import formats
+from emulator.costs import inline
+from emulator.executor import initial_words
 from emulator.iss import codegen, toolchain
 from firmware.config import FirmwareConfig
 from hostsim.config import Config, Scenario
@@ -29,7 +31,7 @@ needs_ieee = pytest.mark.skipif(REASON_IEEE is not None, reason=f"needs the ISS:
 
 def _program(arith="ffp", **fw):
     cfg = Config()
-    return program_for(FirmwareConfig(**fw), cfg.board, arithmetic(arith).native_sincos)
+    return program_for(FirmwareConfig(**fw), cfg.board, formats.get(arith).capabilities)
 
 
 # --- code generation, no ISS needed ---------------------------------------------------------
@@ -54,7 +56,7 @@ def test_step_source_has_every_operation_and_no_placeholder(arith, fw):
     assert not re.search(r"(?<![\w.$])\d+[fb]\b", src), "numeric local references left"
     words = re.findall(r"^slot_r(\d+):\t\.long (0x[0-9a-f]+)", src, re.M)
     assert len(words) == len(prog.real_init)
-    rw = arithmetic(arith).initial_slots(prog)[1] & M32
+    rw = initial_words(formats.get(arith), prog) & M32
     assert [int(w, 16) for _, w in words] == [int(x) for x in rw]
     if fw.get("trajectory_table"):
         n = sum(1 for row in prog.code if row[0] == O.RLOAD)
@@ -76,17 +78,18 @@ def test_float64_and_native_sincos_ieee32_are_refused():
         V.statements("float64")
     with pytest.raises(ValueError, match="float64"):
         codegen.step_source(prog, "float64", V.statements("ffp"))
-    with pytest.raises(ValueError, match="native_sincos"):
+    with pytest.raises(ValueError, match="sincos"):
         codegen.step_source(prog, "ieee32", V.statements("ieee32"))    # traced with SINCOS
 
 
 def test_inline_path_names_the_calibration_paths():
     """The paths chosen for calibrate's own example operands are the ones it measured."""
     signed = lambda x: x - (1 << 32) if x & 0x80000000 else x  # noqa: E731
-    clocks = V._path_clocks()
+    clocks = {e["opcode"]: {p["path"] for p in e["paths"]}
+              for e in inline.load_json()["ops"].values()}
     for op, (_, paths) in INLINE.items():
         for label, a, b, c in paths:
-            assert V.inline_path(op, signed(a), signed(b), signed(c)) == label
+            assert inline.path_label(op, signed(a), signed(b), signed(c)) == label
             assert label in clocks[op]
 
 
@@ -100,12 +103,11 @@ def test_missing_iss_exits_2_with_the_reason(monkeypatch, capsys):
 # --- on the instruction-level 68000 ---------------------------------------------------------
 @pytest.fixture(scope="module")
 def ffp_run():
-    ar = arithmetic("ffp")
     cfg = Config(scenario=Scenario(duration_s=10 * Config().board.period_s))
     trace = simulate(cfg)
     prog = trace.program
     inputs = V.inputs_from_trace(prog, trace)
-    return ar, trace, prog, inputs, V.run_executor(prog, ar, inputs)
+    return "ffp", trace, prog, inputs, V.run_executor(prog, "ffp", inputs)
 
 
 @needs_ffp
@@ -117,10 +119,8 @@ def test_ffp_step_on_the_68000_equals_the_executor(ffp_run):
     assert r["samples"] == 10 and r["ok"], r["examples"]
     assert r["code_mismatches"] == r["real_word_mismatches"] == r["int_word_mismatches"] == 0
     assert r["op_cycle_mismatches"] == 0 and r["executor_rerun_mismatches"] == 0
-    np.testing.assert_array_equal(iss["op_cycles"], exe["op_model"])
-    real = prog.code[:, 0] < 16          # REAL operations: exactly the executor's clocks
-    np.testing.assert_array_equal(iss["op_cycles"][:, real], exe["op_cycles"][:, real])
-    assert (exe["total"] >= iss["body"]).all()
+    np.testing.assert_array_equal(iss["op_cycles"], exe["op_cycles"])   # every operation
+    np.testing.assert_array_equal(exe["total"], iss["body"])
     np.testing.assert_array_equal(iss["step"] - iss["body"], 16)     # the final RTS
     assert r["cycles"]["musashi_total"] != r["cycles"]["iss_step_with_rts_total"]
     np.testing.assert_array_equal(iss["int"][:, [prog.outputs["dac1"], prog.outputs["dac2"]]],
@@ -148,7 +148,7 @@ def test_a_slower_statement_is_caught_in_the_clocks(ffp_run):
     r = V.compare(prog, ar, exe2, V.run_iss(codegen.compile_step(prog, "ffp", st), inputs[:2]))
     n_imov = int((prog.code[:, 0] == O.IMOV).sum())
     assert r["real_word_mismatches"] == r["int_word_mismatches"] == 0
-    assert r["inline_op_cycle_mismatches"] == 2 * n_imov and r["real_op_cycle_mismatches"] == 0
+    assert r["inline_op_cycle_mismatches"] == 2 * n_imov and r["runtime_op_cycle_mismatches"] == 0
     assert not r["ok"]
 
 
