@@ -1,5 +1,7 @@
 """Errors that the command line turns into one clear line and exit status 2."""
 
+__all__ = ["ConfigError", "require", "positive", "nonnegative", "within", "integer_within"]
+
 
 class ConfigError(ValueError):
     """A parameter outside its allowed range.
@@ -42,3 +44,22 @@ def nonnegative(name: str, value) -> float:
         raise ConfigError(name, "a number >= 0", value) from None
     require(x >= 0 and x != float("inf"), name, "a finite number >= 0", value)
     return x
+
+
+def within(name: str, value, lo: float, hi: float, unit: str = "") -> float:
+    """Check that ``value`` is a finite number in ``[lo, hi]`` and return it as float."""
+    allowed = f"a number from {lo:g} to {hi:g}{' ' + unit if unit else ''}"
+    try:
+        x = float(value)
+    except (TypeError, ValueError):
+        raise ConfigError(name, allowed, value) from None
+    require(lo <= x <= hi, name, allowed, value)      # False for NaN too
+    return x
+
+
+def integer_within(name: str, value, lo: int, hi: int) -> int:
+    """Check that ``value`` is an integer (not a bool) in ``[lo, hi]`` and return it as int."""
+    import numbers
+    ok = isinstance(value, numbers.Integral) and not isinstance(value, bool)
+    require(ok and lo <= value <= hi, name, f"an integer from {lo:,} to {hi:,}", value)
+    return int(value)

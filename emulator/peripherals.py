@@ -11,7 +11,29 @@ from dataclasses import dataclass
 import numpy as np
 from numba import njit
 
-from emulator.errors import positive, require
+__all__ = ["BoardConfig", "CLOCK_HZ_RANGE", "PERIOD_S_RANGE", "MIN_COUNTS_PER_TURN", "GEAR_RANGE",
+           "DAC_VOLTS_RANGE", "DAC_BITS", "encoder16", "diff16", "dac12_volts", "dac12_code",
+           "next_tick"]
+
+from emulator.errors import integer_within, require, within
+
+
+# Allowed ranges of the board's numbers, each with what it means physically.
+# Clock: the slowest 68000s ran at 4 MHz; 100 kHz leaves room to slow the board down, and
+# with the shortest period it still gives one cycle per period.  1e13 Hz is far past any
+# part: the README's "no computation delay" runs use 1e12 (a step then takes nanoseconds).
+CLOCK_HZ_RANGE = (1e5, 1e13)
+# Period: 10 us (100 kHz sampling, beyond what the ports and the plant's time constants
+# need) to 1 s (one sample per second is no longer a controller for a 3-s move).
+PERIOD_S_RANGE = (1e-5, 1.0)
+# Encoder counts per motor turn: at least one line in quadrature (4 counts); at most what
+# keeps one joint turn (counts_per_turn * gear) inside the firmware's signed 32-bit count.
+MIN_COUNTS_PER_TURN = 4
+# Gear: 1 (direct drive) to 1000 (beyond the largest harmonic-drive ratios, about 1:320).
+GEAR_RANGE = (1.0, 1000.0)
+# D/A full scale: the amplifier inputs of the time took from ±1 V to ±24 V.
+DAC_VOLTS_RANGE = (1.0, 24.0)
+DAC_BITS = (8, 10, 12, 14, 16)
 
 
 @dataclass(frozen=True)
@@ -21,7 +43,8 @@ class BoardConfig:
     ``counts_per_turn``: encoder counts per motor-shaft turn (500 lines in
     quadrature = 2000); ``gear``: harmonic drive ratio (1:60), so a joint turn is
     ``counts_per_turn * gear`` counts; ``dac_volts``: D/A full scale ±V;
-    ``period_s``: sample timer period; ``clock_hz``: CPU clock.
+    ``period_s``: sample timer period; ``clock_hz``: CPU clock.  Each is refused
+    outside the ranges above with a :class:`emulator.errors.ConfigError`.
     """
     clock_hz: float = 8e6
     period_s: float = 0.015
@@ -31,13 +54,17 @@ class BoardConfig:
     dac_bits: int = 12
 
     def __post_init__(self):
-        positive("clock_hz", self.clock_hz)
-        positive("period_s", self.period_s)
-        require(isinstance(self.counts_per_turn, (int, np.integer)) and self.counts_per_turn > 0,
-                "counts_per_turn", "an integer > 0", self.counts_per_turn)
-        positive("gear", self.gear)
-        positive("dac_volts", self.dac_volts)
-        require(self.dac_bits in (8, 10, 12, 14, 16), "dac_bits", "one of 8, 10, 12, 14, 16", self.dac_bits)
+        within("clock_hz", self.clock_hz, *CLOCK_HZ_RANGE, "Hz")
+        within("period_s", self.period_s, *PERIOD_S_RANGE, "s")
+        within("gear", self.gear, *GEAR_RANGE)
+        integer_within("counts_per_turn", self.counts_per_turn, MIN_COUNTS_PER_TURN,
+                       int(2**31 // self.gear))
+        within("dac_volts", self.dac_volts, *DAC_VOLTS_RANGE, "V")
+        require(self.dac_bits in DAC_BITS, "dac_bits", f"one of {', '.join(map(str, DAC_BITS))}",
+                self.dac_bits)
+        # implied by the two lower bounds; kept so that a change of range cannot divide by 0
+        require(self.budget_cycles >= 1, "clock_hz * period_s", "at least one clock cycle per period",
+                self.clock_hz * self.period_s)
 
     @property
     def budget_cycles(self) -> int:

@@ -1,17 +1,67 @@
-"""One configuration object for a run: the arm, the board, the firmware, the scenario."""
+"""One configuration object for a run: the arm, the board, the firmware, the scenario.
+
+Validated at the door: each field on its own in its class, and in :class:`Config` what
+needs two of them (a payload the drives can hold, a trace that fits memory).
+"""
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 
 import numpy as np
 
 from emulator.errors import ConfigError, nonnegative, positive, require
 from emulator.formats import IDS
-from emulator.peripherals import BoardConfig
+from emulator.peripherals import PERIOD_S_RANGE, BoardConfig
 from firmware.config import FirmwareConfig
-from hostsim.arm_params import ArmParams
+from hostsim.arm_params import ArmParams, gravity_coefficients_k
+
+__all__ = ["Scenario", "Config", "DEFAULT_ARITH", "holding_payload_kg", "PROBE_COLUMNS",
+           "TRACE_BYTES_PER_SAMPLE", "TRACE_LIMIT_BYTES", "ADDRESS_SPACE_BYTES",
+           "LONGEST_RUN_S"]
 
 DEFAULT_ARITH = "ffp"    # the board's own REAL: Motorola Fast Floating Point
+
+# Upper bound of the memory a run holds per sample: the loop's output columns (4 plant
+# states, 2 counts, 2 codes, cycles, t, ticks) and its probes, each kept as a float64 and an
+# int64 word (hostsim.simulate.PROBES has 15; 20 leaves room), all 8 bytes; then as much
+# again for the Trace built from them (decoded probes, stacked pairs, error, volts).
+PROBE_COLUMNS = 20
+TRACE_BYTES_PER_SAMPLE = 2 * 8 * (11 + 2 * PROBE_COLUMNS)
+# A fixed limit, not a share of the memory found, so that a configuration is accepted or
+# refused alike on every machine: a third of this project's 24-GiB machines, which several
+# processes share (27 h of simulated time at 15 ms).
+TRACE_LIMIT_BYTES = 8 * 2**30
+# The longest run any configuration allows (the most samples at the longest period): a
+# payload change later than this can land in no run.
+LONGEST_RUN_S = (TRACE_LIMIT_BYTES // TRACE_BYTES_PER_SAMPLE) * PERIOD_S_RANGE[1]
+# The 68000's 24-bit address bus: every ROM table must fit in 16 MiB.
+ADDRESS_SPACE_BYTES = 2**24
+
+
+def _size(n_bytes: float) -> str:
+    for unit, scale in (("TiB", 2**40), ("GiB", 2**30), ("MiB", 2**20), ("KiB", 2**10)):
+        if n_bytes >= scale:
+            return f"{n_bytes / scale:.3g} {unit}"
+    return f"{n_bytes:.0f} B"
+
+
+def holding_payload_kg(arm: ArmParams, board: BoardConfig) -> float:
+    """The largest tip payload whose gravity torque the drives can hold at full D/A voltage.
+
+    With the arm stretched out horizontally the joints carry the most gravity torque,
+    ``G = (g1 + g2, g2)`` (:func:`hostsim.arm_params.gravity_coefficients_k`); at rest a drive
+    needs ``v_i = h3_i G_i`` volts (Eqs. 43-44), at most ``board.dac_volts``.  G is linear in
+    the payload, so its slope is the difference of two evaluations.
+    """
+    def torques(kg):
+        g1, g2 = gravity_coefficients_k(arm.with_payload(kg).as_array())
+        return np.array([g1 + g2, g2])
+
+    empty = torques(0.0)
+    per_kg = torques(1.0) - empty
+    limits = (board.dac_volts / np.asarray(arm.h3) - empty) / per_kg
+    return max(0.0, float(limits.min()))
 
 
 @dataclass(frozen=True)
@@ -43,7 +93,10 @@ class Scenario:
                 t, kg = change
             except (TypeError, ValueError):
                 raise ConfigError(f"payload_changes[{i}]", "a pair (time_s, kg)", change) from None
-            changes.append((nonnegative(f"payload_changes[{i}].time_s", t),
+            require(nonnegative(f"payload_changes[{i}].time_s", t) <= LONGEST_RUN_S,
+                    f"payload_changes[{i}].time_s",
+                    f"from 0 to {LONGEST_RUN_S:.3g} s (the longest run allowed)", t)
+            changes.append((float(t),
                             nonnegative(f"payload_changes[{i}].kg", kg)))
         require(all(a[0] <= b[0] for a, b in zip(changes, changes[1:])), "payload_changes",
                 "in order of time", self.payload_changes)
@@ -56,6 +109,8 @@ class Scenario:
                 "two angles within ±3.2 rad", self.initial_offset)
         require(isinstance(self.substeps, (int, np.integer)) and 1 <= self.substeps <= 10000,
                 "substeps", "an integer from 1 to 10000", self.substeps)
+        require(bool(np.all(d[:, 2] >= 0)), "disturbance omega", "a frequency >= 0 rad/s",
+                self.disturbance)
         nonnegative("transient_s", self.transient_s)
         require(self.arith in IDS, "arith", f"one of {', '.join(IDS)}", self.arith)
 
@@ -73,3 +128,34 @@ class Config:
                            ("firmware", FirmwareConfig), ("scenario", Scenario)):
             require(isinstance(getattr(self, name), kind), name, f"a {kind.__name__}",
                     type(getattr(self, name)).__name__)
+        sc = self.scenario
+        limit = holding_payload_kg(self.arm, self.board)
+        for name, kg in [("payload_kg", sc.payload_kg)] + [
+                (f"payload_changes[{i}].kg", c[1]) for i, c in enumerate(sc.payload_changes)]:
+            require(kg <= limit, name,
+                    f"from 0 to {limit:.1f} kg (beyond, the drives cannot hold the arm "
+                    f"against gravity at ±{self.board.dac_volts:g} V)", kg)
+        if self.firmware.trajectory_table:
+            # firmware.trajectory.desired_from_rom: 6 tables of one 32-bit REAL per tick
+            ticks = math.floor(self.firmware.trajectory.duration / self.board.period_s + 1e-9) + 1
+            require(6 * 4 * ticks <= ADDRESS_SPACE_BYTES, "trajectory.times / period_s",
+                    f"a ROM trajectory of at most {ADDRESS_SPACE_BYTES // 24:,} ticks "
+                    f"(6 tables of 32-bit words in the 68000's 16 MiB)", f"{ticks:,} ticks")
+        require(self.n_samples() >= 1, "duration_s",
+                f"at least one sample period ({self.board.period_s:g} s)", sc.duration_s)
+        need = self.trace_bytes()
+        if need > TRACE_LIMIT_BYTES:
+            most = TRACE_LIMIT_BYTES // TRACE_BYTES_PER_SAMPLE
+            raise ConfigError(
+                "duration_s / period_s",
+                f"at most {most:,} samples ({_size(TRACE_LIMIT_BYTES)} of trace at "
+                f"{TRACE_BYTES_PER_SAMPLE} B a sample); this run would need "
+                f"{self.n_samples():,} samples, {_size(need)}")
+
+    def n_samples(self) -> int:
+        """Timer ticks in the run: the most samples its trace can hold (overruns take fewer)."""
+        return int(math.ceil(self.scenario.duration_s / self.board.period_s - 1e-9))
+
+    def trace_bytes(self) -> int:
+        """Upper bound of the memory the run's trace takes (see ``TRACE_BYTES_PER_SAMPLE``)."""
+        return self.n_samples() * TRACE_BYTES_PER_SAMPLE

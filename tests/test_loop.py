@@ -85,13 +85,14 @@ def test_run_json_has_the_documented_keys(capsys):
     assert len(s["max_error_rad"]) == 2 and s["payload_kg"] == 2.0
 
 
-def test_unwritable_trace_says_so_and_fails(tmp_path, capsys):
+def test_unwritable_trace_folder_is_refused_before_the_run(tmp_path, capsys):
     blocker = tmp_path / "file"
     blocker.write_text("x")
-    assert main(["run", "--duration", "0.5", "--out", str(blocker / "sub")]) == 1
+    assert main(["run", "--duration", "0.5", "--out", str(blocker / "sub")]) == 2
     cap = capsys.readouterr()
-    assert "cannot write the trace" in cap.err
-    assert "joint 1" in cap.out        # the summary computed is still printed
+    err = cap.err.strip().splitlines()
+    assert len(err) == 1 and "--out" in err[0] and "Not a directory" in err[0]
+    assert cap.out == ""               # refused before the simulation, nothing to print
 
 
 def test_arm_started_off_home_is_seen_where_it_is():

@@ -11,6 +11,9 @@ import time
 
 from emulator.formats import IDS
 
+# best of N: past a hundred or so the best time no longer improves on a shared machine
+MAX_REPEATS = 1000
+
 
 def realtime_factor(arith: str, duration_s: float, repeats: int) -> tuple[float, float, int]:
     """(simulated seconds per wall second, best wall time of one run, samples), JIT excluded.
@@ -56,9 +59,9 @@ def _available(name):
 
 
 def main(args) -> int:
-    from emulator.errors import positive, require
-    positive("duration", args.duration)
-    require(args.repeats >= 1, "repeats", "an integer >= 1", args.repeats)
+    from emulator.errors import integer_within, positive
+    positive("--duration", args.duration)          # the upper bound: the trace's memory (Config)
+    integer_within("--repeats", args.repeats, 1, MAX_REPEATS)
     names = args.arith or [n for n in IDS if _available(n)]
     rows = {}
     for name in names:

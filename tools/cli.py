@@ -1,18 +1,11 @@
-"""The ``smc68k`` command line."""
+"""The ``smc68k`` command line: the paper's sliding-mode controller on an emulated 8 MHz MC68000."""
 from __future__ import annotations
 
-import argparse
 import sys
 
 from emulator.errors import ConfigError
 
-
-class _Parser(argparse.ArgumentParser):
-    """argparse that reports a bad option in one line, exit status 2."""
-
-    def error(self, message):
-        sys.stderr.write(f"{self.prog}: error: {message}\n")
-        raise SystemExit(2)
+__all__ = ["main", "version", "PASSTHROUGH"]
 
 
 # commands with their own option parsers: (module, help)
@@ -27,25 +20,53 @@ PASSTHROUGH = {
 }
 
 
-def main(argv=None) -> int:
-    import importlib
+def version() -> str:
+    """The installed package's version (pyproject.toml is its one source)."""
+    from importlib.metadata import PackageNotFoundError, version as installed
+    try:
+        return installed("smc68k")
+    except PackageNotFoundError:
+        return "unknown (not installed: pip install -e .)"
 
+
+def _parser():
     from tools import commands
+    from tools.options import OneLineParser
 
-    argv = list(sys.argv[1:] if argv is None else argv)
-    if argv and argv[0] in PASSTHROUGH:
-        return importlib.import_module(PASSTHROUGH[argv[0]][0]).main(argv[1:])
-    parser = _Parser(prog="smc68k", description=__doc__)
-    sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
+    parser = OneLineParser(prog="smc68k", description=__doc__)
+    parser.add_argument("--version", action="version", version=f"smc68k {version()}")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=OneLineParser)
     for name, (help_text, add_args, _) in commands.COMMANDS.items():
         add_args(sub.add_parser(name, help=help_text, description=help_text))
     for name, (_, help_text) in PASSTHROUGH.items():
         sub.add_parser(name, help=help_text, add_help=False)
+    return parser
+
+
+def main(argv=None) -> int:
+    import importlib
+
+    from tools import commands
+    from tools.options import for_the_command_line, join_negative_values
+
+    argv = join_negative_values(sys.argv[1:] if argv is None else argv)
+    if argv and argv[0] in PASSTHROUGH:
+        try:
+            return importlib.import_module(PASSTHROUGH[argv[0]][0]).main(argv[1:])
+        except ConfigError as exc:        # one that the command's own parser let through
+            sys.stderr.write(f"smc68k {argv[0]}: error: {for_the_command_line(exc)}\n")
+            return 2
+    parser = _parser()
     args = parser.parse_args(argv)
+    if args.command is None:
+        # no command is a usage error (exit 2, like any other), but one that a person
+        # mends with the list of commands: the whole help, on stderr
+        parser.print_help(sys.stderr)
+        return 2
     try:
         return commands.COMMANDS[args.command][2](args)
     except ConfigError as exc:
-        sys.stderr.write(f"smc68k {args.command}: error: {exc}\n")
+        sys.stderr.write(f"smc68k {args.command}: error: {for_the_command_line(exc)}\n")
         return 2
 
 

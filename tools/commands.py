@@ -5,8 +5,23 @@ import os
 import sys
 from dataclasses import replace
 
-from tools.options import add_config_args, config_from_args
+from tools.options import add_config_args, config_from_args, refuse
 from tools.report import FORMATS, Report, Table
+
+__all__ = ["COMMANDS", "warn"]
+
+
+def warn(command: str, cfgs) -> None:
+    """Write each warning of :func:`hostsim.checks.config_warnings` for ``cfgs`` once."""
+    from hostsim.checks import config_warnings
+    for text in dict.fromkeys(w for cfg in cfgs for w in config_warnings(cfg)):
+        sys.stderr.write(f"smc68k {command}: warning: {text}\n")
+
+
+def _checked_config(command, args):
+    cfg = config_from_args(args)
+    warn(command, [cfg])
+    return cfg
 
 
 def _summary_report(summary) -> Report:
@@ -38,15 +53,44 @@ def _write_outputs(trace, out_dir) -> list:
 
 
 def _run_args(p):
+    from hostsim.verdict import Thresholds
     add_config_args(p)
     p.add_argument("--out", metavar="DIR", help="write trace.npz and the figures here")
-    p.add_argument("--json", action="store_true", help="print the summary as one JSON object")
+    p.add_argument("--json", action="store_true",
+                   help="print the summary, with its verdict, as one JSON object")
+    v = p.add_argument_group("verdict (in --json; the exit status with --check)")
+    v.add_argument("--check", action="store_true",
+                   help="exit 1 when the verdict fails (divergence, tracking, saturation, "
+                        "overruns), 0 when it passes")
+    v.add_argument("--max-error", type=float, default=Thresholds.max_error_rad, metavar="RAD",
+                   help="largest max |e| after the transient (default %(default)s rad)")
+    v.add_argument("--max-saturation", type=float, default=Thresholds.max_saturation_share,
+                   metavar="SHARE",
+                   help="largest share of samples at a D/A limit, per joint (default %(default)s)")
+    v.add_argument("--max-overruns", type=int, default=Thresholds.max_overruns, metavar="N",
+                   help="most steps longer than the period (default %(default)s)")
 
 
 def _run(args) -> int:
     from hostsim.simulate import simulate
-    trace = simulate(config_from_args(args))
-    report = _summary_report(trace.summary())
+    from hostsim.verdict import Thresholds, verdict
+    from tools.paths import writable_dir
+    thresholds = Thresholds(max_error_rad=args.max_error,
+                            max_saturation_share=args.max_saturation,
+                            max_overruns=args.max_overruns)
+    cfg = config_from_args(args)
+    if args.out:
+        writable_dir(args.out, "--out")
+    warn("run", [cfg])
+    trace = simulate(cfg)
+    summary = trace.summary()
+    judged = verdict(summary, thresholds)
+    report = _summary_report(summary)
+    if args.json:
+        report.data["verdict"] = judged
+    elif not judged["ok"]:
+        report.notes.append("verdict: FAILED " + ", ".join(
+            f"{name} ({_shown(judged['checks'][name])})" for name in judged["failed"]))
     status = 0
     if args.out:
         try:
@@ -58,11 +102,22 @@ def _run(args) -> int:
     if trace.status != "ok":
         sys.stderr.write(f"smc68k run: {trace.status}\n")
         status = 1
+    if args.check:
+        status = max(status, 0 if judged["ok"] else 1)
     return status
 
 
+def _shown(check) -> str:
+    value = check["value"]
+    if isinstance(value, float):
+        value = f"{value:.3g}"
+    return f"{value}, limit {check['limit']}"
+
+
 def _figures_args(p):
-    add_config_args(p)
+    add_config_args(p, payload=False)
+    refuse(p, ("--no-load", "--payload", "--payload-change"),
+           "figures always draws the paper's two runs, with the 2-kg load and without")
     p.add_argument("--out", metavar="DIR", default="figures", help="folder (default %(default)s)")
 
 
@@ -70,11 +125,13 @@ def _figures(args) -> int:
     """Figs. 4-9: the run with the 2-kg load and without."""
     from hostsim.simulate import simulate
     from tools import plots
+    from tools.paths import writable_dir
     cfg = config_from_args(args)
-    loaded = simulate(replace(cfg, scenario=replace(cfg.scenario, payload_kg=2.0)))
-    unloaded = simulate(replace(cfg, scenario=replace(cfg.scenario, payload_kg=0.0)))
+    runs = [replace(cfg, scenario=replace(cfg.scenario, payload_kg=kg)) for kg in (2.0, 0.0)]
+    writable_dir(args.out, "--out")
+    warn("figures", runs)
+    loaded, unloaded = (simulate(c) for c in runs)
     try:
-        os.makedirs(args.out, exist_ok=True)
         for path in plots.paper_figures(loaded, unloaded, args.out):
             print(path)
     except OSError as exc:
@@ -91,20 +148,26 @@ def _budget_args(p):
 def _budget(args) -> int:
     """Exit 0 when the static worst case fits the period, 1 when it does not."""
     from tools.budget import budget_report
-    report = budget_report(config_from_args(args))
+    report = budget_report(_checked_config("budget", args))
     print(report.render(args.format))
     return 0 if report.data["fits"] else 1
 
 
 def _listing(args) -> int:
     from tools.budget import listing_report
-    print(listing_report(config_from_args(args)).render(args.format))
+    print(listing_report(_checked_config("listing", args)).render(args.format))
     return 0
+
+
+def _compare_args(p):
+    add_config_args(p, arith=False)
+    refuse(p, ("--arith",), "compare runs every number format (float64, ffp, ieee32)")
+    p.add_argument("--format", choices=FORMATS, default="text", help="report format")
 
 
 def _compare(args) -> int:
     from tools.compare import compare_report
-    print(compare_report(config_from_args(args)).render(args.format))
+    print(compare_report(_checked_config("compare", args)).render(args.format))
     return 0
 
 
@@ -127,7 +190,7 @@ COMMANDS = {
     "listing": ("the program with each operation's cycles, grouped by firmware line",
                 _budget_args, _listing),
     "compare": ("float64, ffp and ieee32 side by side: tracking, D/A codes, cycles, fit",
-                _budget_args, _compare),
+                _compare_args, _compare),
     "bench": ("real-time factor of the loop per format and the warm `smc68k run` time",
               _bench_args, _bench),
 }

@@ -1,14 +1,45 @@
-"""Command-line options shared by the commands, turned into one :class:`hostsim.config.Config`."""
+"""Command-line options, in groups a command takes only if it uses them, turned into one
+:class:`hostsim.config.Config`.
+
+Groups: ``--arith``; the payload (``--no-load``, ``--payload``, ``--payload-change``);
+the rest of the scenario; the board; the controller (Table IV).  A command that does not
+use an option either does not offer it or refuses it with one line saying why
+(:func:`refuse`).  A :class:`ConfigError` raised by the configuration names the field;
+:func:`for_the_command_line` renames it to the option.
+"""
 from __future__ import annotations
 
+import argparse
+import re
+import sys
 from dataclasses import replace
 
-from emulator.errors import ConfigError
+from emulator.errors import ConfigError, within
 from emulator.formats import IDS
 from emulator.peripherals import BoardConfig
 from firmware.config import SWITCHING_LAWS, FirmwareConfig, Trajectory434
 from hostsim.arm_params import ArmParams
 from hostsim.config import DEFAULT_ARITH, Config, Scenario
+
+__all__ = ["OneLineParser", "add_arith_arg", "add_payload_args", "add_scenario_args", "add_board_args",
+           "add_firmware_args", "add_config_args", "refuse", "config_from_args",
+           "join_negative_values", "option_name", "for_the_command_line", "FIRMWARE_RANGES"]
+
+# Ranges of the controller's numbers (firmware.config checks only that they are > 0).
+# σs = Λ (1/s) and σd = Kd: a time constant of 1000 s to 0.1 ms, far past the sample rate
+# either way; δ, β̂: from a millionth to a million of Table IV's order of magnitude (1),
+# inside the 68000 formats' range with room for the products the law forms.
+FIRMWARE_RANGES = {"sigma_s": (1e-3, 1e4), "sigma_d": (1e-3, 1e4), "delta": (1e-6, 1e6),
+                   "beta_hat": (1e-6, 1e6), "segment_times": (1e-3, 1e4)}
+
+# config field (before any [i] or .sub) -> the option that sets it
+_OPTIONS = {"arith": "--arith", "payload_kg": "--payload", "payload_changes": "--payload-change",
+            "disturbance": "--disturbance", "duration_s": "--duration", "substeps": "--substeps",
+            "period_s": "--period", "clock_hz": "--clock-hz", "counts_per_turn": "--counts-per-turn",
+            "sigma_s": "--sigma-s", "sigma_d": "--sigma-d", "delta": "--delta",
+            "beta_hat": "--beta", "switching": "--switching", "trajectory.times": "--segment-times",
+            "max_error_rad": "--max-error", "max_saturation_share": "--max-saturation",
+            "max_overruns": "--max-overruns"}
 
 
 def _triple(text):
@@ -16,10 +47,6 @@ def _triple(text):
     if len(parts) == 1:
         parts = parts * 3
     return tuple(parts)
-
-
-def _pair(text):
-    return tuple(float(x) for x in text.split(","))
 
 
 def _six(text):
@@ -39,16 +66,83 @@ _triple.__name__ = "list of one or three comma-separated numbers"
 _six.__name__ = "list of six comma-separated numbers (O1,A1,W1,O2,A2,W2)"
 _change.__name__ = "T:KG pair"
 
+_VALUE = re.compile(r"-(\d|\.\d|inf|nan)", re.IGNORECASE)
 
-def add_config_args(p, arith_default=DEFAULT_ARITH, duration=True):
-    g = p.add_argument_group("scenario")
-    g.add_argument("--arith", default=arith_default, choices=tuple(IDS),
-                   help=f"number format the firmware computes in (default {arith_default})")
+
+def join_negative_values(argv):
+    """``["--clock-hz", "-8e6"]`` -> ``["--clock-hz=-8e6"]``.
+
+    argparse takes a word that starts with ``-`` for an option unless it looks like a
+    plain negative integer or decimal, so ``-8e6``, ``-inf`` or ``-1,2,3`` would get
+    "expected one argument"; joined to their option they reach the range checks.
+    """
+    out = []
+    for word in argv:
+        if out and _VALUE.match(word) and out[-1].startswith("--") and "=" not in out[-1]:
+            out[-1] = f"{out[-1]}={word}"
+        else:
+            out.append(word)
+    return out
+
+
+def option_name(name: str) -> str:
+    """The option for a config field name such as ``delta[0]`` or ``payload_changes[1].kg``."""
+    parts = [p.strip() for p in name.split("/")]
+    named = []
+    for part in parts:
+        base = re.split(r"\[", part)[0]
+        named.append(_OPTIONS.get(base, _OPTIONS.get(base.split(".")[0])))
+    if any(n is None for n in named):
+        return name
+    return f"{' / '.join(named)} ({name})"
+
+
+def for_the_command_line(exc: ConfigError) -> ConfigError:
+    """The same error, its parameter named as the option that sets it."""
+    return ConfigError(option_name(exc.name), exc.allowed, exc.got)
+
+
+class OneLineParser(argparse.ArgumentParser):
+    """argparse that reports a bad option in one line (no usage block), exit status 2."""
+
+    def error(self, message):
+        sys.stderr.write(f"{self.prog}: error: {message}\n")
+        raise SystemExit(2)
+
+
+class _Refused(argparse.Action):
+    """An option the command does not use: one line saying why, exit status 2."""
+
+    def __init__(self, option_strings, dest, reason="", **kwargs):
+        self.reason = reason
+        super().__init__(option_strings, dest, nargs="?", help=argparse.SUPPRESS, **kwargs)
+
+    def __call__(self, parser, namespace, values, option_string=None):
+        parser.error(f"{option_string}: not used by this command: {self.reason}")
+
+
+def refuse(p, options, reason: str) -> None:
+    """Make ``p`` refuse each of ``options`` with ``reason`` (hidden from its help)."""
+    for option in options:
+        p.add_argument(option, action=_Refused, reason=reason, dest=f"refused_{option}")
+
+
+def add_arith_arg(p, default=DEFAULT_ARITH):
+    p.add_argument("--arith", default=default, choices=tuple(IDS),
+                   help=f"number format the firmware computes in (default {default})")
+
+
+def add_payload_args(p):
+    g = p.add_argument_group("payload")
     load = g.add_mutually_exclusive_group()
     load.add_argument("--no-load", action="store_true", help="run without the 2-kg payload")
     load.add_argument("--payload", type=float, metavar="KG", help="payload at the tip (default 2)")
     g.add_argument("--payload-change", type=_change, action="append", default=[], metavar="T:KG",
                    help="change the payload to KG at time T (repeatable)")
+
+
+def add_scenario_args(p, duration=True):
+    g = p.add_argument_group("scenario")
     g.add_argument("--disturbance", type=_six, metavar="O1,A1,W1,O2,A2,W2",
                    default=Scenario.disturbance,
                    help="torque disturbance u_r (Eq. 21) per joint: offset N m, amplitude N m, "
@@ -58,6 +152,9 @@ def add_config_args(p, arith_default=DEFAULT_ARITH, duration=True):
                        help="simulated time (default %(default)s s)")
     g.add_argument("--substeps", type=int, default=Scenario.substeps,
                    help="RK4 steps per sample period (default %(default)s)")
+
+
+def add_board_args(p):
     b = p.add_argument_group("board")
     b.add_argument("--period", type=float, default=BoardConfig.period_s, metavar="S",
                    help="sample period (default %(default)s s)")
@@ -65,6 +162,9 @@ def add_config_args(p, arith_default=DEFAULT_ARITH, duration=True):
                    help="CPU clock (default %(default)g Hz)")
     b.add_argument("--counts-per-turn", type=int, default=BoardConfig.counts_per_turn,
                    help="encoder counts per motor turn (default %(default)s)")
+
+
+def add_firmware_args(p):
     f = p.add_argument_group("controller (Table IV)")
     f.add_argument("--sigma-s", type=float, default=FirmwareConfig.sigma_s, help="Λ = σs I")
     f.add_argument("--sigma-d", type=float, default=FirmwareConfig.sigma_d, help="Kd = σd I")
@@ -84,16 +184,41 @@ def add_config_args(p, arith_default=DEFAULT_ARITH, duration=True):
                    help="4-3-4 segment durations (s)")
 
 
+def add_config_args(p, arith_default=DEFAULT_ARITH, duration=True, *, arith=True, payload=True):
+    """Every group; ``arith``, ``payload``, ``duration`` False leave that part out."""
+    if arith:
+        add_arith_arg(p.add_argument_group("number format"), arith_default)
+    if payload:
+        add_payload_args(p)
+    add_scenario_args(p, duration)
+    add_board_args(p)
+    add_firmware_args(p)
+
+
+def _firmware_in_range(args) -> None:
+    for name in ("sigma_s", "sigma_d"):
+        within(name, getattr(args, name), *FIRMWARE_RANGES[name])
+    for name, values in (("delta", args.delta), ("beta_hat", args.beta),
+                         ("trajectory.times", args.segment_times)):
+        lo, hi = FIRMWARE_RANGES["segment_times" if name.startswith("traj") else name]
+        for i, x in enumerate(values):
+            within(f"{name}[{i}]", x, lo, hi)
+
+
 def config_from_args(args) -> Config:
+    """The Config of the options a command took; the ones it does not offer keep the defaults."""
+    opt = lambda name, default: getattr(args, name, default)  # noqa: E731
     try:
-        payload = 0.0 if args.no_load else (2.0 if args.payload is None else args.payload)
-        scenario = Scenario(duration_s=getattr(args, "duration", Scenario.duration_s),
-                            payload_kg=payload,
-                            payload_changes=tuple(args.payload_change), substeps=args.substeps,
-                            disturbance=args.disturbance,
-                            arith=args.arith)
+        payload = 0.0 if opt("no_load", False) else opt("payload", None)
+        scenario = Scenario(duration_s=opt("duration", Scenario.duration_s),
+                            payload_kg=Scenario.payload_kg if payload is None else payload,
+                            payload_changes=tuple(opt("payload_change", ())),
+                            substeps=opt("substeps", Scenario.substeps),
+                            disturbance=opt("disturbance", Scenario.disturbance),
+                            arith=opt("arith", DEFAULT_ARITH))
         board = BoardConfig(clock_hz=args.clock_hz, period_s=args.period,
                             counts_per_turn=args.counts_per_turn)
+        _firmware_in_range(args)
         firmware = FirmwareConfig(sigma_s=args.sigma_s, sigma_d=args.sigma_d, delta=args.delta,
                                   beta_hat=args.beta, switching=args.switching,
                                   factored=args.factored,

@@ -27,7 +27,7 @@ from emulator.formats import ffp
 from emulator.formats.ffp import kernels as K
 from tools.report import FORMATS, Report, Table
 
-__all__ = ["main", "verify", "sources", "ROUTINES", "TYPICAL"]
+__all__ = ["main", "verify", "sources", "case_count", "ROUTINES", "TYPICAL", "MAX_SAMPLES"]
 
 RUNTIME = Path(__file__).resolve().parents[1] / "firmware" / "runtime" / "ffp"
 ROUTINES = ("add", "sub", "mul", "div", "cmp", "neg", "abs", "i2f", "f2i", "sincos")
@@ -51,6 +51,9 @@ TYPICAL = {
     "sincos": "x uniform in (-8, 8)",
 }
 M32 = 0xFFFFFFFF
+# 10^6 typical operands per routine: 1.5 x 10^6 cases each, about an hour for all ten at the
+# ISS's few thousand cases a second; the README's thorough check uses 30,000
+MAX_SAMPLES = 10**6
 _FILL = [0, 0, 0x22222222, 0x33333333, 0x44444444, 0x55555555, 0x66666666, 0x77777777]
 _AFILL = [0x00088880, 0x00099990, 0x000AAAA0, 0x000BBBB0, 0x000CCCC0, 0x000DDDD0, 0x000EEEE0]
 
@@ -196,8 +199,17 @@ def _on_68000(board, routine, a, b):
     return res, v, r.cycles, ccr_ok, clobbered
 
 
-def verify(samples: int = 2000, seed: int = 1, routines=ROUTINES, board=None) -> dict:
-    """Run the comparison; returns per-routine statistics and mismatch examples."""
+def case_count(samples: int, routines=ROUTINES) -> int:
+    """Cases :func:`verify` runs: per routine the typical, the uniform and the boundary ones."""
+    return sum(samples + samples // 2 + len(_boundary(r)) for r in routines)
+
+
+def verify(samples: int = 2000, seed: int = 1, routines=ROUTINES, board=None,
+           advance=None) -> dict:
+    """Run the comparison; returns per-routine statistics and mismatch examples.
+
+    ``advance(n)``, if given, is called after each case with n = 1 (a progress bar).
+    """
     if board is None:
         from emulator.iss import target, toolchain
         board = target.Board(toolchain.assemble([str(p) for p in sources()]))
@@ -241,6 +253,8 @@ def verify(samples: int = 2000, seed: int = 1, routines=ROUTINES, board=None) ->
             cyc_all.append(gc)
             if k < len(typical):
                 cyc_typ.append(gc)
+            if advance is not None:
+                advance(1)
         stats["mean"] = sum(cyc_typ) / len(cyc_typ) if cyc_typ else float("nan")
         stats["min"] = min(cyc_typ) if cyc_typ else 0
         stats["max"] = max(cyc_typ) if cyc_typ else 0
@@ -280,26 +294,46 @@ def report(results: dict, samples: int, seed: int) -> Report:
     return Report(title, data, [table, typical], notes)
 
 
+def _routines(text):
+    names = [r for r in text.split(",") if r]
+    if not names or any(r not in ROUTINES for r in names):
+        raise argparse.ArgumentTypeError(f"must be a comma-separated subset of "
+                                         f"{','.join(ROUTINES)} (got {text!r})")
+    return names
+
+
+def _samples(text):
+    try:
+        n = int(text)
+    except ValueError:
+        n = None
+    if n is None or not 1 <= n <= MAX_SAMPLES:
+        raise argparse.ArgumentTypeError(f"must be an integer from 1 to {MAX_SAMPLES:,} "
+                                         f"(got {text!r})")
+    return n
+
+
 def main(argv=None) -> int:
-    p = argparse.ArgumentParser(prog="smc68k verify-ffp", description=__doc__.split("\n")[0])
-    p.add_argument("--samples", type=int, default=2000, help="typical operands per routine")
+    from tools.options import OneLineParser, join_negative_values
+    from tools.progress import progress_bar
+
+    p = OneLineParser(prog="smc68k verify-ffp", description=__doc__.split("\n")[0])
+    p.add_argument("--samples", type=_samples, default=2000,
+                   help=f"typical operands per routine (1 to {MAX_SAMPLES:,}; default %(default)s)")
     p.add_argument("--seed", type=int, default=1)
-    p.add_argument("--routines", default=",".join(ROUTINES),
+    p.add_argument("--routines", type=_routines, default=list(ROUTINES),
                    help="comma-separated subset of " + ",".join(ROUTINES))
     p.add_argument("--format", choices=FORMATS, default="text")
-    args = p.parse_args(argv)
-    routines = [r for r in args.routines.split(",") if r]
-    unknown = [r for r in routines if r not in ROUTINES]
-    if unknown or args.samples < 1:
-        sys.stderr.write(f"smc68k verify-ffp: error: --routines: one of {ROUTINES}; "
-                         f"--samples: >= 1 (got {unknown or args.samples})\n")
-        return 2
+    args = p.parse_args(join_negative_values(sys.argv[1:] if argv is None else argv))
+    routines = args.routines
     from emulator.iss import toolchain
     reason = toolchain.missing(libgcc=False)
     if reason:
         sys.stderr.write(f"smc68k verify-ffp: cannot run: {reason}\n")
         return 2
-    results = verify(args.samples, args.seed, routines)
+    with progress_bar(case_count(args.samples, routines), "verify-ffp",
+                      enabled=args.format == "text") as advance:
+        results = verify(args.samples, args.seed, routines, advance=advance)
     print(report(results, args.samples, args.seed).render(args.format))
     return 0 if mismatches(results) == 0 else 1
 

@@ -1,0 +1,111 @@
+"""What a valid configuration may still get wrong: warnings to show before a run.
+
+:class:`hostsim.config.Config` refuses what cannot run; these are runs that can, but
+whose numbers would mean something other than what they seem to (a payload change
+that never lands, a summary "after the transient" with no sample after it, a
+controller whose guarantee does not hold).  Each check is a small function of the
+Config; :func:`config_warnings` runs them all, so every command can show the same lines.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from firmware.trajectory import evaluate
+from hostsim.arm_params import rigid_body_parameters
+from hostsim.config import Config
+
+__all__ = ["config_warnings", "CHECKS", "PORT_WRAP_COUNTS"]
+
+# diff16 is exact while a joint moves less than 2^15 counts between two samples; the
+# warning comes at half that, since the arm may move faster than the desired path.
+PORT_WRAP_COUNTS = 2**14
+
+
+def _payload_changes_after_the_end(cfg: Config) -> list[str]:
+    n, period = cfg.n_samples(), cfg.board.period_s
+    out = []
+    for i, (t, kg) in enumerate(cfg.scenario.payload_changes):
+        if math.ceil(t / period - 1e-9) >= n:       # the tick it lands at (hostsim.simulate)
+            out.append(f"--payload-change {t:g}:{kg:g} comes after the last sample "
+                       f"(t = {(n - 1) * period:g} s): it never applies")
+    return out
+
+
+def _no_sample_after_the_transient(cfg: Config) -> list[str]:
+    sc = cfg.scenario
+    last = (cfg.n_samples() - 1) * cfg.board.period_s
+    if last < sc.transient_s:
+        return [f"--duration {sc.duration_s:g} s ends before the {sc.transient_s:g}-s transient: "
+                f"the 'after the transient' errors are over the whole run"]
+    return []
+
+
+def _encoder_resolution(cfg: Config) -> list[str]:
+    """One count, seen as speed over a period, against Eq. 36's boundary layer δ."""
+    b, fw = cfg.board, cfg.firmware
+    speed_quantum = 1.0 / (b.counts_per_rad * b.period_s)          # rad/s per count
+    delta = min(fw.delta)
+    if speed_quantum <= delta:
+        return []
+    need = math.ceil(2 * math.pi / (delta * b.period_s * b.gear))
+    return [f"--counts-per-turn {b.counts_per_turn}: one count is {speed_quantum:.3g} rad/s of "
+            f"the speed estimate, above the boundary layer δ = {delta:g} of Eq. 36, so the "
+            f"switching acts on count noise (use at least {need} at this period)"]
+
+
+def _encoder_port_wrap(cfg: Config) -> list[str]:
+    """The desired path's fastest motion per sample, in counts, against the 16-bit port."""
+    b, traj = cfg.board, cfg.firmware.trajectory
+    _, qd_dot, _ = evaluate(traj, np.linspace(0.0, traj.duration, 2001))
+    per_sample = float(np.max(np.abs(qd_dot))) * b.period_s * b.counts_per_rad
+    if per_sample < PORT_WRAP_COUNTS:
+        return []
+    return [f"--counts-per-turn {b.counts_per_turn}: the path moves up to {per_sample:,.0f} "
+            f"counts a sample, near the 16-bit port's wrap-safe 32,768: readings may be "
+            f"taken for a motion the other way"]
+
+
+def _eq37(cfg: Config) -> list[str]:
+    """Eq. 37 for each payload of the run, with the arm's rigid-body (α, β, η)."""
+    fw, sc = cfg.firmware, cfg.scenario
+    out = []
+    for kg in dict.fromkeys([sc.payload_kg] + [kg for _, kg in sc.payload_changes]):
+        abe = rigid_body_parameters(cfg.arm.with_payload(kg))
+        if fw.eq37_holds(abe):
+            continue
+        need = ", ".join(f"{(1 + d / e) * abs(a):.4g}"
+                         for d, e, a in zip(fw.delta, fw.epsilon, abe))
+        have = ", ".join(f"{b:g}" for b in fw.beta_hat)
+        out.append(f"Eq. 37 does not hold with a {kg:g}-kg payload: β̂ must be at least "
+                   f"({need}) for δ = {fw.delta}, ε = {fw.epsilon}; it is ({have}): the "
+                   f"sliding-mode guarantee does not cover this run")
+    return out
+
+
+def _disturbance(cfg: Config) -> list[str]:
+    d = np.asarray(cfg.scenario.disturbance, dtype=float)
+    out = []
+    nyquist = math.pi / cfg.board.period_s
+    for j in range(2):
+        offset, amplitude, omega = d[j]
+        full_scale = cfg.board.dac_volts / cfg.arm.h3[j]           # N m at ±full D/A (rest)
+        if abs(offset) + abs(amplitude) > full_scale:
+            out.append(f"--disturbance on joint {j + 1}: up to {abs(offset) + abs(amplitude):g} N m, "
+                       f"more than the {full_scale:.0f} N m its drive gives at "
+                       f"±{cfg.board.dac_volts:g} V: the run can only show saturation")
+        if amplitude and omega > nyquist:
+            out.append(f"--disturbance on joint {j + 1}: ω = {omega:g} rad/s is above the "
+                       f"sampling's Nyquist rate π/T = {nyquist:.0f} rad/s: the controller "
+                       f"sees it aliased")
+    return out
+
+
+CHECKS = (_payload_changes_after_the_end, _no_sample_after_the_transient, _encoder_resolution,
+          _encoder_port_wrap, _eq37, _disturbance)
+
+
+def config_warnings(cfg: Config) -> list[str]:
+    """Every warning for ``cfg``, one sentence each (empty for the paper's defaults)."""
+    return [text for check in CHECKS for text in check(cfg)]
