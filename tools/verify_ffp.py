@@ -324,7 +324,10 @@ def main(argv=None) -> int:
     p.add_argument("--routines", type=_routines, default=list(ROUTINES),
                    help="comma-separated subset of " + ",".join(ROUTINES))
     p.add_argument("--format", choices=FORMATS, default="text")
-    args = p.parse_args(join_negative_values(sys.argv[1:] if argv is None else argv))
+    try:
+        args = p.parse_args(join_negative_values(sys.argv[1:] if argv is None else argv))
+    except SystemExit as exc:          # a bad option (its line already written) or --help
+        return exc.code
     routines = args.routines
     from emulator.iss import toolchain
     reason = toolchain.missing(libgcc=False)
