@@ -25,8 +25,8 @@ DEFAULT_ARITH = "ffp"    # the board's own REAL: Motorola Fast Floating Point
 
 # Upper bound of the memory a run holds per sample: the loop's output columns (4 plant
 # states, 2 counts, 2 codes, cycles, t, ticks) and its probes, each kept as a float64 and an
-# int64 word (hostsim.simulate.PROBES has 15; 20 leaves room), all 8 bytes; then as much
-# again for the Trace built from them (decoded probes, stacked pairs, error, volts).
+# int64 word (the paper's law has 17; 20 leaves room; simulate checks a firmware with more
+# against its own count), all 8 bytes; then as much again for the Trace built from them.
 PROBE_COLUMNS = 20
 TRACE_BYTES_PER_SAMPLE = 2 * 8 * (11 + 2 * PROBE_COLUMNS)
 # A fixed limit, not a share of the memory found, so that a configuration is accepted or
@@ -163,6 +163,14 @@ class Config:
         """Timer ticks in the run: the most samples its trace can hold (overruns take fewer)."""
         return int(math.ceil(self.scenario.duration_s / self.board.period_s - 1e-9))
 
-    def trace_bytes(self) -> int:
+    def trace_bytes(self, n_probes: int = PROBE_COLUMNS) -> int:
         """Upper bound of the memory the run's trace takes (see ``TRACE_BYTES_PER_SAMPLE``)."""
-        return self.n_samples() * TRACE_BYTES_PER_SAMPLE
+        return self.n_samples() * 2 * 8 * (11 + 2 * max(n_probes, PROBE_COLUMNS))
+
+    def check_trace_memory(self, n_probes: int) -> None:
+        """Refuse a run whose firmware probes so many values that its trace exceeds the limit."""
+        need = self.trace_bytes(n_probes)
+        if need > TRACE_LIMIT_BYTES:
+            raise ConfigError("duration_s / period_s", f"a trace of at most "
+                              f"{_size(TRACE_LIMIT_BYTES)} ({n_probes} probes); this run would "
+                              f"need {self.n_samples():,} samples, {_size(need)}")

@@ -77,6 +77,7 @@ def simulate(config: Config | None = None, *, firmware=None, log_ranges: bool = 
     sc, board = cfg.scenario, cfg.board
     unit = formats.get(sc.arith)
     prog = program_for(cfg.firmware, board, unit.capabilities)
+    cfg.check_trace_memory(len(prog.probes))
     m = machine(prog, unit, ranges=log_ranges)
 
     real_names = [n for n, (kind, _) in prog.probes.items() if kind == "real"]
@@ -101,7 +102,7 @@ def simulate(config: Config | None = None, *, firmware=None, log_ranges: bool = 
                             float(board.dac_volts), float(board.period_s),
                             np.int64(board.budget_cycles), float(board.clock_hz),
                             np.int64(sc.substeps))
-    n_ticks = int(np.ceil(sc.duration_s / board.period_s - 1e-9))
+    n_ticks = cfg.n_samples()
     out = loop.new_outputs(n_ticks, len(real_names), len(int_names), unit.word_dtype)
     state = loop.new_state([home[0] + sc.initial_offset[0], home[1] + sc.initial_offset[1],
                             0.0, 0.0], [0.0, 0.0])             # power-up: 0 V until the first write

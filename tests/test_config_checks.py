@@ -36,14 +36,14 @@ def test_a_run_shorter_than_a_period_is_refused():
 
 # --- memory ---------------------------------------------------------------------------------
 def test_trace_bound_covers_what_a_run_holds():
-    from hostsim.simulate import PROBES, simulate
-    assert len(PROBES) <= PROBE_COLUMNS
+    from hostsim.simulate import simulate
     cfg = Config(scenario=Scenario(duration_s=0.3, arith="float64"))
     tr = simulate(cfg)
+    assert len(tr.program.probes) <= PROBE_COLUMNS
     held = sum(getattr(tr, k).nbytes for k in ("t", "ticks", "q", "qdot", "qd", "error",
-                                               "counts", "codes", "volts", "cycles", "s", "u",
-                                               "v", "varphi", "theta_fw", "omega_fw"))
-    assert tr.steps == cfg.n_samples() and held <= cfg.trace_bytes()
+                                               "counts", "codes", "volts", "cycles"))
+    held += sum(v.nbytes for v in tr.probes.values())
+    assert tr.steps == cfg.n_samples() and held <= cfg.trace_bytes(len(tr.program.probes))
 
 
 def test_a_trace_beyond_the_limit_is_refused_with_its_size():
