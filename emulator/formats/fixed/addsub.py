@@ -15,15 +15,16 @@ def sum_terms(x, ex, y, ey):
     """``x · 2^ex + y · 2^ey`` (``|x|, |y| <= 2^32``) in the funnel's form (see rounding).
 
     The coarser term (larger exponent) is kept exact.  The finer one is kept
-    exact down to 2^-2 and floor-shifted below that, its remainder becoming the
-    sticky bit: one jammed term, two bits below the rounding point, rounds
-    correctly.  When the coarse term aligned to the fine one would exceed
-    2^61 the sum is beyond every word (it is at least 2^61 - 2^33 units of
-    2^-2) and is carried modulo 2^62 with the coarse term's sign.
+    exact down to 2^-1 and floor-shifted below that, its remainder kept apart
+    as the sticky bit: the sum's remainder is then that one term's, a fraction
+    in [0, 1) of 2^-1, all below the rounding point (and below one half).  When
+    the coarse term aligned to the fine one would exceed 2^61 the sum is beyond
+    every word (at least 2^61 - 2^33 units of 2^-1) and is carried modulo 2^62
+    with the coarse term's sign.
     """
     if ex < ey:
         x, ex, y, ey = y, ey, x, ex
-    ew = min(ex, -2)
+    ew = min(ex, -1)
     if ey < ew:
         y, sticky = floor_shift(y, ew - ey)
         e = ew
