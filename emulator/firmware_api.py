@@ -71,7 +71,9 @@ class FunctionFirmware:
 
 
 def is_firmware(obj) -> bool:
-    return isinstance(obj, Firmware) and callable(getattr(obj, "trace", None))
+    """True for an object of the firmware interface (not a class of one)."""
+    return (not isinstance(obj, type) and isinstance(obj, Firmware)
+            and callable(getattr(obj, "trace", None)))
 
 
 def load(spec: str):

@@ -5,6 +5,7 @@ import os
 import sys
 from dataclasses import replace
 
+from emulator.errors import ConfigError
 from tools.options import add_config_args, config_from_args, refuse
 from tools.report import FORMATS, Report, Table
 
@@ -33,13 +34,15 @@ def _summary_report(summary) -> Report:
                      summary["max_abs_volts"][k], summary["dac_saturations"][k],
                      summary["chattering_codes"][k]])
     cyc = summary["cycles"]
-    title = (f"smc68k run: payload {summary['payload_kg']:g} kg, arith {summary['arith']}, "
-             f"{summary['steps']} samples")
+    title = (f"smc68k run: firmware {summary['firmware']}, payload {summary['payload_kg']:g} kg, "
+             f"arith {summary['arith']}, {summary['steps']} samples")
     tables = [Table(f"tracking (after the first {summary['transient_s']:g} s / whole run)",
                     ["", "max |e| rad", "rms e rad", "max |e| (all)", "rms e (all)", "max |v| V",
                      "D/A saturations", "chattering codes/sample"], rows),
               Table("68000 time per step", ["cycles min", "mean", "max", "overruns"],
-                    [[cyc["min"], cyc["mean"], cyc["max"], summary["overruns"]]])]
+                    [[cyc["min"], cyc["mean"], cyc["max"], summary["overruns"]]]),
+              Table("exception events of the number format (counted per operation)",
+                    list(summary["exceptions"]), [list(summary["exceptions"].values())])]
     notes = [] if summary["status"] == "ok" else [f"STOPPED: {summary['status']}"]
     return Report(title, summary, tables, notes)
 
@@ -82,7 +85,7 @@ def _run(args) -> int:
     if args.out:
         writable_dir(args.out, "--out")
     warn("run", [cfg])
-    trace = simulate(cfg)
+    trace = _simulate(cfg, not args.json)
     summary = trace.summary()
     judged = verdict(summary, thresholds)
     report = _summary_report(summary)
@@ -105,6 +108,19 @@ def _run(args) -> int:
     if args.check:
         status = max(status, 0 if judged["ok"] else 1)
     return status
+
+
+def _simulate(cfg, show_progress: bool, **kw):
+    """simulate(cfg) with a progress bar on a terminal (long runs)."""
+    from hostsim.simulate import simulate
+    from tools.progress import progress_bar
+    with progress_bar(cfg.n_samples(), "simulate", enabled=show_progress) as advance:
+        done = [0]
+
+        def progress(n, total):
+            advance(n - done[0])
+            done[0] = n
+        return simulate(cfg, progress=progress, **kw)
 
 
 def _shown(check) -> str:
@@ -130,7 +146,7 @@ def _figures(args) -> int:
     runs = [replace(cfg, scenario=replace(cfg.scenario, payload_kg=kg)) for kg in (2.0, 0.0)]
     writable_dir(args.out, "--out")
     warn("figures", runs)
-    loaded, unloaded = (simulate(c) for c in runs)
+    loaded, unloaded = (_simulate(c, True) for c in runs)
     try:
         for path in plots.paper_figures(loaded, unloaded, args.out):
             print(path)
@@ -143,19 +159,52 @@ def _figures(args) -> int:
 def _budget_args(p):
     add_config_args(p)
     p.add_argument("--format", choices=FORMATS, default="text", help="report format")
+    p.add_argument("--trace", metavar="FILE",
+                   help="a saved run (smc68k run --out DIR writes DIR/trace.npz) instead of a "
+                        "fresh run of the options")
+
+
+def _listing_args(p):
+    _budget_args(p)
+    p.add_argument("--ranges", action="store_true",
+                   help="also every value's observed min and max over the run (range-logged)")
+
+
+def _saved_or_run(command, args):
+    """(config, trace): a fresh run's config, or the trace of ``--trace`` (then no other
+    scenario, board or controller option may be given: the file holds the run)."""
+    from hostsim.config import Config
+    from hostsim.trace import Trace
+    from tools.paths import readable_file
+    cfg = config_from_args(args)
+    if not args.trace:
+        warn(command, [cfg])
+        return cfg, None
+    if cfg != Config():
+        raise ConfigError("--trace", "given alone: the saved run holds its own configuration "
+                                     "(drop the scenario, board and controller options)",
+                          args.trace)
+    readable_file(args.trace, "--trace")
+    try:
+        return None, Trace.load(args.trace)
+    except (OSError, ValueError, KeyError) as exc:
+        raise ConfigError("--trace", "a trace saved by smc68k run --out (trace.npz)",
+                          f"{args.trace}: {exc}") from None
 
 
 def _budget(args) -> int:
     """Exit 0 when the static worst case fits the period, 1 when it does not."""
     from tools.budget import budget_report
-    report = budget_report(_checked_config("budget", args))
+    cfg, trace = _saved_or_run("budget", args)
+    report = budget_report(cfg, trace=trace)
     print(report.render(args.format))
     return 0 if report.data["fits"] else 1
 
 
 def _listing(args) -> int:
     from tools.budget import listing_report
-    print(listing_report(_checked_config("listing", args)).render(args.format))
+    cfg, trace = _saved_or_run("listing", args)
+    print(listing_report(cfg, trace=trace, ranges=args.ranges).render(args.format))
     return 0
 
 
@@ -188,7 +237,7 @@ COMMANDS = {
     "budget": ("timing budget: does a step fit the sample period at the clock, and where the "
                "cycles go (exit 1 if the worst case does not fit)", _budget_args, _budget),
     "listing": ("the program with each operation's cycles, grouped by firmware line",
-                _budget_args, _listing),
+                _listing_args, _listing),
     "compare": ("float64, ffp and ieee32 side by side: tracking, D/A codes, cycles, fit",
                 _compare_args, _compare),
     "bench": ("real-time factor of the loop per format and the warm `smc68k run` time",

@@ -39,7 +39,7 @@ _OPTIONS = {"arith": "--arith", "payload_kg": "--payload", "payload_changes": "-
             "sigma_s": "--sigma-s", "sigma_d": "--sigma-d", "delta": "--delta",
             "beta_hat": "--beta", "switching": "--switching", "trajectory.times": "--segment-times",
             "max_error_rad": "--max-error", "max_saturation_share": "--max-saturation",
-            "max_overruns": "--max-overruns"}
+            "max_overruns": "--max-overruns", "firmware": "--firmware"}
 
 
 def _triple(text):
@@ -130,6 +130,9 @@ def refuse(p, options, reason: str) -> None:
 def add_arith_arg(p, default=DEFAULT_ARITH):
     p.add_argument("--arith", default=default, choices=formats.names(),
                    help=f"number format the firmware computes in (default {default})")
+    p.add_argument("--costs", metavar="DIR",
+                   help="read the cost tables from DIR (written by `smc68k calibrate`) "
+                        "instead of the package's")
 
 
 def add_payload_args(p):
@@ -165,7 +168,11 @@ def add_board_args(p):
 
 
 def add_firmware_args(p):
-    f = p.add_argument_group("controller (Table IV)")
+    law = p.add_argument_group("firmware")
+    law.add_argument("--firmware", default="smc", metavar="LAW",
+                     help="the control law: smc (the paper's, default), pd (PD with gravity "
+                          "compensation), or MODULE:FUNCTION of your own (emulator.firmware_api)")
+    f = p.add_argument_group("controller (Table IV; --firmware smc)")
     f.add_argument("--sigma-s", type=float, default=FirmwareConfig.sigma_s, help="Λ = σs I")
     f.add_argument("--sigma-d", type=float, default=FirmwareConfig.sigma_d, help="Kd = σd I")
     f.add_argument("--delta", type=_triple, default=FirmwareConfig.delta, metavar="D[,D,D]",
@@ -205,6 +212,31 @@ def _firmware_in_range(args) -> None:
             within(f"{name}[{i}]", x, lo, hi)
 
 
+def _chosen_firmware(name, smc):
+    """The firmware of ``--firmware``; the Table IV options belong to ``smc`` only."""
+    import firmware as laws
+    if name == "smc":
+        return smc
+    if smc != FirmwareConfig():
+        changed = [f"--{f.replace('_', '-')}" for f in ("sigma_s", "sigma_d", "delta", "beta_hat",
+                                                       "switching", "factored", "trajectory_table",
+                                                       "speed_from_ticks", "trajectory")
+                   if getattr(smc, f) != getattr(FirmwareConfig(), f)]
+        raise ConfigError("--firmware", f"smc for the controller options {', '.join(changed)} "
+                                        f"(they set the paper's law)", name)
+    return laws.get(name)
+
+
+def _use_costs(directory):
+    import os
+
+    from emulator.costs import tables
+    if not os.path.isdir(directory):
+        raise ConfigError("--costs", "a directory of cost tables (smc68k calibrate --out DIR)",
+                          directory)
+    os.environ[tables.ENV] = str(directory)
+
+
 def config_from_args(args) -> Config:
     """The Config of the options a command took; the ones it does not offer keep the defaults."""
     opt = lambda name, default: getattr(args, name, default)  # noqa: E731
@@ -225,6 +257,9 @@ def config_from_args(args) -> Config:
                                   trajectory_table=args.trajectory_table,
                                   speed_from_ticks=args.speed_from_ticks,
                                   trajectory=replace(Trajectory434(), times=args.segment_times))
+        firmware = _chosen_firmware(opt("firmware", "smc"), firmware)
+        if opt("costs", None):
+            _use_costs(args.costs)
     except (TypeError, ValueError) as exc:
         if isinstance(exc, ConfigError):
             raise

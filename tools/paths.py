@@ -10,7 +10,7 @@ import tempfile
 
 from emulator.errors import ConfigError
 
-__all__ = ["writable_dir", "writable_file"]
+__all__ = ["writable_dir", "writable_file", "readable_file"]
 
 
 def writable_dir(path, option: str) -> str:
@@ -41,4 +41,12 @@ def writable_file(path, option: str) -> str:
     writable_dir(os.path.dirname(os.path.abspath(path)), option)
     if os.path.exists(path) and not os.access(path, os.W_OK):
         raise ConfigError(option, "a file that can be written", f"{path}: read-only")
+    return path
+
+
+def readable_file(path, option: str) -> str:
+    """Check that ``path`` is a file this user can read (an input of a command)."""
+    path = os.fspath(path)
+    if not os.path.isfile(path) or not os.access(path, os.R_OK):
+        raise ConfigError(option, "a file that exists and can be read", path)
     return path
