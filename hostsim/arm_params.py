@@ -17,7 +17,7 @@ from emulator.errors import ConfigError, nonnegative, positive
 __all__ = [
     "ArmParams", "rigid_body_parameters", "rigid_body_k", "gravity_coefficients_k",
     "P_I1", "P_I2", "P_M1", "P_M2", "P_L1", "P_L2", "P_LC1", "P_LC2", "P_MP", "P_G",
-    "P_H1", "P_H2", "P_H3", "P_GEAR", "P_FV", "P_FC", "P_SIZE",
+    "P_H1", "P_H2", "P_H3", "P_FV", "P_FC", "P_SIZE",
 ]
 
 # Layout of ArmParams.as_array(). Pair entries: index is joint 1, index + 1 is joint 2.
@@ -25,11 +25,10 @@ P_I1, P_I2, P_M1, P_M2 = 0, 1, 2, 3
 P_L1, P_L2, P_LC1, P_LC2 = 4, 5, 6, 7
 P_MP, P_G = 8, 9
 P_H1, P_H2, P_H3 = 10, 12, 14
-P_GEAR = 16
-P_FV, P_FC = 17, 19
-P_SIZE = 21
+P_FV, P_FC = 16, 18
+P_SIZE = 20
 
-_POSITIVE = ("I1", "I2", "m1", "m2", "L1", "L2", "lc1", "lc2", "g", "gear")
+_POSITIVE = ("I1", "I2", "m1", "m2", "L1", "L2", "lc1", "lc2", "g")
 _NONNEGATIVE = ("payload_kg",)
 _POSITIVE_PAIRS = ("h1", "h3")
 _NONNEGATIVE_PAIRS = ("h2", "viscous", "coulomb")
@@ -53,9 +52,11 @@ class ArmParams:
     Inertias ``I1, I2`` are about each link's centre of mass; ``lc1, lc2`` are the distances of
     the centres of mass from the joint axes. ``payload_kg`` is a point mass at the tip of link 2
     (the paper's removable 2-kg load). ``h1, h2, h3`` are the drive constants of Eqs. 43-44 per
-    joint; ``gear`` is the harmonic-drive ratio (motor turns per joint turn; the dynamics do not
-    use it, the h constants already refer to the joint). ``viscous`` (N m s/rad) and ``coulomb``
-    (N m) are joint friction, zero by default (the paper counts them in u_r of Eq. 21).
+    joint, already referred to the joint side of the harmonic drive, so the dynamics need no gear
+    ratio; the ratio's one use is the encoder scale (the encoder is on the motor shaft), and it
+    lives with that scale: ``emulator.peripherals.BoardConfig.gear``. ``viscous`` (N m s/rad)
+    and ``coulomb`` (N m) are joint friction, zero by default (the paper counts them in u_r of
+    Eq. 21).
     """
 
     I1: float = 0.09599
@@ -71,7 +72,6 @@ class ArmParams:
     h1: tuple = (0.042, 0.033)
     h2: tuple = (3.5, 3.04)
     h3: tuple = (0.027, 0.016)
-    gear: float = 60.0
     viscous: tuple = (0.0, 0.0)
     coulomb: tuple = (0.0, 0.0)
 
@@ -95,14 +95,14 @@ class ArmParams:
         p = np.empty(P_SIZE, dtype=np.float64)
         p[P_I1], p[P_I2], p[P_M1], p[P_M2] = self.I1, self.I2, self.m1, self.m2
         p[P_L1], p[P_L2], p[P_LC1], p[P_LC2] = self.L1, self.L2, self.lc1, self.lc2
-        p[P_MP], p[P_G], p[P_GEAR] = self.payload_kg, self.g, self.gear
+        p[P_MP], p[P_G] = self.payload_kg, self.g
         for base, pair in ((P_H1, self.h1), (P_H2, self.h2), (P_H3, self.h3),
                            (P_FV, self.viscous), (P_FC, self.coulomb)):
             p[base], p[base + 1] = pair
         return p
 
 
-assert len(fields(ArmParams)) == 16  # as_array covers every field
+assert len(fields(ArmParams)) == 15  # as_array covers every field
 
 
 @njit(cache=True)

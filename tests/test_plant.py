@@ -261,7 +261,7 @@ def test_determinism_identical_bits():
 
 # --- validation ---------------------------------------------------------------------------
 
-POSITIVE = ["I1", "I2", "m1", "m2", "L1", "L2", "lc1", "lc2", "g", "gear"]
+POSITIVE = ["I1", "I2", "m1", "m2", "L1", "L2", "lc1", "lc2", "g"]
 PAIRS_POSITIVE = ["h1", "h3"]
 PAIRS_NONNEGATIVE = ["h2", "viscous", "coulomb"]
 
@@ -316,8 +316,8 @@ def test_as_array_is_float64_and_round_trips():
     pr = ArmParams(viscous=(0.1, 0.2), coulomb=(0.3, 0.4))
     p = pr.as_array()
     assert p.dtype == np.float64 and p.shape == (ap.P_SIZE,)
-    assert (p[ap.P_I1], p[ap.P_M2], p[ap.P_LC2], p[ap.P_MP], p[ap.P_G], p[ap.P_GEAR]) == (
-        pr.I1, pr.m2, pr.lc2, pr.payload_kg, pr.g, pr.gear)
+    assert (p[ap.P_I1], p[ap.P_M2], p[ap.P_LC2], p[ap.P_MP], p[ap.P_G]) == (
+        pr.I1, pr.m2, pr.lc2, pr.payload_kg, pr.g)
     for base, value in ((ap.P_H1, pr.h1), (ap.P_H2, pr.h2), (ap.P_H3, pr.h3),
                         (ap.P_FV, pr.viscous), (ap.P_FC, pr.coulomb)):
         assert tuple(p[base:base + 2]) == value
@@ -342,3 +342,14 @@ def test_twolinkarm_rejects_bad_arguments():
         assert e.value.name == name
     with pytest.raises(ConfigError):
         arm.mass_matrix([0.0, 0.0, 0.0])
+
+
+def test_gear_ratio_has_one_place_the_encoder_scale():
+    """The dynamics are referred to the joint; the harmonic drive's ratio only scales the
+    motor-shaft encoder, so it is BoardConfig's alone (issue 11: two gears, one unused)."""
+    from emulator.peripherals import BoardConfig
+    assert "gear" not in {f.name for f in dataclasses.fields(ArmParams)}
+    with pytest.raises(TypeError):
+        ArmParams(gear=60.0)
+    board = BoardConfig(counts_per_turn=2000, gear=30.0)
+    assert board.counts_per_rad == 2000 * 30.0 / (2 * math.pi)
