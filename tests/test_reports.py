@@ -34,8 +34,8 @@ def test_figures_writes_the_papers_six(tmp_path, capsys):
     names = sorted(os.listdir(tmp_path))
     assert names == sorted(["fig4_desired.png", "fig5_errors_load.png", "fig6_control_load.png",
                             "fig7_sliding_load.png", "fig8_errors_noload.png",
-                            "fig9_control_noload.png"])
-    assert all((tmp_path / n).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" for n in names)
+                            "fig9_control_noload.png", "figures.json"])
+    assert all((tmp_path / n).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" for n in names[:-1])
 
 
 def test_every_kernel_is_cached_and_none_uses_fastmath():

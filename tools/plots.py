@@ -1,6 +1,16 @@
-"""Figures in the paper's layout (Figs. 4-9), drawn from traces."""
+"""Figures in the paper's layout (Figs. 4-9), drawn from traces, with their data beside them.
+
+Each figure is first its data (:func:`figure_data`: the arrays drawn, the labels, the title
+naming the number format, code profile and payload), then a PNG drawn from that data alone
+(:func:`draw`). The data of every PNG in a folder is written to ``figures.json`` there, keyed
+by the PNG's name, so a test can regenerate it from a fresh run and compare numbers, not
+pixels. Angles and errors are in rad (the summary's unit) with a degree axis beside them;
+the D/A output is a zero-order hold: a staircase that steps at each write instant
+``t_k + cycles / f_clk``, with the converter's full-scale limits.
+"""
 from __future__ import annotations
 
+import json
 import os
 
 import matplotlib
@@ -9,61 +19,195 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+__all__ = ["KINDS", "PAPER", "DATA_FILE", "DEFAULT_PROFILE", "figure_data", "draw",
+           "paper_figure_data", "write_data", "load_data", "desired", "errors", "control",
+           "sliding", "run_figures", "paper_figures"]
+
 JOINTS = ("joint 1", "joint 2")
+DATA_FILE = "figures.json"
+# Traces written before the trace's meta named a code profile all came from gcc's.
+DEFAULT_PROFILE = "gcc"
+
+# kind: (title, y label, panel labels, secondary axis in degrees)
+KINDS = {
+    "desired": ("Desired trajectories", "θd (rad)", JOINTS, True),
+    "errors": ("Tracking errors q − q_d", "error (rad)", JOINTS, True),
+    "control": ("Control inputs: D/A output", "v (V)", JOINTS, False),
+    "sliding": ("Sliding variables", "s (rad/s)", ("s1", "s2"), False),
+}
+# The paper's figures: PNG name -> (kind, run, figure number).
+PAPER = {
+    "fig4_desired.png": ("desired", "loaded", "Fig. 4"),
+    "fig5_errors_load.png": ("errors", "loaded", "Fig. 5"),
+    "fig6_control_load.png": ("control", "loaded", "Fig. 6"),
+    "fig7_sliding_load.png": ("sliding", "loaded", "Fig. 7"),
+    "fig8_errors_noload.png": ("errors", "unloaded", "Fig. 8"),
+    "fig9_control_noload.png": ("control", "unloaded", "Fig. 9"),
+}
+_RUN = {"desired.png": "desired", "errors.png": "errors", "control.png": "control",
+        "sliding.png": "sliding"}
 
 
-def _two_panel(t, y, ylabel, title, path, labels=JOINTS):
-    fig, axes = plt.subplots(2, 1, figsize=(7, 5), sharex=True)
+def _dac_full_scale(trace) -> float:
+    """The D/A full scale (V) of the run: the trace's meta, or from its codes and volts."""
+    if "dac_volts" in trace.meta:
+        return float(trace.meta["dac_volts"])
+    # volts = (code - mid) * full / mid exactly (emulator.peripherals.dac12_volts)
+    mid = (int(trace.meta["dac_max"]) + 1) // 2
+    off = trace.codes != mid
+    if not off.any():
+        raise ValueError("trace: no 'dac_volts' in its meta and no D/A code away from 0 V "
+                         "to infer the full scale from")
+    return float(np.median(trace.volts[off] * mid / (trace.codes[off] - mid)))
+
+
+def _shown(trace) -> dict:
+    meta = trace.meta
+    return {"arith": meta.get("arith"), "profile": meta.get("profile", DEFAULT_PROFILE),
+            "payload_kg": meta.get("payload_kg")}
+
+
+def _dac_staircase(trace):
+    """(x, y per joint) of the D/A output as held: each code from its write instant on.
+
+    Before the first write the converters hold the power-up mid code (0 V)."""
+    writes = trace.t + trace.cycles / float(trace.meta["clock_hz"])
+    volts = trace.volts
+    if len(writes) and writes[0] > trace.t[0]:
+        writes = np.concatenate([trace.t[:1], writes])
+        volts = np.concatenate([np.zeros((1, 2)), volts])
+    return writes, volts
+
+
+def figure_data(trace, kind: str, fig: str = "") -> dict:
+    """The data of one figure of ``trace``: what :func:`draw` draws, as plain lists.
+
+    Parameters
+    ----------
+    trace : hostsim.trace.Trace
+        The run (its ``meta`` names format, profile, payload, clock and D/A scale).
+    kind : str
+        One of :data:`KINDS`: ``desired``, ``errors``, ``control``, ``sliding``.
+    fig : str
+        The paper's figure number for the title (e.g. ``"Fig. 5"``), or empty.
+
+    Returns
+    -------
+    dict
+        ``title``, ``xlabel``, ``ylabel``, ``panels`` (labels), ``x`` (s), ``y`` (one list per
+        panel), ``drawstyle`` (``"steps-post"`` for the D/A's hold), ``limits`` (horizontal
+        lines: ±full scale for the D/A), ``degrees`` (a second axis in deg), ``shown``
+        (format, profile, payload).
+    """
+    if kind not in KINDS:
+        raise ValueError(f"kind: must be one of {', '.join(KINDS)} (got {kind!r})")
+    title, ylabel, panels, degrees = KINDS[kind]
+    shown = _shown(trace)
+    x, drawstyle, limits = trace.t, "default", []
+    if kind == "desired":
+        y = trace.qd
+    elif kind == "errors":
+        y = trace.error
+    elif kind == "sliding":
+        y = trace.s
+    else:
+        x, y = _dac_staircase(trace)
+        drawstyle = "steps-post"
+        full = _dac_full_scale(trace)
+        limits = [-full, full]
+    head = f"{title} ({fig})" if fig else title
+    return {
+        "title": (f"{head}\n{shown['arith']}, {shown['profile']} code profile, "
+                  f"payload {shown['payload_kg']:g} kg"),
+        "xlabel": "time (s)" + (": D/A writes at t_k + cycles/f_clk" if kind == "control" else ""),
+        "ylabel": ylabel, "panels": list(panels),
+        "x": np.asarray(x, float).tolist(),
+        "y": [np.asarray(y[:, j], float).tolist() for j in range(2)],
+        "drawstyle": drawstyle, "limits": limits, "degrees": degrees, "shown": shown,
+    }
+
+
+def _render(data):
+    fig, axes = plt.subplots(2, 1, figsize=(7, 5.4), sharex=True)
     for j, ax in enumerate(axes):
-        ax.plot(t, y[:, j], lw=1.0)
-        ax.set_ylabel(f"{labels[j]}\n{ylabel}")
+        ax.plot(data["x"], data["y"][j], lw=1.0, drawstyle=data["drawstyle"])
+        for level in data["limits"]:
+            ax.axhline(level, color="tab:red", ls="--", lw=0.8)
+        if data["limits"]:
+            top = max(abs(v) for v in data["limits"])
+            ax.text(0.99, 0.97, f"±{top:g} V full scale", transform=ax.transAxes,
+                    ha="right", va="top", fontsize=8, color="tab:red")
+        ax.set_ylabel(f"{data['panels'][j]}\n{data['ylabel']}")
+        if data["degrees"]:
+            ax.secondary_yaxis("right", functions=(np.degrees, np.radians)).set_ylabel("deg")
         ax.grid(alpha=0.3)
-    axes[-1].set_xlabel("time (s)")
-    axes[0].set_title(title)
+    axes[-1].set_xlabel(data["xlabel"])
+    axes[0].set_title(data["title"], fontsize=10)
     fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    return fig
+
+
+def draw(data: dict, path):
+    """Draw :func:`figure_data`'s ``data`` into the PNG ``path``; returns ``path``."""
+    fig = _render(data)
+    try:
+        fig.savefig(path, dpi=110)
+    finally:
+        plt.close(fig)
     return path
 
 
+def write_data(figures: dict, out_dir) -> str:
+    """Write ``{png name: figure data}`` to ``out_dir/figures.json``; returns its path."""
+    path = os.path.join(out_dir, DATA_FILE)
+    with open(path, "w") as f:
+        json.dump(figures, f, indent=1, sort_keys=True)
+        f.write("\n")
+    return path
+
+
+def load_data(path) -> dict:
+    """``{png name: figure data}`` from a ``figures.json``."""
+    with open(path) as f:
+        return json.load(f)
+
+
+def _draw_all(figures: dict, out_dir) -> list:
+    paths = [draw(data, os.path.join(out_dir, name)) for name, data in figures.items()]
+    return paths + [write_data(figures, out_dir)]
+
+
 def desired(trace, path):
-    """Fig. 4: desired trajectories (deg)."""
-    return _two_panel(trace.t, np.degrees(trace.qd), "θd (deg)", "Desired trajectories (Fig. 4)", path)
+    """Fig. 4: desired trajectories (rad)."""
+    return draw(figure_data(trace, "desired", "Fig. 4"), path)
 
 
 def errors(trace, path, fig="Fig. 5"):
-    """Figs. 5/8: tracking errors q − q_d (deg)."""
-    kg = trace.meta.get("payload_kg")
-    return _two_panel(trace.t, np.degrees(trace.error), "error (deg)",
-                      f"Tracking errors, payload {kg:g} kg ({fig})", path)
+    """Figs. 5/8: tracking errors q − q_d (rad, and deg on the right)."""
+    return draw(figure_data(trace, "errors", fig), path)
 
 
 def control(trace, path, fig="Fig. 6"):
-    """Figs. 6/9: control inputs, the D/A output voltages."""
-    kg = trace.meta.get("payload_kg")
-    return _two_panel(trace.t, trace.volts, "v (V)", f"Control inputs, payload {kg:g} kg ({fig})", path)
+    """Figs. 6/9: the D/A output voltages as held, with the full-scale limits."""
+    return draw(figure_data(trace, "control", fig), path)
 
 
 def sliding(trace, path, fig="Fig. 7"):
     """Fig. 7: sliding variables s1, s2 (rad/s)."""
-    return _two_panel(trace.t, trace.s, "s (rad/s)", f"Sliding variables ({fig})", path,
-                      labels=("s1", "s2"))
+    return draw(figure_data(trace, "sliding", fig), path)
 
 
 def run_figures(trace, out_dir):
-    """The four figures of one run."""
-    return [desired(trace, os.path.join(out_dir, "desired.png")),
-            errors(trace, os.path.join(out_dir, "errors.png")),
-            control(trace, os.path.join(out_dir, "control.png")),
-            sliding(trace, os.path.join(out_dir, "sliding.png"))]
+    """The four figures of one run and their ``figures.json``; returns the paths."""
+    return _draw_all({name: figure_data(trace, kind) for name, kind in _RUN.items()}, out_dir)
+
+
+def paper_figure_data(loaded, unloaded) -> dict:
+    """``{png name: figure data}`` of Figs. 4-9 from a run with the load and one without."""
+    runs = {"loaded": loaded, "unloaded": unloaded}
+    return {name: figure_data(runs[run], kind, fig) for name, (kind, run, fig) in PAPER.items()}
 
 
 def paper_figures(loaded, unloaded, out_dir):
-    """Figs. 4-9 from a run with the load and one without."""
-    j = os.path.join
-    return [desired(loaded, j(out_dir, "fig4_desired.png")),
-            errors(loaded, j(out_dir, "fig5_errors_load.png"), "Fig. 5"),
-            control(loaded, j(out_dir, "fig6_control_load.png"), "Fig. 6"),
-            sliding(loaded, j(out_dir, "fig7_sliding_load.png"), "Fig. 7"),
-            errors(unloaded, j(out_dir, "fig8_errors_noload.png"), "Fig. 8"),
-            control(unloaded, j(out_dir, "fig9_control_noload.png"), "Fig. 9")]
+    """Figs. 4-9 from a run with the load and one without, and their ``figures.json``."""
+    return _draw_all(paper_figure_data(loaded, unloaded), out_dir)
