@@ -48,16 +48,16 @@ _RUN = {"desired.png": "desired", "errors.png": "errors", "control.png": "contro
         "sliding.png": "sliding"}
 
 
-def _dac_full_scale(trace) -> float:
-    """The D/A full scale (V) of the run: the trace's meta, or from its codes and volts."""
+def _dac_full_scale(trace) -> float | None:
+    """The D/A full scale (V) of the run: the trace's meta, else from its codes and volts
+    (None if every code is the 0 V code: nothing to tell the scale by)."""
     if "dac_volts" in trace.meta:
         return float(trace.meta["dac_volts"])
     # volts = (code - mid) * full / mid exactly (emulator.peripherals.dac12_volts)
     mid = (int(trace.meta["dac_max"]) + 1) // 2
     off = trace.codes != mid
     if not off.any():
-        raise ValueError("trace: no 'dac_volts' in its meta and no D/A code away from 0 V "
-                         "to infer the full scale from")
+        return None
     return float(np.median(trace.volts[off] * mid / (trace.codes[off] - mid)))
 
 
@@ -114,7 +114,7 @@ def figure_data(trace, kind: str, fig: str = "") -> dict:
         x, y = _dac_staircase(trace)
         drawstyle = "steps-post"
         full = _dac_full_scale(trace)
-        limits = [-full, full]
+        limits = [] if full is None else [-full, full]
     head = f"{title} ({fig})" if fig else title
     return {
         "title": (f"{head}\n{shown['arith']}, {shown['profile']} code profile, "
