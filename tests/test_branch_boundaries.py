@@ -7,7 +7,6 @@ where a wrong comparison (``<`` for ``<=``, signed for unsigned) would pick anot
 """
 import itertools
 
-import numpy as np
 import pytest
 from hypothesis import example, given, settings, strategies as st
 
@@ -46,7 +45,6 @@ def test_overrun_rule_at_exact_multiples_of_the_budget(k):
 
 # ----------------------------------------------------------------- inline paths on the 68000
 REASON = toolchain.missing(libgcc=False)
-needs_iss = [pytest.mark.iss, pytest.mark.skipif(REASON is not None, reason=REASON or "")]
 RTS = 16                 # the stub's own RTS, not part of the sequence (as calibrate counts)
 INT_MIN, INT_MAX = -2**31, 2**31 - 1
 TABLE_WORDS = 4          # in_tab: .space 16 in calibrate's source
