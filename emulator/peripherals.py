@@ -41,8 +41,10 @@ class BoardConfig:
     """The MC68000 single-board computer of Fig. 3.
 
     ``counts_per_turn``: encoder counts per motor-shaft turn (500 lines in
-    quadrature = 2000); ``gear``: harmonic drive ratio (1:60), so a joint turn is
-    ``counts_per_turn * gear`` counts; ``dac_volts``: D/A full scale ±V;
+    quadrature = 2000); ``gear``: the arm's harmonic-drive ratio (motor turns per
+    joint turn, 1:60), the one value of it in the project (the arm's dynamics,
+    hostsim.arm_params, are referred to the joint and need none; the encoder is on
+    the motor shaft), so a joint turn is ``counts_per_turn * gear`` counts; ``dac_volts``: D/A full scale ±V;
     ``period_s``: sample timer period; ``clock_hz``: CPU clock.  Each is refused
     outside the ranges above with a :class:`emulator.errors.ConfigError`.
     """

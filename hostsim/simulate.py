@@ -13,6 +13,7 @@ from emulator.executor import machine
 from emulator.firmware_api import TRACKING_PROBES, build
 from hostsim import loop
 from hostsim.config import Config, Scenario
+from hostsim.stepsize import numerical_instability, stable_substeps
 from hostsim.trace import OpCycles, Trace
 
 __all__ = ["simulate", "program_for", "CHUNK_SAMPLES"]
@@ -98,10 +99,11 @@ def simulate(config: Config | None = None, *, firmware=None, log_ranges: bool = 
     plants, phase_tick = _plant_phases(cfg)
     home = np.array(cfg.firmware.home, dtype=float)
     world = loop.World(plants, phase_tick, np.asarray(sc.disturbance, dtype=float))
+    substeps = _substeps(cfg)
     lboard = loop.LoopBoard(home, float(board.counts_per_rad), np.int64(board.dac_mid),
                             float(board.dac_volts), float(board.period_s),
                             np.int64(board.budget_cycles), float(board.clock_hz),
-                            np.int64(sc.substeps))
+                            np.int64(substeps))
     n_ticks = cfg.n_samples()
     out = loop.new_outputs(n_ticks, len(real_names), len(int_names), unit.word_dtype)
     state = loop.new_state([home[0] + sc.initial_offset[0], home[1] + sc.initial_offset[1],
@@ -118,10 +120,23 @@ def simulate(config: Config | None = None, *, firmware=None, log_ranges: bool = 
         if status == loop.DIVERGED:
             break
     n = int(state.counters[loop_kernel.N])
-    return _trace(cfg, unit, prog, m, out, state, n, status, real_names, int_names, log_ranges)
+    return _trace(cfg, unit, prog, m, out, state, n, status, real_names, int_names, log_ranges,
+                  substeps)
 
 
-def _trace(cfg, unit, prog, m, out, state, n, status, real_names, int_names, log_ranges):
+def _payloads(cfg):
+    return [cfg.scenario.payload_kg] + [kg for _, kg in cfg.scenario.payload_changes]
+
+
+def _substeps(cfg) -> int:
+    """RK4 substeps per period: the user's, raised to what the plant's fastest pole needs
+    (hostsim.stepsize), so a stiff plant is never integrated past RK4's stability limit."""
+    return max(cfg.scenario.substeps,
+               stable_substeps(cfg.arm, cfg.board.period_s, _payloads(cfg)))
+
+
+def _trace(cfg, unit, prog, m, out, state, n, status, real_names, int_names, log_ranges,
+           substeps):
     board, sc = cfg.board, cfg.scenario
     probes = {name: np.asarray(unit.decode(out.real_probes[:n, i]), dtype=float)
               for i, name in enumerate(real_names)}
@@ -137,6 +152,9 @@ def _trace(cfg, unit, prog, m, out, state, n, status, real_names, int_names, log
         text = (f"plant diverged at t = {t_next:.3f} s (after sample {n - 1} at t = "
                 f"{t_last:.3f} s); last finite state, at that sample: q = ({x[0]:.4g}, "
                 f"{x[1]:.4g}) rad, q' = ({x[2]:.4g}, {x[3]:.4g}) rad/s")
+        numerical = numerical_instability(cfg.arm, board.period_s, substeps, _payloads(cfg))
+        if numerical:
+            text += f"; {numerical}"
     codes = out.codes[:n]
     volts = (codes - board.dac_mid) * (board.dac_volts / board.dac_mid)
     if log_ranges:
@@ -153,4 +171,5 @@ def _trace(cfg, unit, prog, m, out, state, n, status, real_names, int_names, log
               "budget_cycles": board.budget_cycles, "transient_s": sc.transient_s,
               "dac_max": board.dac_max, "dac_volts": board.dac_volts,
               "switching": getattr(cfg.firmware, "switching", None),
-              "factored": getattr(cfg.firmware, "factored", None), "code_profile": "gcc"})
+              "factored": getattr(cfg.firmware, "factored", None), "profile": "gcc",
+              "substeps": substeps})

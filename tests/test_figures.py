@@ -69,7 +69,8 @@ def test_full_scale_from_meta_when_the_trace_names_it(short_run):
     meta = dict(short_run.meta, dac_volts=7.5)
     other = replace(short_run, meta=meta)
     assert plots.figure_data(other, "control")["limits"] == [-7.5, 7.5]
-    silent = replace(short_run, codes=short_run.codes[:1] * 0 + BoardConfig().dac_mid,
+    old = {k: v for k, v in short_run.meta.items() if k != "dac_volts"}   # a trace of before
+    silent = replace(short_run, codes=short_run.codes[:1] * 0 + BoardConfig().dac_mid, meta=old,
                      volts=short_run.volts[:1] * 0, t=short_run.t[:1], cycles=short_run.cycles[:1])
     assert plots.figure_data(silent, "control")["limits"] == []   # nothing to tell it by
 

@@ -9,9 +9,8 @@ import math
 import numpy as np
 from hypothesis import given, settings, strategies as st
 
-from emulator.arith import arithmetic
 from emulator.evaluate import evaluate
-from emulator.executor import execute, new_accumulators
+from emulator.executor import machine
 from emulator.peripherals import BoardConfig
 from emulator.program import Tracer
 from firmware import law, output, sensors
@@ -99,9 +98,8 @@ def sensor_run(board, home, speed_from_ticks, readings, ticks):
     for name, v in (("th1", th1), ("om1", om1), ("th2", th2), ("om2", om2)):
         fw.probe(name, v)
     prog = fw.program()
-    ar = arithmetic("float64")
-    rf, rw, iv = ar.initial_slots(prog)
-    acc = new_accumulators(prog.n_ops)
+    m = machine(prog, "float64")
+    rf, iv = m.rw, m.iv
     out = []
     for k, ((c1, c2), tick) in enumerate(zip(readings, ticks)):
         iv[prog.inputs["encoder1"]], iv[prog.inputs["encoder2"]] = c1, c2
@@ -109,7 +107,7 @@ def sensor_run(board, home, speed_from_ticks, readings, ticks):
             iv[prog.inputs["tick"]] = tick
         if k == 0:
             prog.power_up(iv)
-        execute(ar.fmt, prog.code, rf, rw, iv, ar.real_table, ar.inline_cost, *acc)
+        m.step()
         out.append([rf[prog.probes[n][1]] for n in ("th1", "th2", "om1", "om2")])
     return np.array(out)
 

@@ -100,20 +100,14 @@ def test_issue11_stiff_arm_needs_more_than_eight():
 
 
 def test_stiff_arm_runs_stable_with_the_chosen_substeps():
-    """The closed loop with h1 at 0.02x Table III: 8 substeps lose the arm, the chosen ones track.
-
-    The substeps are passed explicitly until hostsim/simulate.py takes
-    ``max(cfg.scenario.substeps, stable_substeps(...))`` itself."""
+    """The closed loop with h1 at 0.02x Table III, asked for today's 8 substeps: simulate
+    raises them to the stable number (its meta says how many) and the arm tracks."""
     stiff = drive_inertia_scaled(0.02)
     n = stepsize.stable_substeps(stiff, PERIOD, [0.0])
-    errors = {}
-    for substeps in (8, n):
-        trace = simulate(Config(arm=stiff, scenario=Scenario(duration_s=1.5, payload_kg=0.0,
-                                                             substeps=substeps)))
-        assert trace.status == "ok"
-        errors[substeps] = max(trace.summary()["max_error_rad"])
-    assert errors[n] < 0.12          # the closed-loop tests' tolerance on Table III
-    assert errors[8] > 1.0           # numerically unstable: the same firmware loses the arm
+    trace = simulate(Config(arm=stiff, scenario=Scenario(duration_s=1.5, payload_kg=0.0,
+                                                         substeps=8)))
+    assert trace.status == "ok" and trace.meta["substeps"] == n > 8
+    assert max(trace.summary()["max_error_rad"]) < 0.12   # the closed-loop tests' tolerance
 
 
 def test_bad_arguments_name_the_parameter():

@@ -91,7 +91,7 @@ def budget_report(cfg=None, profiled=None, trace=None) -> Report:
                   f"(period {1e3 / rate:.2f} ms)" if rate else "no 68000 cost in this format"))
     title = (f"smc68k budget: firmware {trace.meta.get('firmware')}, arith {arith}, "
              f"{board.clock_hz / 1e6:g} MHz, period {board.period_s * 1e3:g} ms, code profile "
-             f"{trace.meta.get('code_profile', 'gcc')}")
+             f"{trace.meta.get('profile', 'gcc')}")
     return Report(title, data, [summary, per_block], [verdict])
 
 
