@@ -372,6 +372,8 @@ class Tracer:
 
     def probe(self, name: str, value) -> None:
         """Record ``value`` in the trace each sample (no cost: the host reads RAM)."""
+        if isinstance(value, (float, np.floating)):
+            value = self.real(value)                 # a constant, e.g. a set point
         if isinstance(value, Real):
             self._probes[name] = ("real", value.slot)
         else:

@@ -45,6 +45,8 @@ def _no_sample_after_the_transient(cfg: Config) -> list[str]:
 def _encoder_resolution(cfg: Config) -> list[str]:
     """One count, seen as speed over a period, against Eq. 36's boundary layer δ."""
     b, fw = cfg.board, cfg.firmware
+    if not hasattr(fw, "delta"):                 # a law without Eq. 36's boundary layer
+        return []
     speed_quantum = 1.0 / (b.counts_per_rad * b.period_s)          # rad/s per count
     delta = min(fw.delta)
     if speed_quantum <= delta:
@@ -57,7 +59,9 @@ def _encoder_resolution(cfg: Config) -> list[str]:
 
 def _encoder_port_wrap(cfg: Config) -> list[str]:
     """The desired path's fastest motion per sample, in counts, against the 16-bit port."""
-    b, traj = cfg.board, cfg.firmware.trajectory
+    b, traj = cfg.board, getattr(cfg.firmware, "trajectory", None)
+    if traj is None:                             # a law without the 4-3-4 path
+        return []
     _, qd_dot, _ = evaluate(traj, np.linspace(0.0, traj.duration, 2001))
     per_sample = float(np.max(np.abs(qd_dot))) * b.period_s * b.counts_per_rad
     if per_sample < PORT_WRAP_COUNTS:
@@ -70,6 +74,8 @@ def _encoder_port_wrap(cfg: Config) -> list[str]:
 def _eq37(cfg: Config) -> list[str]:
     """Eq. 37 for each payload of the run, with the arm's rigid-body (α, β, η)."""
     fw, sc = cfg.firmware, cfg.scenario
+    if not hasattr(fw, "eq37_holds"):            # Eq. 37 is the sliding-mode law's condition
+        return []
     out = []
     for kg in dict.fromkeys([sc.payload_kg] + [kg for _, kg in sc.payload_changes]):
         abe = rigid_body_parameters(cfg.arm.with_payload(kg))

@@ -84,18 +84,17 @@ def simulate(config: Config | None = None, *, firmware=None, log_ranges: bool = 
     real_names = [n for n, (kind, _) in prog.probes.items() if kind == "real"]
     int_names = [n for n, (kind, _) in prog.probes.items() if kind != "real"]
     latches = list(prog.latches.items())
+    # an input the firmware does not read is written to a scratch slot past its own
+    scratch = len(m.iv)
+    m.iv = np.concatenate([m.iv, np.zeros(1, np.int64)])
+    slot = lambda name: prog.inputs.get(name, scratch)  # noqa: E731
     ports = loop.Ports(
-        np.array([prog.inputs.get("encoder1", 0), prog.inputs.get("encoder2", 0)], np.int64),
-        np.int64(prog.inputs.get("tick", 0)),
+        np.array([slot("encoder1"), slot("encoder2")], np.int64), np.int64(slot("tick")),
         np.array([prog.outputs["dac1"], prog.outputs["dac2"]], np.int64),
         np.array([d for d, _ in latches], np.int64), np.array([s for _, (s, _) in latches], np.int64),
         np.array([b for _, (_, b) in latches], np.int64),
         np.array([prog.probes[n][1] for n in real_names], np.int64),
         np.array([prog.probes[n][1] for n in int_names], np.int64))
-    if not prog.inputs:        # a firmware that reads no port: give the slots somewhere to go
-        m.iv = np.concatenate([m.iv, np.zeros(1, np.int64)])
-        ports = ports._replace(enc_slot=np.full(2, len(m.iv) - 1, np.int64),
-                               tick_slot=np.int64(len(m.iv) - 1))
     plants, phase_tick = _plant_phases(cfg)
     home = np.array(cfg.firmware.home, dtype=float)
     world = loop.World(plants, phase_tick, np.asarray(sc.disturbance, dtype=float))

@@ -168,10 +168,7 @@ def test_the_console_script_path_prints_no_traceback():
         assert "Traceback" not in p.stderr and len(p.stderr.strip().splitlines()) == 1
 
 
-# verify-step (tools/verify_step.py) is not this module's to mend: these fail today; when
-# they pass, strict xfail reports it, and the marks go.
 @pytest.mark.skipif(ISS_MISSING is not None, reason=str(ISS_MISSING))
-@pytest.mark.xfail(strict=True, reason="verify-step: --samples unbounded, --seed < 0 tracebacks")
 @pytest.mark.parametrize("option, value", [("--samples", HUGE_INT), ("--seed", "-1")])
 def test_verify_step_extremes(option, value, capsys, tmp_path, monkeypatch):
     argv = ["verify-step", "--samples", "1"] + [option, value]

@@ -36,7 +36,8 @@ __all__ = ["main", "statements", "inputs_from_trace", "run_executor", "run_iss",
            "compare", "verify", "report", "IEEE32_TOLERANCE"]
 
 M32 = 0xFFFFFFFF
-IEEE32_TOLERANCE = 0.02        # ieee32: per-step |executor - ISS| / ISS
+IEEE32_TOLERANCE = 0.02        # a fitted cost model: per-step |executor - ISS| / ISS
+MAX_SAMPLES = 100_000          # ~ 25 minutes of ISS at about 70 samples a second
 _EXAMPLES = 12
 
 
@@ -102,7 +103,7 @@ def _longs(data: bytes) -> np.ndarray:
     return np.frombuffer(data, ">u4").astype(np.int64)
 
 
-def run_iss(compiled, inputs: np.ndarray, board=None) -> dict:
+def run_iss(compiled, inputs: np.ndarray, board=None, advance=None) -> dict:
     """Run the compiled step on the ISS sample by sample, RAM carried from step to step.
 
     Every call reloads the image (target.Board), so the whole writable region
@@ -159,6 +160,8 @@ def run_iss(compiled, inputs: np.ndarray, board=None) -> dict:
         out["step"][s] = r.cycles
         out["musashi"][s] = r.musashi_cycles
         out["instructions"][s] = r.instructions
+        if advance is not None:
+            advance(1)
     return out
 
 
@@ -307,7 +310,8 @@ def _long_enough(config, samples: int):
     return replace(config, scenario=replace(config.scenario, duration_s=duration))
 
 
-def verify(config, samples: int | None = None, strict: bool = False, log=None) -> dict:
+def verify(config, samples: int | None = None, strict: bool = False, log=None,
+           show_progress: bool = False) -> dict:
     """Simulate ``config`` (hostsim.config.Config), run its steps on the ISS, compare.
 
     ``samples``: the first that many steps of the closed loop (the run is made long
@@ -327,7 +331,9 @@ def verify(config, samples: int | None = None, strict: bool = False, log=None) -
     compiled = codegen.compile_step(prog, arith, stmts)
     exe = run_executor(prog, arith, inputs)
     t2 = time.perf_counter()
-    iss = run_iss(compiled, inputs)
+    from tools.progress import progress_bar
+    with progress_bar(len(inputs), "verify-step: ISS", enabled=show_progress) as advance:
+        iss = run_iss(compiled, inputs, advance=advance)
     t3 = time.perf_counter()
     result = compare(prog, arith, exe, iss, trace=trace, strict=strict)
     n = len(inputs)
@@ -415,7 +421,7 @@ def _config(args):
 
 
 def main(argv=None) -> int:
-    from emulator.errors import ConfigError
+    from emulator.errors import ConfigError, integer_within
     from tools.options import add_config_args
 
     p = argparse.ArgumentParser(prog="smc68k verify-step", description=__doc__.splitlines()[0])
@@ -429,8 +435,13 @@ def main(argv=None) -> int:
                    help="also require executor total = ISS total in every step")
     p.add_argument("--format", choices=FORMATS, default="text")
     args = p.parse_args(argv)
-    if args.samples < 1:
-        sys.stderr.write("smc68k verify-step: error: --samples: must be >= 1\n")
+    from tools.options import for_the_command_line
+    try:
+        integer_within("--samples", args.samples, 1, MAX_SAMPLES)
+        if args.seed is not None:
+            integer_within("--seed", args.seed, 0, 2**32 - 1)
+    except ConfigError as exc:
+        sys.stderr.write(f"smc68k verify-step: error: {exc}\n")
         return 2
     from emulator import formats
     unit = formats.get(args.arith)
@@ -446,10 +457,12 @@ def main(argv=None) -> int:
         return 2
     try:
         cfg = _config(args)
+        cfg = _long_enough(cfg, args.samples)
     except ConfigError as exc:
-        sys.stderr.write(f"smc68k verify-step: error: {exc}\n")
+        sys.stderr.write(f"smc68k verify-step: error: {for_the_command_line(exc)}\n")
         return 2
-    result = verify(cfg, samples=args.samples, strict=args.strict)
+    result = verify(cfg, samples=args.samples, strict=args.strict,
+                    show_progress=args.format == "text")
     print(report(result).render(args.format))
     return 0 if result["ok"] else 1
 
