@@ -33,10 +33,10 @@ from emulator.program import latched, C_C, C_DST, C_LINE, C_OP, Program
 from tools.report import FORMATS, Report, Table
 
 __all__ = ["main", "statements", "inputs_from_trace", "run_executor", "run_iss",
-           "compare", "verify", "report", "IEEE32_TOLERANCE"]
+           "compare", "verify", "report", "FITTED_TOLERANCE"]
 
 M32 = 0xFFFFFFFF
-IEEE32_TOLERANCE = 0.02        # a fitted cost model: per-step |executor - ISS| / ISS
+FITTED_TOLERANCE = 0.02        # a fitted cost model: per-step |executor - ISS| / ISS
 MAX_SAMPLES = 100_000          # ~ 25 minutes of ISS at about 70 samples a second
 _EXAMPLES = 12
 
@@ -193,7 +193,7 @@ def compare(program: Program, fmt, exe: dict, iss: dict, trace=None, strict=Fals
 
     A format whose cost model is exact (``unit.exact_costs``) is held to the ISS's
     clocks in every operation; a fitted one (ieee32) per step within
-    :data:`IEEE32_TOLERANCE`, and only its inline operations exactly.
+    :data:`FITTED_TOLERANCE`, and only its inline operations exactly.
     """
     from emulator import formats
     unit = formats.get(fmt)
@@ -291,7 +291,7 @@ def _ok(r: dict) -> bool:
     if r["exact_costs"]:     # exact: every operation and every step's total
         return bool(same and r["op_cycle_mismatches"] == 0
                     and c["steps_executor_equals_iss"] == r["samples"])
-    ok = (same and c["executor_rel_error_max"] <= IEEE32_TOLERANCE
+    ok = (same and c["executor_rel_error_max"] <= FITTED_TOLERANCE
           and r["inline_op_cycle_mismatches"] == 0)
     if r["strict"]:
         ok = ok and c["steps_executor_equals_iss"] == r["samples"]
@@ -390,7 +390,7 @@ def report(r: dict) -> Report:
              f"executor vs ISS per step: mean |error| {100 * c['executor_rel_error_mean']:.3f} %, "
              f"max {100 * c['executor_rel_error_max']:.3f} %"
              + ("" if r["exact_costs"] else
-                f" (tolerance of a fitted cost model {100 * IEEE32_TOLERANCE:g} %)"),
+                f" (tolerance of a fitted cost model {100 * FITTED_TOLERANCE:g} %)"),
              f"static worst case bounds every ISS step: {c['wcet_bounds_every_step']}",
              f"{c['instructions_per_step']:.0f} instructions per step"]
     if "seconds" in r:

@@ -38,7 +38,6 @@ __all__ = ["CompiledStep", "sfcalls_statements", "split_statement", "step_source
            "compile_step", "runtime_sources", "real_label", "int_label"]
 
 HERE = Path(__file__).resolve().parent
-FFP_RUNTIME = HERE.parents[1] / "firmware" / "runtime" / "ffp"
 SFCALLS = HERE / "sfcalls.s"
 M32 = 0xFFFFFFFF
 
