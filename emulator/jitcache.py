@@ -11,6 +11,8 @@ import hashlib
 import os
 import sys
 
+__all__ = ["source_hash", "specialize"]
+
 _ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 _PACKAGES = ("emulator", "firmware", "hostsim", "tools")
 

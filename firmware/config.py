@@ -7,65 +7,14 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-from emulator.errors import ConfigError, positive, require
+from emulator.errors import positive, require
+from firmware.trajectory import Trajectory434
+from firmware.validate import finite as _finite
+from firmware.validate import pair as _pair
+
+__all__ = ["FirmwareConfig", "Trajectory434", "SWITCHING_LAWS"]
 
 SWITCHING_LAWS = ("smooth", "sign")
-
-
-def _pair(name, value, check):
-    try:
-        a, b = value
-    except (TypeError, ValueError):
-        raise ConfigError(name, "a pair of numbers", value) from None
-    return (check(f"{name}[0]", a), check(f"{name}[1]", b))
-
-
-def _finite(name, value):
-    try:
-        x = float(value)
-    except (TypeError, ValueError):
-        raise ConfigError(name, "a finite number", value) from None
-    require(abs(x) < float("inf"), name, "a finite number", value)
-    return x
-
-
-@dataclass(frozen=True)
-class Trajectory434:
-    """A 4-3-4 joint-interpolated move (Fig. 4), the same segment times for both joints.
-
-    Per joint: ``start`` -> ``lift`` (4th-order lift-off, ``times[0]`` s) -> ``setdown``
-    (3rd-order travel, ``times[1]`` s) -> ``final`` (4th-order set-down, ``times[2]`` s),
-    then hold.  Angles in rad (θ1 from the horizontal, θ2 relative to link 1).
-    Default: θ1 from −30° to +60°, θ2 from 0° to 90°, lift-off and set-down at
-    10 % and 90 % of each joint's travel, 0.6 + 1.8 + 0.6 = 3.0 s.
-    """
-    start: tuple = (-0.5235987755982988, 0.0)
-    lift: tuple = (-0.3665191429188092, 0.15707963267948966)
-    setdown: tuple = (0.890117918517108, 1.413716694115407)
-    final: tuple = (1.0471975511965976, 1.5707963267948966)
-    times: tuple = (0.6, 1.8, 0.6)
-
-    def __post_init__(self):
-        for name in ("start", "lift", "setdown", "final"):
-            object.__setattr__(self, name, _pair(f"trajectory.{name}", getattr(self, name), _finite))
-        try:
-            t = tuple(positive(f"trajectory.times[{i}]", x) for i, x in enumerate(self.times))
-        except TypeError:
-            raise ConfigError("trajectory.times", "three segment durations > 0", self.times) from None
-        require(len(t) == 3, "trajectory.times", "three segment durations > 0", self.times)
-        object.__setattr__(self, "times", t)
-        for j in range(2):
-            knots = (self.start[j], self.lift[j], self.setdown[j], self.final[j])
-            up = all(a < b for a, b in zip(knots, knots[1:]))
-            down = all(a > b for a, b in zip(knots, knots[1:]))
-            still = len(set(knots)) == 1
-            require(up or down or still, f"trajectory knots of joint {j + 1}",
-                    "in order: start < lift < setdown < final (or all decreasing, or all equal)",
-                    knots)
-
-    @property
-    def duration(self) -> float:
-        return sum(self.times)
 
 
 @dataclass(frozen=True)

@@ -1,6 +1,8 @@
 """Switching functions (Eqs. 16, 36), the control law (Eq. 10) and the drive voltage (Eq. 43-44)."""
 from __future__ import annotations
 
+__all__ = ["phi_transpose_s", "switching", "control", "drive_voltage"]
+
 
 def phi_transpose_s(phi, s):
     """φ = Φᵀ s (the argument of the switching functions, Eq. 36)."""

@@ -1,6 +1,8 @@
 """D/A output: drive voltage -> 12-bit offset-binary code, saturated."""
 from __future__ import annotations
 
+__all__ = ["dac_code"]
+
 
 def dac_code(fw, volts, board):
     """Nearest code for ``volts`` (code ``dac_mid`` = 0 V), saturated to [0, dac_max].

@@ -23,7 +23,9 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 from firmware import output, sensors, trajectory
-from firmware.config import Trajectory434, _finite, _pair
+from firmware.trajectory import Trajectory434
+from firmware.validate import finite as _finite
+from firmware.validate import pair as _pair
 from firmware.law import drive_voltage
 from firmware.runtime import mathlib
 

@@ -11,6 +11,8 @@ from __future__ import annotations
 
 from firmware.runtime import mathlib
 
+__all__ = ["trig", "regressor"]
+
 
 def trig(fw, theta1, theta2, factored: bool):
     """(cos θ1, sin θ2, cos θ2, cos(θ1+θ2)) as the regressor needs them.

@@ -1,6 +1,8 @@
 """Sensor reading: 16-bit encoder counts -> joint angles and finite-difference speeds."""
 from __future__ import annotations
 
+__all__ = ["joint_angles_and_speeds"]
+
 
 def joint_angles_and_speeds(fw, board, home, speed_from_ticks=False):
     """Per joint (θ, θ') from the motor-shaft encoder port.

@@ -11,11 +11,13 @@ from emulator import firmware_api
 from emulator.peripherals import BoardConfig
 from emulator.program import Program
 from firmware import law, output, regressor, sensors, trajectory
-from firmware.config import FirmwareConfig
+
+__all__ = ["control_step", "build"]
 
 
-def control_step(fw, cfg: FirmwareConfig, board: BoardConfig) -> None:
-    """Eqs. 5, 8, 10, 36 (or 16), 43-45 for both joints, one sample."""
+def control_step(fw, cfg, board: BoardConfig) -> None:
+    """Eqs. 5, 8, 10, 36 (or 16), 43-45 for both joints, one sample (``cfg``: a
+    :class:`firmware.config.FirmwareConfig`)."""
     traj = cfg.trajectory
     with fw.block("sensors"):
         (th1, om1), (th2, om2) = sensors.joint_angles_and_speeds(
@@ -54,6 +56,6 @@ def control_step(fw, cfg: FirmwareConfig, board: BoardConfig) -> None:
         fw.probe(name, value)
 
 
-def build(cfg: FirmwareConfig, board: BoardConfig, capabilities=frozenset()) -> Program:
+def build(cfg, board: BoardConfig, capabilities=frozenset()) -> Program:
     """Trace :func:`control_step` once into a program (``capabilities``: the format's)."""
     return firmware_api.build(cfg, board, capabilities)

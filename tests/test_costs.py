@@ -13,7 +13,8 @@ import pytest
 from numba import njit
 
 from emulator import ops
-from emulator.costs import fit, inline, sampling
+from emulator.calibration import fit, sampling
+from emulator.costs import inline
 from emulator.formats.ieee32 import costs as ieee32_model
 from emulator.errors import ConfigError
 from emulator.iss import toolchain
@@ -39,7 +40,15 @@ def test_provenance():
     assert prov["generator"].startswith("smc68k calibrate")
     assert any("_fpCCR" in r for r in prov["rewrites"])
     assert any("bsrl" in r for r in prov["rewrites"])
-    assert "date" not in str(prov).lower()
+    # how it was made: command, versions, sample counts, seed, date (every table)
+    import datetime
+    from emulator.formats.ffp import costs as ffp_costs
+    for doc in (DOC, inline.load_json(), ffp_costs.load_json()):
+        p = doc["provenance"]
+        assert p["command"].startswith("smc68k calibrate") and p["machine68k"]
+        assert p["packages"]["binutils-m68k-linux-gnu"] and p["smc68k"]
+        datetime.date.fromisoformat(p["date"])
+    assert prov["samples_per_op"] == prov["samples"] and prov["search_steps"] >= 0
     assert set(DOC["ops"]) == {ops.NAMES[o] for o in MODELLED}
     for name, entry in DOC["ops"].items():
         assert entry["routine"] == ROUTINES[name]
@@ -128,7 +137,7 @@ def test_inline_table():
 # ------------------------------------------------------------------ on the ISS
 @pytest.fixture(scope="module")
 def bench():
-    from emulator.costs import measure
+    from emulator.calibration import measure
     return measure.Bench()
 
 

@@ -98,6 +98,7 @@ class Toy(NumberFormat):
 def toy():
     unit = formats.register(Toy(), replace=True)
     yield unit
+    formats.unregister(unit.name)          # the other tests see the built-in formats only
 
 
 def test_the_toy_runs_the_papers_closed_loop_and_its_budget(toy):

@@ -1,4 +1,4 @@
-"""The firmware step compiled to 68000 code (emulator/iss/codegen.py) against the executor.
+"""The firmware step compiled to 68000 code (emulator/codegen.py) against the executor.
 
 The code generator is checked on its own (placeholders, local labels, refusals);
 on the instruction-level 68000 (skipped when it is not installed) the step must
@@ -15,7 +15,8 @@ from emulator import ops as O
 from emulator import formats
 from emulator.costs import inline
 from emulator.executor import initial_words
-from emulator.iss import codegen, toolchain
+from emulator import codegen
+from emulator.iss import toolchain
 from firmware.config import FirmwareConfig
 from hostsim.config import Config, Scenario
 from hostsim.simulate import program_for, simulate
@@ -35,8 +36,8 @@ def _program(arith="ffp", **fw):
 
 
 # --- code generation, no ISS needed ---------------------------------------------------------
-def test_sfcalls_statements_are_the_lb1sf68_calls():
-    st = codegen.sfcalls_statements()
+def test_ieee32_call_statements_are_the_lb1sf68_calls():
+    st = formats.get("ieee32").call_statements()
     assert set(st) == set(O.RUNTIME_OPS) - {O.SINCOS}
     for op, text in st.items():
         assert "sf_" not in text and "in_a" in text and text.endswith("in_r")

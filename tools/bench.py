@@ -11,6 +11,8 @@ import time
 
 from emulator import formats
 
+__all__ = ["MAX_REPEATS", "realtime_factor", "warm_cli_seconds", "add_args", "main"]
+
 # best of N: past a hundred or so the best time no longer improves on a shared machine
 MAX_REPEATS = 1000
 

@@ -9,13 +9,13 @@ from __future__ import annotations
 import linecache
 import os
 
-import numpy as np
-
 from emulator import formats
 from emulator import ops as O
 from emulator.program import C_BLOCK, C_LINE, C_OP
 from hostsim.simulate import simulate
 from tools.report import Report, Table
+
+__all__ = ["profile", "budget_report", "ranges_table", "listing_report"]
 
 _ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 

@@ -15,7 +15,7 @@ cross-toolchain and machine68k versions, the date).
   (emulator/formats/ieee32/costs.py), measured mean/min/max, Musashi's total
   beside the exact one, the worst case found, and the model's error on the
   calibration sample.  Samples: ``--samples`` seeded operand pairs
-  (emulator/costs/sampling.py) plus the directed boundary cases, plus a seeded
+  (emulator/calibration/sampling.py) plus the directed boundary cases, plus a seeded
   worst-case search (``--search`` bit-flip steps from the slowest cases found).
 - ``m68000_inline.json`` (package: emulator/costs/): the inline integer opcodes
   (IADD .. IEQ0) as the 68000 code a compiler emits for them, each with its
@@ -144,7 +144,7 @@ def _search(bench, opcode: int, a: np.ndarray, b: np.ndarray, total: np.ndarray,
 
 def calibrate_ieee32(samples: int, seed: int, search: int, log=print) -> dict:
     """Measure, fit and search every REAL opcode of the ieee32 runtime; the table as a dict."""
-    from emulator.costs import fit, measure, sampling
+    from emulator.calibration import fit, measure, sampling
 
     bench = measure.Bench()
     doc = {"format": "ieee32",

@@ -75,7 +75,6 @@ def _run_args(p):
 
 
 def _run(args) -> int:
-    from hostsim.simulate import simulate
     from hostsim.verdict import Thresholds, verdict
     from tools.paths import writable_dir
     thresholds = Thresholds(max_error_rad=args.max_error,
@@ -139,7 +138,6 @@ def _figures_args(p):
 
 def _figures(args) -> int:
     """Figs. 4-9: the run with the 2-kg load and without."""
-    from hostsim.simulate import simulate
     from tools import plots
     from tools.paths import writable_dir
     cfg = config_from_args(args)

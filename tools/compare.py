@@ -9,6 +9,8 @@ from emulator import formats
 from tools.budget import budget_report, profile
 from tools.report import Report, Table
 
+__all__ = ["available_formats", "compare_report"]
+
 
 def available_formats():
     return list(formats.available())

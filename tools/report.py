@@ -8,6 +8,8 @@ from __future__ import annotations
 import json
 from dataclasses import dataclass, field
 
+__all__ = ["FORMATS", "Table", "Report"]
+
 FORMATS = ("text", "json", "markdown")
 
 

@@ -1,6 +1,6 @@
 """``smc68k verify-step``: the firmware step as real 68000 code on the ISS, against the executor.
 
-The traced step is compiled into one 68000 routine (emulator/iss/codegen.py: every
+The traced step is compiled into one 68000 routine (emulator/codegen.py: every
 slot a 32-bit variable, every operation the statement its cost was measured with)
 and linked with the format's runtime.  The closed loop (hostsim.simulate) gives
 the port inputs of each sample; the instruction-level 68000 (machine68k plus
@@ -318,7 +318,7 @@ def verify(config, samples: int | None = None, strict: bool = False, log=None,
     enough for them, a step that overruns taking several ticks); None: every step of
     ``config``'s duration.
     """
-    from emulator.iss import codegen
+    from emulator import codegen
     from hostsim.simulate import simulate
 
     arith = config.scenario.arith

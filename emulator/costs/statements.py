@@ -5,12 +5,14 @@ variables in memory, with the operand values that take each of its branch paths.
 (The statements around each runtime call belong to the number format: FFP's in
 ``emulator/formats/ffp/costs.py``, lb1sf68's in ``emulator/iss/sfcalls.s``.)
 ``smc68k calibrate`` runs these texts on the instruction-level 68000 to make the
-tables; ``emulator.iss.codegen`` compiles whole programs from them; the executor
+tables; ``emulator.codegen`` compiles whole programs from them; the executor
 charges the clocks of the branch path each operation takes (:func:`inline_path`).
 """
 from numba import njit
 
 from emulator import ops
+
+__all__ = ["INLINE", "MAX_PATHS", "inline_path"]
 
 # The inline integer opcodes as m68k-linux-gnu-gcc -m68000 -O2 emits them for
 # 32-bit variables in memory (absolute long addresses); operands in_a, in_b, in_c,

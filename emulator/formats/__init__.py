@@ -21,7 +21,7 @@ from emulator.errors import ConfigError
 
 from .unit import NumberFormat
 
-__all__ = ["NumberFormat", "get", "register", "names", "available", "BUILTIN"]
+__all__ = ["NumberFormat", "get", "register", "unregister", "names", "available", "BUILTIN"]
 
 # name -> module whose ``UNIT`` is the format (imported on first use)
 BUILTIN = {"float64": "emulator.formats.float64.unit", "ffp": "emulator.formats.ffp.unit",
@@ -41,6 +41,13 @@ def register(unit: NumberFormat, replace: bool = False) -> NumberFormat:
         raise ConfigError("unit.name", "a name not yet registered", unit.name)
     _REGISTRY[unit.name] = unit
     return unit
+
+
+def unregister(name: str) -> None:
+    """Forget a format registered with :func:`register` (built-in formats stay)."""
+    if name in BUILTIN:
+        raise ConfigError("name", "a format registered by the user, not a built-in one", name)
+    _REGISTRY.pop(name, None)
 
 
 def names() -> tuple:

@@ -13,6 +13,8 @@ from numba import vectorize
 
 from emulator.errors import require
 
+__all__ = ["WORD_MAX", "INT32", "INT32_WHAT", "checked", "WordAPI"]
+
 WORD_MAX = (1 << 32) - 1
 INT32 = (-(1 << 31), (1 << 31) - 1)
 INT32_WHAT = "int32 values: integers -2**31 .. 2**31 - 1"

@@ -18,6 +18,8 @@ from __future__ import annotations
 
 import math
 
+__all__ = ["TWO_OVER_PI", "P1", "P2", "P3", "S", "C", "sincos", "sin", "cos"]
+
 TWO_OVER_PI = 2.0 / math.pi
 P1 = 1.5703125                      # 8 significant bits
 P2 = 4.8351287841796875e-04         # next 12 bits of π/2

@@ -10,6 +10,14 @@ below; each lists its instructions.  ``wcet_add`` combines the same constants.
 """
 from numba import njit
 
+__all__ = ["M32", "MANT", "SUB_ENTRY", "ENTRY", "EXIT", "GT", "LT", "EQ", "EQ_LIKE",
+           "EQ_UNLIKE", "EQ_ORDER_KEEP", "EQ_ORDER_SWAP", "EQ_SUB", "ORDERED", "LIKE",
+           "FAR_AWAY", "LIKE_ADD", "NO_CARRY", "CARRY", "CARRY_OK", "OVERFLOW", "UNLIKE",
+           "NEAR1", "FAR", "FAR_SUB", "ROUND_IN", "ROUND", "FAR1", "FAR1_OK", "FAR1_CARRY",
+           "FAR_TO_NORM", "EQ_TO_NORM", "EQ_ZERO", "NORM", "NORM_E0", "NORM_GO", "NORM_STEP",
+           "NORM_TEST", "NORM_UNDER", "NORM_PACK", "add_core", "add", "sub", "add_v", "sub_v",
+           "cycles_add", "cycles_sub", "WCET_ADD", "WCET_SUB", "wcet_add", "wcet_sub"]
+
 M32 = 0xFFFFFFFF
 MANT = 0xFFFFFF00
 

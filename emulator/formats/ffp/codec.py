@@ -10,6 +10,8 @@ import math
 
 import numpy as np
 
+__all__ = ["LARGEST", "ONE", "encode_scalar", "decode_scalar", "encode", "decode"]
+
 LARGEST = 0xFFFFFF7F            # (1 - 2^-24) * 2^63
 ONE = 0x80000041
 

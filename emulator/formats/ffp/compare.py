@@ -5,6 +5,11 @@ the CCR from it: N for a < b, Z for a = b).
 """
 from numba import njit
 
+__all__ = ["RET", "BYTE_BELOW", "BYTE_ABOVE", "MANT_BELOW", "MANT_EQUAL", "MANT_ABOVE",
+           "ABOVE_GT", "ABOVE_LT", "BELOW_GT", "BELOW_LT", "cmp_core", "cmp", "cycles_cmp",
+           "WCET_CMP", "wcet_cmp", "NEG_ZERO", "NEG_NONZERO", "ABS", "neg", "abs_",
+           "cycles_neg", "cycles_abs", "wcet_neg", "wcet_abs"]
+
 RET = 4 + 16                    # moveq, rts
 BYTE_BELOW = 4 + 10             # cmp.b, blt.s taken
 BYTE_ABOVE = 4 + 8 + 10         # cmp.b, blt.s not, bgt.s taken

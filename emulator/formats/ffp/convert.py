@@ -4,6 +4,14 @@
 """
 from numba import njit
 
+__all__ = ["M32", "FI_HEAD", "FI_ZERO", "FI_POS", "FI_NEG", "FI_16_SKIP", "FI_16", "FI_8_SKIP",
+           "FI_8", "FI_TEST_DONE", "FI_TEST_GO", "FI_BIT", "FI_ROUND", "FI_NO_CARRY",
+           "FI_CARRY", "FI_PACK", "from_int_core", "from_int", "cycles_from_int",
+           "WCET_FROM_INT", "wcet_from_int", "TI_HEAD", "TI_SMALL", "TI_ZERO", "TI_POS",
+           "TI_NEG", "TI_BIG", "TI_OVF_ENTRY", "TI_E96", "TI_E96_POS", "TI_E96_NEG", "TI_MIN",
+           "TI_MIN_OVF", "TI_SAT", "to_int_core", "to_int", "to_int_v", "cycles_to_int",
+           "WCET_TO_INT", "wcet_to_int"]
+
 M32 = 0xFFFFFFFF
 
 FI_HEAD = 4 + 4                 # moveq #96, tst.l

@@ -8,6 +8,11 @@ from numba import njit
 
 from .m68k import DIVU_MAX, divu, mulu
 
+__all__ = ["M32", "HEAD", "TEST_B", "TEST_A", "SETUP", "SMALLER", "LARGER", "HALVE", "STEP1",
+           "NO_FIX", "FIX_TURN", "FIX_LAST", "FIX_ENTER", "STEP2", "OVF2", "QUOT", "PACK",
+           "RANGE", "UNDER", "BIG", "OVER", "ZERO_A", "DIV0", "DIV0_A", "DIV0_Z", "div_core",
+           "div", "div_v", "cycles_div", "WCET_DIV", "wcet_div"]
+
 M32 = 0xFFFFFFFF
 
 HEAD = 4 + 4 + 12 + 4 + 4 + 4 + 8 + 4 + 4 + 4 + 4 + 4 + 4

@@ -9,6 +9,8 @@ routines use has a fixed time, written next to its block in each model.
 """
 from numba import njit
 
+__all__ = ["M32", "ones16", "mulu", "divu", "MULU_MAX", "DIVU_MAX"]
+
 M32 = 0xFFFFFFFF
 
 

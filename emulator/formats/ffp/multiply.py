@@ -7,6 +7,10 @@ from numba import njit
 
 from .m68k import MULU_MAX, mulu
 
+__all__ = ["M32", "HEAD", "PRODUCTS", "NORMALISED", "SHIFTED", "ZERO", "ROUND", "NO_RCARRY",
+           "RCARRY", "PACK", "RANGE", "UNDER", "OVER", "mul_core", "mul", "mul_v",
+           "cycles_mul", "WCET_MUL", "wcet_mul"]
+
 M32 = 0xFFFFFFFF
 
 HEAD = 4 + 4 + 12 + 4 + 4 + 4 + 8 + 4 + 4 + 4 + 4 + 4 + 4 + 4 + 4

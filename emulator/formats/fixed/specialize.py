@@ -33,6 +33,8 @@ decided here, each item used at one place:
      bits are dropped (floor).  See ``trig``.
 """
 
+__all__ = ["ROUNDING", "OVERFLOW", "ZERO_BY_ZERO", "INT32_BITS", "INTERP_BITS"]
+
 #: Item 1: rounding names -> the codes the kernels take.
 FLOOR, ZERO, NEAREST, EVEN = 0, 1, 2, 3
 ROUNDING = {"floor": FLOOR, "zero": ZERO, "nearest": NEAREST, "even": EVEN}

@@ -18,11 +18,7 @@ Layers, bottom up (SoftFloat's shape):
 This module is the checked Python API: scalars give ints, arrays (broadcast
 for binary operations) give int64 arrays.
 """
-import numpy as np
-
-from emulator.errors import require
-
-from emulator.formats.words import INT32, INT32_WHAT, WordAPI, checked
+from emulator.formats.words import WordAPI
 from . import codec as _codec
 from . import kernels
 from .specialize import DEFAULT_NAN

@@ -6,6 +6,8 @@ from .fields import (SIGN_BIT, WORK_TOP, exp_of, is_inf, is_nan, norm_round_pack
 from .primitives import shift_right_jam
 from .specialize import ADD_INF_EXP, DEFAULT_NAN, cancellation_sign
 
+__all__ = ["add_mags", "sub_mags", "add", "sub"]
+
 
 @njit(cache=True)
 def add_mags(sign, a, b):

@@ -1,6 +1,8 @@
 """Host floats <-> binary32 words.  The only place host floating point is used."""
 import numpy as np
 
+__all__ = ["encode", "decode"]
+
 
 def encode(x):
     """Round float64 ``x`` (scalar or array) to the nearest binary32 (ties to even): its word(s).

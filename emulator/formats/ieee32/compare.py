@@ -3,6 +3,8 @@ from numba import njit
 
 from .fields import MAG_MASK, is_nan
 
+__all__ = ["UNORDERED", "ordered_key", "cmp"]
+
 UNORDERED = 2
 
 

@@ -4,6 +4,8 @@ from numba import njit
 from .fields import HIDDEN_BIT, exp_of, frac_of, is_nan, norm_round_pack, sign_of
 from .specialize import INT32_MAX, INT32_MIN, nan_to_int
 
+__all__ = ["from_int", "to_int"]
+
 # Scale of norm_round_pack's working form: sig · 2^(e - 156), so e = 156 means sig itself.
 _UNIT_E = 156
 _BIAS = 127

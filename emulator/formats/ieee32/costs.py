@@ -28,16 +28,20 @@ from pathlib import Path
 import numpy as np
 from numba import njit
 
+import re
+
 from emulator import ops
 from emulator.costs import tables
 from emulator.errors import ConfigError
 
 from .features import N_CLASSES, N_FEATURES, features
 
-__all__ = ["TABLE_PATH", "load_table", "load_json", "cycles", "wcet", "py_cycles", "py_wcet",
+__all__ = ["TABLE_PATH", "SFCALLS", "call_statements", "load_table", "load_json", "cycles", "wcet", "py_cycles", "py_wcet",
            "META", "SUPPORTED", "WRAPPER", "WCET", "MIN", "MEAN"]
 
 TABLE_PATH = Path(__file__).resolve().parent / "lb1sf68.json"
+# the statements around each call, as the measurement harness runs them (call_<op> stubs)
+SFCALLS = Path(__file__).resolve().parents[2] / "iss" / "sfcalls.s"
 
 # Row N_CLASSES of each opcode's block holds these (column index):
 META = N_CLASSES
@@ -95,6 +99,38 @@ def wcet(table, opcode):
     if opcode < 0 or opcode >= table.shape[0] or table[opcode, META, SUPPORTED] == 0.0:
         return np.int64(-1)
     return np.int64(table[opcode, META, WCET])
+
+
+def call_statements(path: Path = SFCALLS) -> dict[int, str]:
+    """The lb1sf68 call statements of ``sfcalls.s``, as ``{opcode: "a; b; ..."}``.
+
+    Each ``call_<op>`` body up to (not including) its ``RTS``, comments dropped,
+    the file's variables ``sf_a, sf_b, sf_r`` renamed to the placeholders
+    ``in_a, in_b, in_r`` (the statement texts the cost table was measured with).
+    """
+    out: dict[int, str] = {}
+    name, body = None, []
+    for raw in Path(path).read_text().splitlines():
+        line = raw.split("|", 1)[0].strip()
+        if not line:
+            continue
+        m = re.match(r"^call_(\w+):\s*(.*)$", line)
+        if m:
+            name, body = m.group(1), []
+            line = m.group(2)
+            if not line:
+                continue
+        if name is None or line.startswith("."):
+            continue
+        if line.split(None, 1)[0] == "rts":
+            if name not in ops.BY_NAME:
+                raise ValueError(f"{path}: call_{name} is not an opcode of emulator.ops")
+            text = "; ".join(body)
+            out[ops.BY_NAME[name]] = re.sub(r"\bsf_(a|b|r)\b", r"in_\1", text)
+            name = None
+            continue
+        body.append(" ".join(line.split()))
+    return out
 
 
 @functools.lru_cache(maxsize=1)

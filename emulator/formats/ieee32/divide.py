@@ -4,6 +4,8 @@ from numba import njit
 from .fields import is_inf, is_nan, is_zero, pack, round_pack, sign_of, unpack_normal, EXP_MAX
 from .specialize import DEFAULT_NAN, DIV_STICKY_ALWAYS, FLUSH_ZERO
 
+__all__ = ["div"]
+
 
 @njit(cache=True)
 def div(a, b):

@@ -31,6 +31,9 @@ from numba import njit
 
 from emulator import ops as O
 
+__all__ = ["N_FEATURES", "N_CLASSES", "add_features", "sub_features", "mul_features",
+           "div_features", "cmp_features", "i2f_features", "f2i_features", "features"]
+
 N_FEATURES = 10
 N_CLASSES = 8
 

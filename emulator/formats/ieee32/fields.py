@@ -14,6 +14,11 @@ from numba import njit
 from .primitives import bit_length, shift_right_jam
 from .specialize import FLUSH_BELOW_EXP, FLUSH_ZERO
 
+__all__ = ["SIGN_BIT", "MAG_MASK", "FRAC_BITS", "FRAC_MASK", "HIDDEN_BIT", "EXP_MAX",
+           "POS_INF", "ROUND_BITS", "ROUND_MASK", "HALF", "WORK_TOP", "sign_of", "exp_of",
+           "frac_of", "is_nan", "is_inf", "is_zero", "pack", "unpack_aligned", "unpack_normal",
+           "round_pack", "norm_round_pack"]
+
 SIGN_BIT = 1 << 31
 MAG_MASK = SIGN_BIT - 1            # everything but the sign
 FRAC_BITS = 23

@@ -5,6 +5,8 @@ from .fields import WORK_TOP, is_inf, is_nan, is_zero, pack, round_pack, sign_of
 from .primitives import shift_right_jam
 from .specialize import DEFAULT_NAN, mul_extra_sticky
 
+__all__ = ["mul"]
+
 
 @njit(cache=True)
 def mul(a, b):

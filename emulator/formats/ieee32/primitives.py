@@ -5,6 +5,8 @@ operations build on.
 """
 from numba import njit
 
+__all__ = ["shift_right_jam", "bit_length"]
+
 
 @njit(cache=True)
 def shift_right_jam(x, n):

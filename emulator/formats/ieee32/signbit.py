@@ -9,6 +9,8 @@ from numba import njit
 
 from .fields import MAG_MASK, SIGN_BIT
 
+__all__ = ["neg", "abs_"]
+
 
 @njit(cache=True)
 def neg(a):

@@ -29,6 +29,10 @@ gives +0 for both zeros).
 """
 from numba import njit
 
+__all__ = ["DEFAULT_NAN", "INT32_MIN", "INT32_MAX", "ADD_INF_EXP", "FLUSH_BELOW_EXP",
+           "FLUSH_ZERO", "DIV_STICKY_ALWAYS", "cancellation_sign", "mul_extra_sticky",
+           "nan_to_int"]
+
 #: The one NaN every operation returns.  libgcc's lb1sf68 (``__addsf3``,
 #: ``__subsf3``, ``__mulsf3``, ``__divsf3``) returns ``-1`` in d0 (0xFFFFFFFF:
 #: sign set, all exponent and fraction bits set) for every invalid operation

@@ -114,8 +114,7 @@ class IEEE32(NumberFormat):
         return int(costs.wcet(table, op))
 
     def call_statements(self):
-        from emulator.iss import codegen
-        return codegen.sfcalls_statements()
+        return costs.call_statements()
 
     def runtime_sources(self):
         from emulator.iss import lb1sf68
