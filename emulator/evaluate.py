@@ -39,7 +39,7 @@ def evaluate(fn, args, arith="float64"):
     prog, arg_slots, res_slots = trace(fn, len(args), unit.capabilities)
     m = machine(prog, unit)
     if arg_slots:
-        m.rw[arg_slots] = unit.encode(np.asarray(args, dtype=float))
+        m.rw[arg_slots] = unit.encode_slots(m.table, arg_slots, np.asarray(args, dtype=float))
     cycles = m.step()
     return [float(v) for v in m.reals(res_slots)], cycles
 

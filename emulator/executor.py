@@ -69,7 +69,8 @@ class Machine:
 
     def reals(self, slots) -> np.ndarray:
         """The values of real ``slots`` now (decoded)."""
-        return np.asarray(self.unit.decode(self.rw[np.asarray(slots, np.int64)]), dtype=float)
+        slots = np.asarray(slots, np.int64)
+        return np.asarray(self.unit.decode_slots(self.table, slots, self.rw[slots]), dtype=float)
 
     def exceptions(self) -> dict:
         """Exception events so far, per name (every name of :data:`FLAGS`)."""
@@ -77,11 +78,12 @@ class Machine:
         return {name: int(totals[i]) for i, name in enumerate(FLAGS)}
 
 
-def initial_words(unit: NumberFormat, program) -> np.ndarray:
+def initial_words(unit: NumberFormat, program, table=None) -> np.ndarray:
     """The real slots at power-up: the program's initial values encoded in ``unit``."""
     rw = np.zeros(len(program.real_init), unit.word_dtype)
     if len(rw):
-        rw[:] = unit.encode(program.real_init)
+        table = unit.prepare(program) if table is None else table
+        rw[:] = unit.encode_slots(table, np.arange(len(rw)), program.real_init)
     return rw
 
 
@@ -90,8 +92,9 @@ def machine(program, fmt, ranges: bool = False) -> Machine:
     unit = formats.get(fmt)
     unit.check(program)
     acc = new_accumulators(program.n_ops, len(program.real_init), len(program.int_init), ranges)
-    return Machine(unit, program, unit.prepare(program), np.ascontiguousarray(program.code),
-                   initial_words(unit, program), program.int_init.copy(), unit.inline_cost(),
+    table = unit.prepare(program)
+    return Machine(unit, program, table, np.ascontiguousarray(program.code),
+                   initial_words(unit, program, table), program.int_init.copy(), unit.inline_cost(),
                    acc, executor_for(unit))
 
 

@@ -11,7 +11,7 @@ from emulator import formats
 from emulator.errors import ConfigError
 from emulator.executor import machine
 from emulator.firmware_api import TRACKING_PROBES, build
-from hostsim import loop
+from hostsim import loop, scaling
 from hostsim.config import Config, Scenario
 from hostsim.trace import OpCycles, Trace
 
@@ -76,7 +76,7 @@ def simulate(config: Config | None = None, *, firmware=None, log_ranges: bool = 
     cfg = _config(config, firmware, scenario)
     sc, board = cfg.scenario, cfg.board
     unit = formats.get(sc.arith)
-    prog = program_for(cfg.firmware, board, unit.capabilities)
+    prog = scaling.ranged_program(cfg, unit, program_for(cfg.firmware, board, unit.capabilities))
     cfg.check_trace_memory(len(prog.probes))
     m = machine(prog, unit, ranges=log_ranges)
 
@@ -123,7 +123,8 @@ def simulate(config: Config | None = None, *, firmware=None, log_ranges: bool = 
 
 def _trace(cfg, unit, prog, m, out, state, n, status, real_names, int_names, log_ranges):
     board, sc = cfg.board, cfg.scenario
-    probes = {name: np.asarray(unit.decode(out.real_probes[:n, i]), dtype=float)
+    probes = {name: np.asarray(unit.decode_slots(m.table, prog.probes[name][1],
+                                                 out.real_probes[:n, i]), dtype=float)
               for i, name in enumerate(real_names)}
     probes.update({name: out.int_probes[:n, i].astype(float) for i, name in enumerate(int_names)})
     q = out.x[:n, :2]

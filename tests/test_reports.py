@@ -23,7 +23,8 @@ def test_listing_accounts_for_every_operation(capsys):
 def test_compare_has_every_format_and_float64_is_its_own_reference(capsys):
     assert main(["compare", "--duration", "1", "--format", "json"]) == 0
     rows = {r["arith"]: r for r in json.loads(capsys.readouterr().out)["formats"]}
-    assert set(rows) == {"float64", "ffp", "ieee32"}
+    assert set(rows) == {"float64", "ffp", "ieee32", "fixed"}
+    assert rows["fixed"]["fits"] and rows["fixed"]["wcet_cycles"] < rows["ffp"]["wcet_cycles"]
     assert rows["float64"]["max_abs_dcode_vs_float64"] == 0
     assert rows["ffp"]["fits"] and not rows["ieee32"]["fits"]
     assert rows["ieee32"]["max_abs_dcode_vs_float64"] is None      # it samples other ticks

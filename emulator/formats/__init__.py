@@ -25,7 +25,7 @@ __all__ = ["NumberFormat", "get", "register", "names", "available", "BUILTIN"]
 
 # name -> module whose ``UNIT`` is the format (imported on first use)
 BUILTIN = {"float64": "emulator.formats.float64.unit", "ffp": "emulator.formats.ffp.unit",
-           "ieee32": "emulator.formats.ieee32.unit"}
+           "ieee32": "emulator.formats.ieee32.unit", "fixed": "emulator.formats.fixed.unit"}
 _REGISTRY: dict = {}
 
 

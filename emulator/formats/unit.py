@@ -100,6 +100,14 @@ class NumberFormat:
         """Word(s) -> host float(s)."""
         raise NotImplementedError
 
+    def encode_slots(self, table, slots, x):
+        """Host floats into the words of real ``slots`` (a format with a scale per slot reads it from ``table``)."""
+        return self.encode(x)
+
+    def decode_slots(self, table, slots, w):
+        """Words of real ``slots`` to host floats (see :meth:`encode_slots`)."""
+        return self.decode(w)
+
     # -- costs -------------------------------------------------------------
     def prepare(self, program) -> np.ndarray:
         """The ``table`` argument of :attr:`real_op` for ``program`` (default: an empty one)."""

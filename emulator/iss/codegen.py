@@ -159,7 +159,8 @@ def _check_format(arith, program: Program) -> None:
 def _words(arith, program: Program) -> tuple[np.ndarray, np.ndarray]:
     """Power-up words of the real slots (encoded in ``arith``) and of the integer slots."""
     from emulator.executor import initial_words
-    rw = initial_words(_unit(arith), program)
+    unit = _unit(arith)
+    rw = initial_words(unit, program, unit.prepare(program))
     return np.asarray(rw, np.int64) & M32, np.asarray(program.int_init, np.int64) & M32
 
 

@@ -1,0 +1,159 @@
+"""Fixed-point scaling from range logs: float64 runs over scenarios, a proposal, its report.
+
+:func:`log_ranges` runs the closed loop in float64 with range logging over a set
+of scenarios (default: the configured experiment with and without the 2-kg
+load; a user adds disturbances, gains, ... as Scenario overrides) and keeps each
+real slot's largest magnitude.  :func:`propose_scaling` turns that into a
+:class:`~emulator.formats.fixed.scaling.Scaling` for a word length and margin
+(emulator.formats.fixed.scaling says how).  :func:`report` runs the fixed
+format with it, closed loop (overflows per value) and open loop on the float64
+run's port readings (each value's error against float64 on the same readings,
+and the D/A codes), and gives the JSON document ``smc68k scale`` writes.
+
+:func:`ranged_program` is the hook ``simulate`` calls: a format that asks for
+ranges (``unit.wants_ranges(program)``) gets the program with the ranges of
+the default scenarios attached, computed once per configuration.
+"""
+from __future__ import annotations
+
+from dataclasses import replace
+
+import numpy as np
+
+from emulator.errors import ConfigError
+from emulator.executor import machine
+from emulator.formats.fixed.scaling import Scaling, fingerprint, propose
+
+__all__ = ["DEFAULT_PAYLOADS", "scenario_configs", "log_ranges", "ranged_program",
+           "propose_scaling", "open_loop_errors", "report"]
+
+#: The paper's experiment with its 2-kg load and without it.
+DEFAULT_PAYLOADS = (2.0, 0.0)
+_REFERENCE = "float64"
+_CACHE: dict = {}
+
+
+def scenario_configs(cfg, extra=()) -> list:
+    """The float64 configurations to log: ``cfg`` with each default payload, then ``extra``
+    (dicts of Scenario fields applied to ``cfg``)."""
+    base = replace(cfg.scenario, arith=_REFERENCE)
+    out = [replace(cfg, scenario=replace(base, payload_kg=kg, payload_changes=()))
+           for kg in DEFAULT_PAYLOADS]
+    for i, fields in enumerate(extra):
+        if not isinstance(fields, dict):
+            raise ConfigError(f"scenarios[{i}]", "a dict of Scenario fields", fields)
+        out.append(replace(cfg, scenario=replace(base, **fields)))
+    return out
+
+
+def log_ranges(configs):
+    """``(program, max_abs, traces)``: the largest magnitude of every real slot over the runs."""
+    from hostsim.simulate import simulate
+    program, max_abs, traces = None, None, []
+    for c in configs:
+        tr = simulate(c, log_ranges=True)
+        p = tr.program
+        m = np.abs(p.real_range).max(axis=1)
+        if program is None:
+            program, max_abs = p, m
+        elif fingerprint(p) != fingerprint(program):
+            raise ConfigError("scenarios", "scenarios of one program (the same firmware and "
+                                           "board)", c.scenario)
+        else:
+            max_abs = np.maximum(max_abs, m)
+        traces.append(tr)
+    return program, max_abs, traces
+
+
+def _key(cfg):
+    return repr(replace(cfg, scenario=replace(cfg.scenario, arith=_REFERENCE)))
+
+
+def ranged_program(cfg, unit, program):
+    """``program`` with the default scenarios' ranges, if ``unit`` asks for them; else as is."""
+    wants = getattr(unit, "wants_ranges", None)
+    if wants is None or not wants(program):
+        return program
+    key = _key(cfg)
+    if key not in _CACHE:
+        p, max_abs, _ = log_ranges(scenario_configs(cfg))
+        _CACHE[key] = (fingerprint(p), max_abs)
+    fp, max_abs = _CACHE[key]
+    if fp != fingerprint(program):
+        raise ConfigError("scaling", "a scaling file (smc68k scale): the float64 program "
+                                     "differs from this format's", unit.name)
+    return program.with_ranges(-max_abs, max_abs, np.zeros(len(program.int_init), np.int64),
+                               np.zeros(len(program.int_init), np.int64))
+
+
+def propose_scaling(cfg, word_bits=32, margin_bits=2, extra=()):
+    """``(scaling, program, max_abs, traces)`` from the float64 runs of :func:`scenario_configs`."""
+    program, max_abs, traces = log_ranges(scenario_configs(cfg, extra))
+    return propose(program, max_abs, word_bits, margin_bits), program, max_abs, traces
+
+
+def open_loop_errors(program, unit, inputs: dict):
+    """Per real slot the largest |fixed - float64| over the steps, and both formats' D/A codes.
+
+    ``inputs``: ``{input name: one reading per step}`` (a float64 trace's ports).
+    """
+    ms = [machine(program, u) for u in (_REFERENCE, unit)]
+    n = len(next(iter(inputs.values())))
+    slots = np.arange(len(program.real_init))
+    err = np.zeros(len(slots))
+    codes = [{name: np.zeros(n, np.int64) for name in program.outputs} for _ in ms]
+    for k in range(n):
+        vals = []
+        for m, out in zip(ms, codes):
+            for name, values in inputs.items():
+                m.iv[program.inputs[name]] = int(values[k])
+            if k == 0:
+                program.power_up(m.iv)
+            m.step()
+            for name, slot in program.outputs.items():
+                out[name][k] = m.iv[slot]
+            vals.append(m.reals(slots))
+        err = np.maximum(err, np.abs(vals[1] - vals[0]))
+    return err, codes[0], codes[1], ms[1]
+
+
+def _inputs(trace, program):
+    names = {"encoder1": trace.counts[:, 0], "encoder2": trace.counts[:, 1], "tick": trace.ticks}
+    return {name: names[name] for name in program.inputs}
+
+
+def report(cfg, unit, scaling: Scaling, program, max_abs, traces) -> dict:
+    """The proposal as JSON: per value its name, range, format; after fixed runs its overflows
+    (closed loop, per scenario, summed) and its error against float64 on the same readings."""
+    from hostsim.simulate import simulate
+    overflows = np.zeros(len(program.real_init), np.int64)
+    runs = []
+    for c, ref in zip(scenario_configs(cfg), traces):
+        tr = simulate(replace(c, scenario=replace(c.scenario, arith=unit)))
+        per_op = tr.op_flags[:, 0]
+        for k in np.nonzero(per_op)[0]:
+            overflows[int(program.code[k, 1])] += int(per_op[k])
+        err, c64, cfx, _ = open_loop_errors(program, unit, _inputs(ref, program))
+        dac = max(int(np.abs(cfx[n] - c64[n]).max()) for n in program.outputs)
+        runs.append({"payload_kg": c.scenario.payload_kg, "status": tr.status,
+                     "overflows": int(tr.op_flags[:, 0].sum()),
+                     "max_abs_dac_delta": dac,
+                     "tracking_rms_rad": _rms(tr), "float64_tracking_rms_rad": _rms(ref),
+                     "_err": err})
+    err = np.max([r.pop("_err") for r in runs], axis=0)
+    values = []
+    for s in range(len(program.real_init)):
+        values.append({"slot": s, "name": program.slot_name("real", s),
+                       "kind": program.real_kind[s],
+                       "line": program.where(program.real_line[s]),
+                       "max_abs": float(max_abs[s]), "word_bits": scaling.word_bits,
+                       "frac_bits": int(scaling.frac[s]), "lsb": 2.0 ** -int(scaling.frac[s]),
+                       "overflows": int(overflows[s]), "max_error": float(err[s])})
+    return {"format": unit.description, "scaling": scaling.to_json(), "runs": runs,
+            "overflows": int(overflows.sum()), "values": values}
+
+
+def _rms(trace):
+    keep = trace.t >= trace.meta["transient_s"]
+    e = trace.error[keep] if keep.any() else trace.error
+    return [float(x) for x in np.sqrt(np.mean(e ** 2, axis=0))]

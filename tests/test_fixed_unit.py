@@ -1,0 +1,131 @@
+"""The fixed-point format unit: scaling from range logs, the closed loop, overflows by value, costs.
+
+Figures measured on the paper's experiment (4 s, 32-bit words, margin 2 bits,
+nearest, saturate): 0 overflows with and without the load; D/A codes within 1
+code of float64's on the same port readings; tracking RMS after the transient
+within 0.02 rad of float64's (the fixed step takes ~50,000 clocks, ~6 ms of
+computation delay that float64 does not have); static worst case 56 % of FFP's.
+"""
+from dataclasses import replace
+
+import numpy as np
+import pytest
+
+from emulator import formats
+from emulator.errors import ConfigError
+from emulator.formats.fixed.scaling import Scaling, propose
+from emulator.formats.fixed.unit import FixedFormat
+from hostsim import scaling as hs
+from hostsim.config import Config
+from hostsim.simulate import program_for, simulate
+
+DURATION = 4.0
+DAC_CODES = 1           # max |D/A code difference| to float64 on the same readings
+WCET_SHARE = 0.6       # fixed static worst case over FFP's (measured 0.56)
+RMS_MARGIN_RAD = 0.02  # fixed's tracking RMS minus float64's, per joint
+
+
+def _cfg(kg):
+    c = Config()
+    return replace(c, scenario=replace(c.scenario, duration_s=DURATION, payload_kg=kg))
+
+
+@pytest.fixture(scope="module")
+def proposal():
+    return hs.propose_scaling(_cfg(2.0))
+
+
+def _rms(tr):
+    keep = tr.t >= tr.meta["transient_s"]
+    return np.sqrt(np.mean(tr.error[keep] ** 2, axis=0))
+
+
+@pytest.mark.parametrize("kg", [2.0, 0.0])
+def test_closed_loop_no_overflow_and_tracking_near_float64(proposal, kg):
+    sc = proposal[0]
+    unit = FixedFormat(scaling=sc)
+    tr = simulate(_cfg(kg), arith=unit)
+    ref = simulate(_cfg(kg), arith="float64")
+    assert tr.status == "ok"
+    assert int(tr.op_flags.sum()) == 0
+    assert np.all(_rms(tr) <= _rms(ref) + RMS_MARGIN_RAD), (_rms(tr), _rms(ref))
+
+
+def test_default_unit_takes_the_scaling_from_range_logs():
+    tr = simulate(_cfg(2.0), arith="fixed")
+    assert tr.meta["arith"] == "fixed" and int(tr.op_flags.sum()) == 0
+
+
+@pytest.mark.parametrize("kg", [2.0, 0.0])
+def test_dac_codes_on_the_same_readings(proposal, kg):
+    sc, program, _, traces = proposal
+    ref = traces[hs.DEFAULT_PAYLOADS.index(kg)]
+    inputs = {"encoder1": ref.counts[:, 0], "encoder2": ref.counts[:, 1], "tick": ref.ticks}
+    inputs = {k: v for k, v in inputs.items() if k in program.inputs}
+    err, c64, cfx, m = hs.open_loop_errors(program, FixedFormat(scaling=sc), inputs)
+    for name in program.outputs:
+        assert np.abs(cfx[name] - c64[name]).max() <= DAC_CODES
+    assert int(m.acc.op_flags.sum()) == 0
+
+
+def test_too_fine_a_scaling_names_the_overflowing_values(proposal):
+    sc, program, _, _ = proposal
+    fine = Scaling(sc.word_bits, tuple(f + (0 if program.real_is_const[s] else 4)
+                                       for s, f in enumerate(sc.frac)), sc.fingerprint)
+    tr = simulate(_cfg(2.0), arith=FixedFormat(scaling=fine))
+    per_op = tr.op_flags[:, 0]
+    assert per_op.sum() > 0
+    names = {program.slot_name("real", int(program.code[k, 1])) for k in np.nonzero(per_op)[0]}
+    assert names & {"u1", "u2", "theta1", "theta2", "v1", "v2"}, names
+
+
+def test_no_scaling_is_a_config_error():
+    c = Config()
+    prog = program_for(c.firmware, c.board, formats.get("fixed").capabilities)
+    with pytest.raises(ConfigError, match="smc68k scale"):
+        FixedFormat().prepare(prog)
+
+
+def test_scaling_of_another_program_is_refused(proposal):
+    sc = proposal[0]
+    other = Scaling(sc.word_bits, sc.frac, "0" * 16)
+    with pytest.raises(ConfigError, match="fingerprint"):
+        FixedFormat(scaling=other).prepare(proposal[1])
+
+
+def test_words_round_trip_per_slot(proposal):
+    sc, program, max_abs, _ = proposal
+    unit = FixedFormat(scaling=sc)
+    t = unit.prepare(program)
+    slots = np.arange(len(program.real_init))
+    x = np.where(program.real_is_const, program.real_init, 0.5 * max_abs)
+    back = unit.decode_slots(t, slots, unit.encode_slots(t, slots, x))
+    lsb = 2.0 ** -np.asarray(sc.frac, float)
+    assert np.all(np.abs(back - x) <= lsb / 2)
+
+
+def test_copies_share_a_format(proposal):
+    from emulator import ops as O
+    sc, program = proposal[0], proposal[1]
+    for op, d, a, b, c in program.code[:, :5]:
+        if op == O.RMOV:
+            assert sc.frac[d] == sc.frac[a]
+        if op == O.RSEL:
+            for s in (b, c):
+                if not (program.real_is_const[s] and program.real_init[s] == 0.0):
+                    assert sc.frac[d] == sc.frac[s]
+
+
+def test_static_worst_case_well_below_ffp(proposal):
+    sc, program = proposal[0], proposal[1]
+    fixed = FixedFormat(scaling=sc).op_wcet(program).sum()
+    ffp = formats.get("ffp").op_wcet(program).sum()
+    assert fixed < WCET_SHARE * ffp, (fixed, ffp)
+
+
+def test_propose_rejects_bad_margins(proposal):
+    program, max_abs = proposal[1], proposal[2]
+    with pytest.raises(ConfigError, match="margin_bits"):
+        propose(program, max_abs, 16, 15)
+    with pytest.raises(ConfigError, match="word_bits"):
+        FixedFormat(word_bits=24)
