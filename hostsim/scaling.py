@@ -20,12 +20,13 @@ from dataclasses import replace
 
 import numpy as np
 
+from emulator import ops as O
 from emulator.errors import ConfigError
 from emulator.executor import machine
 from emulator.formats.fixed.scaling import Scaling, fingerprint, propose
 
 __all__ = ["DEFAULT_PAYLOADS", "scenario_configs", "log_ranges", "ranged_program",
-           "propose_scaling", "open_loop_errors", "report"]
+           "propose_scaling", "open_loop_errors", "report", "overflows_by_value"]
 
 #: The paper's experiment with its 2-kg load and without it.
 DEFAULT_PAYLOADS = (2.0, 0.0)
@@ -157,3 +158,12 @@ def _rms(trace):
     keep = trace.t >= trace.meta["transient_s"]
     e = trace.error[keep] if keep.any() else trace.error
     return [float(x) for x in np.sqrt(np.mean(e ** 2, axis=0))]
+
+
+def overflows_by_value(trace) -> dict:
+    """``{value name: overflow events}`` of a run (the value each overflowing operation writes)."""
+    p, out = trace.program, {}
+    for k in np.nonzero(trace.op_flags[:, 0])[0]:
+        name = p.slot_name("int" if O.WRITES_INT[int(p.code[k, 0])] else "real", int(p.code[k, 1]))
+        out[name] = out.get(name, 0) + int(trace.op_flags[k, 0])
+    return out

@@ -18,7 +18,7 @@ from emulator.errors import ConfigError
 from emulator.formats.fixed.specialize import OVERFLOW, ROUNDING
 from emulator.formats.fixed.unit import FixedFormat
 
-__all__ = ["add_fixed_args", "fixed_unit", "main"]
+__all__ = ["add_fixed_args", "fixed_unit", "arith_from_args", "main"]
 
 
 def add_fixed_args(p) -> None:
@@ -39,6 +39,18 @@ def fixed_unit(args) -> FixedFormat:
     """The fixed unit the options describe."""
     return FixedFormat(args.word_bits, args.margin_bits, args.rounding, args.overflow,
                        args.scaling)
+
+
+def arith_from_args(args):
+    """``args.arith``, or the fixed unit of the fixed options when they are not the defaults."""
+    arith = getattr(args, "arith", "float64")
+    if arith != "fixed" or not hasattr(args, "word_bits"):
+        return arith
+    unit = fixed_unit(args)
+    default = FixedFormat()
+    same = all(getattr(unit, k) == getattr(default, k)
+               for k in ("word_bits", "margin_bits", "rounding", "overflow", "scaling"))
+    return "fixed" if same else unit
 
 
 def _scenario(text):
