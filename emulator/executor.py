@@ -37,13 +37,15 @@ def new_accumulators(n_ops: int, n_real: int = 0, n_int: int = 0, ranges: bool =
                         np.full(n_int, big, np.int64), np.full(n_int, -big - 1, np.int64))
 
 
-def executor_for(fmt):
-    """The module holding ``execute`` compiled for format ``fmt`` (a name or a unit)."""
+def executor_for(fmt, ranges: bool = False):
+    """The module holding ``execute`` compiled for format ``fmt`` (a name or a unit);
+    ``ranges``: the copy that logs every slot's range (a run with range logging)."""
     unit = formats.get(fmt)
     zero = np.zeros(1, unit.word_dtype)[0]
     return specialize("emulator.step_kernel",
-                      {"real_op": unit.real_op, "value": unit.value, "ZERO": zero},
-                      unit.jit_key)
+                      {"real_op": unit.real_op, "value": unit.value, "ZERO": zero,
+                       "LOG_RANGES": bool(ranges)},
+                      unit.jit_key + ("-ranges" if ranges else ""))
 
 
 @dataclass
@@ -95,7 +97,7 @@ def machine(program, fmt, ranges: bool = False) -> Machine:
     table = unit.prepare(program)
     return Machine(unit, program, table, np.ascontiguousarray(program.code),
                    initial_words(unit, program, table), program.int_init.copy(), unit.inline_cost(),
-                   acc, executor_for(unit))
+                   acc, executor_for(unit, ranges))
 
 
 __all__ += ["initial_words"]

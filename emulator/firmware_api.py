@@ -76,6 +76,21 @@ def is_firmware(obj) -> bool:
             and callable(getattr(obj, "trace", None)))
 
 
+def _import(module_name: str):
+    """Import ``module_name``; a module of the current directory is found too (a console
+    script's path does not hold it)."""
+    import os
+    import sys
+    try:
+        return importlib.import_module(module_name)
+    except ModuleNotFoundError:
+        here = os.getcwd()
+        if here in sys.path:
+            raise
+        sys.path.append(here)
+        return importlib.import_module(module_name)
+
+
 def load(spec: str):
     """The firmware named by ``"MODULE:ATTRIBUTE"``: a firmware object, or a function
     ``f(fw, board)``, or a class / factory called with no arguments that gives one."""
@@ -83,7 +98,7 @@ def load(spec: str):
         raise ConfigError("firmware", "MODULE:FUNCTION (e.g. mypkg.laws:my_law)", spec)
     module_name, attr = spec.split(":", 1)
     try:
-        module = importlib.import_module(module_name)
+        module = _import(module_name)
     except ImportError as exc:
         raise ConfigError("firmware", f"an importable module ({exc})", spec) from None
     obj = module

@@ -26,7 +26,8 @@ import numpy as np
 
 __all__ = ["OpSpec", "TABLE", "SPECS", "NAMES", "BY_NAME", "N_OPCODES", "RUNTIME", "INLINE",
            "REAL", "INT", "COUNT", "RUNTIME_OPS", "RUNTIME_NAMES", "INLINE_OPS", "IS_RUNTIME", "WRITES_INT",
-           "is_runtime", "spec", "real_operands", "int_operands"]
+           "is_runtime", "spec", "real_operands", "int_operands", "RUNTIME_MASK", "WRITES_INT_MASK",
+           "READS_REAL_A_MASK", "READS_REAL_B_MASK", "SECOND_C_MASK"]
 
 RUNTIME, INLINE = "runtime", "inline"
 REAL, INT, TABLE_BASE, COUNT = "real", "int", "table", "count"
@@ -93,6 +94,18 @@ IS_RUNTIME = np.zeros(N_OPCODES, np.bool_)
 IS_RUNTIME[list(RUNTIME_OPS)] = True
 WRITES_INT = np.zeros(N_OPCODES, np.bool_)
 WRITES_INT[[s.code for s in TABLE if s.writes == INT]] = True
+
+# the same facts as bit masks (bit ``op``): a jitted test ``MASK >> op & 1`` is one shift,
+# no memory load, and lets the compiler see which opcodes each branch can hold
+def _mask(pred) -> int:
+    return sum(1 << s.code for s in TABLE if pred(s))
+
+
+RUNTIME_MASK = _mask(lambda s: s.runtime)
+WRITES_INT_MASK = _mask(lambda s: s.writes == INT)
+READS_REAL_A_MASK = _mask(lambda s: s.operands[0] == REAL)
+READS_REAL_B_MASK = _mask(lambda s: s.operands[1] == REAL)
+SECOND_C_MASK = _mask(lambda s: s.second == "c")
 
 # opcode constants, named as in the table (ADD, SUB, ..., RLOAD)
 globals().update({s.name.upper(): s.code for s in TABLE})

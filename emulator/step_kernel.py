@@ -1,9 +1,10 @@
 """The executor's kernel, compiled once per number format (see :func:`emulator.executor.executor_for`).
 
 This module is a template: ``real_op``, ``value`` and ``ZERO`` (the format's
-kernel, its word-to-real kernel and its zero word) are globals that
-:func:`emulator.jitcache.specialize` sets in a private copy of it before
-compiling.  Nothing here knows a format by name.
+kernel, its word-to-real kernel and its zero word) and ``LOG_RANGES`` (whether
+this copy records the slot ranges: a constant, so the copy that does not pays
+nothing for it) are globals that :func:`emulator.jitcache.specialize` sets in a
+private copy of it before compiling.  Nothing here knows a format by name.
 
 Slots: ``rw`` holds the words of the real slots (the format's ``word_dtype``),
 ``iv`` the 68000's integers.  Every operation adds its clocks in one place:
@@ -18,14 +19,12 @@ from emulator.costs.statements import inline_path
 
 __all__ = ["execute"]
 
-_IS_RUNTIME = O.IS_RUNTIME
-_WRITES_INT = O.WRITES_INT
-_READS_X = np.array([O.SPECS[o].operands[0] == O.REAL if o in O.SPECS else False
-                     for o in range(O.N_OPCODES)])
-_READS_Y = np.array([O.SPECS[o].operands[1] == O.REAL if o in O.SPECS else False
-                     for o in range(O.N_OPCODES)])
-_SECOND_C = np.array([O.SPECS[o].second == "c" if o in O.SPECS else False
-                      for o in range(O.N_OPCODES)])
+# the opcode table's facts as bit masks (emulator.ops): one shift per test
+_RUNTIME = O.RUNTIME_MASK
+_WRITES_INT = O.WRITES_INT_MASK
+_READS_X = O.READS_REAL_A_MASK
+_READS_Y = O.READS_REAL_B_MASK
+_SECOND_C = O.SECOND_C_MASK
 
 
 @njit(cache=True)
@@ -73,33 +72,38 @@ def _log_int(acc, slot, v):
         acc.int_hi[slot] = v
 
 
+@njit(cache=True)
+def _count_events(op_flags, k, flags):
+    for bit in range(op_flags.shape[1]):
+        if (flags >> bit) & 1:
+            op_flags[k, bit] += 1
+
+
 @njit(cache=True, error_model="numpy")
 def execute(table, code, rw, iv, inline_cost, acc):
     """Run ``code`` once on the slots; return the step's 68000 clocks.
 
     ``table``: the format's prepared table; ``acc``: an
     :class:`emulator.executor.Accumulators` (per-operation clocks and exception
-    events, and the slot ranges when ``acc.ranges`` is on).
+    events, and the slot ranges in the copy compiled with ``LOG_RANGES``).
     """
     total = 0
     for k in range(code.shape[0]):
         op = code[k, 0]
         d, a, b, c = code[k, 1], code[k, 2], code[k, 3], code[k, 4]
-        if _IS_RUNTIME[op]:
-            x = rw[a] if _READS_X[op] else ZERO  # noqa: F821
-            y = rw[b] if _READS_Y[op] else ZERO  # noqa: F821
-            n = iv[a] if not _READS_X[op] else 0
+        if _RUNTIME >> op & 1:
+            x = rw[a] if _READS_X >> op & 1 else ZERO  # noqa: F821
+            y = rw[b] if _READS_Y >> op & 1 else ZERO  # noqa: F821
+            n = 0 if _READS_X >> op & 1 else iv[a]
             r, ir, second, cy, flags = real_op(table, k, op, x, y, n)  # noqa: F821
-            if _WRITES_INT[op]:
+            if _WRITES_INT >> op & 1:
                 iv[d] = ir
             else:
                 rw[d] = r
-                if _SECOND_C[op]:
+                if _SECOND_C >> op & 1:
                     rw[c] = second
             if flags != 0:
-                for bit in range(acc.op_flags.shape[1]):
-                    if (flags >> bit) & 1:
-                        acc.op_flags[k, bit] += 1
+                _count_events(acc.op_flags, k, flags)
         else:
             if op == O.RSEL:
                 rw[d] = rw[b] if iv[a] != 0 else rw[c]
@@ -114,12 +118,12 @@ def execute(table, code, rw, iv, inline_cost, acc):
                 path = inline_path(op, iv[a], iv[b], iv[c])
                 iv[d] = _integer_op(op, iv[a], iv[b], iv[c])
             cy = inline_cost[op, path]          # the branch path this operation takes
-        if acc.ranges:
-            if _WRITES_INT[op]:
+        if LOG_RANGES:  # noqa: F821  (bound per copy)
+            if _WRITES_INT >> op & 1:
                 _log_int(acc, d, iv[d])
             else:
                 _log_real(acc, d, rw[d])
-                if _SECOND_C[op]:
+                if _SECOND_C >> op & 1:
                     _log_real(acc, c, rw[c])
         acc.op_sum[k] += cy
         if cy < acc.op_min[k]:

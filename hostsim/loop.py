@@ -39,11 +39,12 @@ LoopState.__doc__ = ("Plant state, held D/A voltages, the state at the last samp
                      "(tick, samples, overruns, phase, powered).")
 
 
-def loop_for(fmt):
-    """The module holding ``closed_loop`` compiled for format ``fmt``."""
+def loop_for(fmt, ranges: bool = False):
+    """The module holding ``closed_loop`` compiled for format ``fmt`` (``ranges``: with the
+    executor that logs the slot ranges)."""
     unit = get_format(fmt)
-    return specialize("hostsim.loop_kernel", {"execute": executor_for(unit).execute},
-                      unit.jit_key)
+    return specialize("hostsim.loop_kernel", {"execute": executor_for(unit, ranges).execute},
+                      unit.jit_key + ("-ranges" if ranges else ""))
 
 
 def new_outputs(n_rows: int, n_real_probes: int, n_int_probes: int, word_dtype) -> Outputs:

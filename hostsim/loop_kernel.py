@@ -60,24 +60,28 @@ def closed_loop(machine, ports, world, board, out, state, stop_tick):
     c = state.counters
     x, v, x_prev = state.x, state.v, state.x_prev
     v_new = np.zeros(2)
-    while c[TICK] < stop_tick:
-        n = c[N]
-        if n >= out.t.shape[0]:
-            return FULL
-        tick = c[TICK]
-        while c[PHASE] + 1 < world.phase_tick.shape[0] and world.phase_tick[c[PHASE] + 1] <= tick:
-            c[PHASE] += 1
-        p = world.plants[c[PHASE]]
+    # the counters live in locals while the loop runs (an array would be reloaded at every
+    # use, since the kernel's other stores might alias it) and go back on every exit
+    tick, n, overruns, phase, powered = c[TICK], c[N], c[OVERRUNS], c[PHASE], c[POWERED]
+    rows = out.t.shape[0]
+    status = OK
+    while tick < stop_tick:
+        if n >= rows:
+            status = FULL
+            break
+        while phase + 1 < world.phase_tick.shape[0] and world.phase_tick[phase + 1] <= tick:
+            phase += 1
+        p = world.plants[phase]
         t_k = tick * board.period_s
         for j in range(2):
             out.counts[n, j] = encoder16(x[j], board.home[j], board.counts_per_rad)
             machine.iv[ports.enc_slot[j]] = out.counts[n, j]
         machine.iv[ports.tick_slot] = tick
-        if c[POWERED] == 0:
+        if powered == 0:
             for i in range(ports.latch_dst.shape[0]):     # power-up (Program.power_up)
                 machine.iv[ports.latch_dst[i]] = latched(machine.iv[ports.latch_src[i]],
                                                          ports.latch_bits[i])
-            c[POWERED] = 1
+            powered = 1
         cycles = execute(machine.table, machine.code, machine.rw, machine.iv,  # noqa: F821
                          machine.inline_cost, machine.acc)
         for j in range(2):
@@ -93,16 +97,18 @@ def closed_loop(machine, ports, world, board, out, state, stop_tick):
         out.x[n, :] = x
         step = next_tick(cycles, board.budget_cycles)
         if step > 1:
-            c[OVERRUNS] += 1
+            overruns += 1
         t_write = t_k + cycles / board.clock_hz
         t_next = (tick + step) * board.period_s
         x_prev[:] = x
         _advance(p, world.dist, x, v, t_k, min(t_write, t_next), h)
         _advance(p, world.dist, x, v_new, t_write, t_next, h)
         v[:] = v_new
-        c[N] = n + 1
-        c[TICK] = tick + step
+        n += 1
+        tick += step
         if _diverged(x):
             x[:] = x_prev
-            return DIVERGED
-    return OK
+            status = DIVERGED
+            break
+    c[TICK], c[N], c[OVERRUNS], c[PHASE], c[POWERED] = tick, n, overruns, phase, powered
+    return status

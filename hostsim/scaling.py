@@ -162,8 +162,4 @@ def _rms(trace):
 
 def overflows_by_value(trace) -> dict:
     """``{value name: overflow events}`` of a run (the value each overflowing operation writes)."""
-    p, out = trace.program, {}
-    for k in np.nonzero(trace.op_flags[:, 0])[0]:
-        name = p.slot_name("int" if O.WRITES_INT[int(p.code[k, 0])] else "real", int(p.code[k, 1]))
-        out[name] = out.get(name, 0) + int(trace.op_flags[k, 0])
-    return out
+    return trace.events_by_value("overflow")

@@ -108,7 +108,7 @@ def simulate(config: Config | None = None, *, firmware=None, log_ranges: bool = 
     state = loop.new_state([home[0] + sc.initial_offset[0], home[1] + sc.initial_offset[1],
                             0.0, 0.0], [0.0, 0.0])             # power-up: 0 V until the first write
     rec = loop.MachineRec(m.table, m.code, m.rw, m.iv, m.inline_cost, m.acc)
-    kernel = loop_kernel = loop.loop_for(unit)
+    kernel = loop_kernel = loop.loop_for(unit, log_ranges)
     status = loop.OK
     stop = 0
     while stop < n_ticks:

@@ -108,6 +108,20 @@ class Trace:
         totals = self.op_flags.sum(axis=0)
         return {name: int(totals[i]) for i, name in enumerate(FLAGS)}
 
+    def events_by_value(self, event: str = "overflow") -> dict:
+        """``{value name: count}`` of one exception event, by the value the operation writes
+        (Program.slot_name: the firmware's name, or the kind and line of the value)."""
+        if self.op_flags is None or self.program is None:
+            return {}
+        from emulator import ops as O
+        bit = FLAGS.index(event)
+        p, out = self.program, {}
+        for k in np.nonzero(self.op_flags[:, bit])[0]:
+            kind = "int" if O.WRITES_INT[int(p.code[k, 0])] else "real"
+            name = p.slot_name(kind, int(p.code[k, 1]))
+            out[name] = out.get(name, 0) + int(self.op_flags[k, bit])
+        return out
+
     # -- file ------------------------------------------------------------------
     def save(self, path) -> None:
         """Write ``path`` (.npz): every declared field as plain arrays, metadata as JSON."""
@@ -181,4 +195,6 @@ class Trace:
                        "max": int(cyc.max()) if self.steps else 0},
             "overruns": self.overruns,
             "exceptions": self.exceptions(),
+            "overflows": self.exceptions()["overflow"],
+            "overflows_by_value": self.events_by_value("overflow"),
         }

@@ -175,7 +175,8 @@ def test_built_in_formats_report_their_events():
     from emulator.evaluate import trace as trace_fn
     from emulator.executor import machine
     prog, args, _ = trace_fn(lambda fw, a, b: (a / b, a * b, a - a), 2)
-    for name, big in (("ffp", 1e18), ("ieee32", 1e30), ("float64", 1e300)):
+    assert formats.get("float64").exceptions == ()       # the reference passes IEEE results on
+    for name, big in (("ffp", 1e18), ("ieee32", 1e30)):
         m = machine(prog, name)
         m.rw[args] = formats.get(name).encode(np.array([big, 0.0]))
         m.step()

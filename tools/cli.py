@@ -10,13 +10,16 @@ __all__ = ["main", "version", "PASSTHROUGH"]
 
 # commands with their own option parsers: (module, help)
 PASSTHROUGH = {
-    "calibrate": ("tools.calibrate", "measure the ieee32 (lb1sf68) and inline cost tables on the "
-                                     "instruction-level 68000 and write them into the package"),
+    "calibrate": ("tools.calibrate", "measure the cost tables (lb1sf68, inline code, FFP call "
+                                     "statements) on the instruction-level 68000 and write them "
+                                     "to a user directory"),
     "verify-ffp": ("tools.verify_ffp", "run the FFP runtime on the instruction-level 68000 against "
                                        "its model: result and cycle mismatches"),
     "verify-step": ("tools.verify_step", "run the firmware step compiled to 68000 code on the "
                                          "instruction-level 68000 against the executor: codes, "
                                          "slot words, clocks"),
+    "scale": ("tools.scale", "propose a fixed-point scaling from float64 range logs, check it in "
+                             "a fixed run, write it as JSON"),
 }
 
 

@@ -194,7 +194,9 @@ def add_firmware_args(p):
 def add_config_args(p, arith_default=DEFAULT_ARITH, duration=True, *, arith=True, payload=True):
     """Every group; ``arith``, ``payload``, ``duration`` False leave that part out."""
     if arith:
+        from tools.scale import add_fixed_args
         add_arith_arg(p.add_argument_group("number format"), arith_default)
+        add_fixed_args(p)
     if payload:
         add_payload_args(p)
     add_scenario_args(p, duration)
@@ -227,6 +229,14 @@ def _chosen_firmware(name, smc):
     return laws.get(name)
 
 
+def _arith(args):
+    """The format of ``--arith``: a name, or a configured fixed-point unit (tools.scale)."""
+    from tools.scale import arith_from_args
+    if not hasattr(args, "arith"):
+        return DEFAULT_ARITH
+    return arith_from_args(args)
+
+
 def _use_costs(directory):
     import os
 
@@ -247,7 +257,7 @@ def config_from_args(args) -> Config:
                             payload_changes=tuple(opt("payload_change", ())),
                             substeps=opt("substeps", Scenario.substeps),
                             disturbance=opt("disturbance", Scenario.disturbance),
-                            arith=opt("arith", DEFAULT_ARITH))
+                            arith=_arith(args))
         board = BoardConfig(clock_hz=args.clock_hz, period_s=args.period,
                             counts_per_turn=args.counts_per_turn)
         _firmware_in_range(args)

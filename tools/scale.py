@@ -44,13 +44,19 @@ def fixed_unit(args) -> FixedFormat:
 def arith_from_args(args):
     """``args.arith``, or the fixed unit of the fixed options when they are not the defaults."""
     arith = getattr(args, "arith", "float64")
-    if arith != "fixed" or not hasattr(args, "word_bits"):
+    if not hasattr(args, "word_bits"):
         return arith
     unit = fixed_unit(args)
     default = FixedFormat()
-    same = all(getattr(unit, k) == getattr(default, k)
-               for k in ("word_bits", "margin_bits", "rounding", "overflow", "scaling"))
-    return "fixed" if same else unit
+    changed = [k for k in ("word_bits", "margin_bits", "rounding", "overflow", "scaling")
+               if getattr(unit, k) != getattr(default, k)]
+    if arith != "fixed":
+        if changed:
+            from emulator.errors import ConfigError
+            raise ConfigError("--arith", "fixed for the options "
+                              + ", ".join("--" + k.replace("_", "-") for k in changed), arith)
+        return arith
+    return unit if changed else "fixed"
 
 
 def _scenario(text):

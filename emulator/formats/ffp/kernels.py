@@ -26,7 +26,7 @@ __all__ = ["add", "sub", "mul", "div", "neg", "abs_", "cmp", "from_int", "to_int
            "cycles_add", "cycles_sub", "cycles_mul", "cycles_div", "cycles_neg", "cycles_abs",
            "cycles_cmp", "cycles_from_int", "cycles_to_int", "cycles_sincos",
            "wcet_add", "wcet_sub", "wcet_mul", "wcet_div", "wcet_neg", "wcet_abs", "wcet_cmp",
-           "wcet_from_int", "wcet_to_int", "wcet_sincos", "cycles_op", "wcet_op", "run_op"]
+           "wcet_from_int", "wcet_to_int", "wcet_sincos", "cycles_op", "wcet_op"]
 
 
 @njit(cache=True)
@@ -79,45 +79,6 @@ def wcet_op(op):
     if op == O.SINCOS:
         return wcet_sincos()
     return -1
-
-
-@njit(cache=True)
-def _rvc(core):
-    """(result, V, clocks) of a ``*_core`` as (result, 0, clocks, V)."""
-    r, v, c = core
-    return r, 0, c, v
-
-
-@njit(cache=True)
-def run_op(op, a, b):
-    """(result, second result, clocks, V) of REAL opcode ``op``, each routine walked once.
-
-    The format unit's entry: the result is a word, or an integer for CMP and F2I;
-    the second result is the cosine of SINCOS (0 otherwise); clocks as
-    :func:`cycles_op`; V as the routine leaves it (overflow, a / 0, F2I saturation).
-    """
-    if op == O.ADD:
-        return _rvc(add_core(a, b, 0))
-    if op == O.SUB:
-        return _rvc(add_core(a, b ^ 0x80, SUB_ENTRY))
-    if op == O.MUL:
-        return _rvc(mul_core(a, b))
-    if op == O.DIV:
-        return _rvc(div_core(a, b))
-    if op == O.CMP:
-        r, c = cmp_core(a, b)
-        return r, 0, c, 0
-    if op == O.I2F:
-        r, c = from_int_core(a)
-        return r, 0, c, 0
-    if op == O.F2I:
-        return _rvc(to_int_core(a))
-    if op == O.SINCOS:
-        s, co, c = sincos_core(a)
-        return s, co, c, 0
-    if op == O.NEG:
-        return neg(a), 0, cycles_neg(a), 0
-    return abs_(a), 0, cycles_abs(a), 0
 
 
 @njit(cache=True)

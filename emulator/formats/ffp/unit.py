@@ -16,7 +16,13 @@ from numba import njit
 from emulator import ops as O
 from emulator.formats.unit import DIVZERO, OVERFLOW, UNDERFLOW, NumberFormat
 
-from . import codec, costs, kernels
+from . import codec, costs
+from .addsub import SUB_ENTRY, add_core
+from .compare import abs_, cmp_core, cycles_abs, cycles_neg, neg
+from .convert import from_int_core, to_int_core
+from .divide import div_core
+from .multiply import mul_core
+from .trig import sincos_core
 
 __all__ = ["FFP", "UNIT", "real_op", "value", "RUNTIME_DIR"]
 
@@ -38,20 +44,47 @@ def _underflow(op, x, y, r):
     return False
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def real_op(table, k, op, x, y, n):
-    """One REAL operation: the routine's result and V, the call statement plus routine clocks."""
-    a = n if op == O.I2F else x
-    r, second, c, v = kernels.run_op(op, a, y)
+    """One REAL operation: the routine's result and V, the call statement plus routine clocks.
+
+    Each routine's ``*_core`` is called directly (one level: numba inlines it into the
+    executor; a dispatching layer between them doubled the cost of a step).
+    """
+    z = np.int64(0)
+    t = np.int64(table[op])
+    if op == O.ADD:
+        r, v, c = add_core(x, y, 0)
+    elif op == O.SUB:
+        r, v, c = add_core(x, y ^ _SIGN, SUB_ENTRY)
+    elif op == O.MUL:
+        r, v, c = mul_core(x, y)
+    elif op == O.DIV:
+        r, v, c = div_core(x, y)
+    elif op == O.CMP:
+        r, c = cmp_core(x, y)
+        return z, np.int64(r), z, t + c, z
+    elif op == O.I2F:
+        r, c = from_int_core(n)
+        return np.int64(r), z, z, t + c, z
+    elif op == O.F2I:
+        r, v, c = to_int_core(x)
+        return z, np.int64(r), z, t + c, np.int64(OVERFLOW if v else 0)
+    elif op == O.SINCOS:
+        s, co, c = sincos_core(x)
+        return np.int64(s), z, np.int64(co), t + c, z
+    elif op == O.NEG:
+        return np.int64(neg(x)), z, z, t + cycles_neg(x), z
+    else:
+        return np.int64(abs_(x)), z, z, t + cycles_abs(x), z
+    if v == 0 and r != 0:                       # the common case: one test
+        return np.int64(r), z, z, t + c, z
     flags = 0
     if v:
         flags = DIVZERO if (op == O.DIV and y == 0) else OVERFLOW
     elif _underflow(op, x, y, r):
         flags = UNDERFLOW
-    word, integer = np.int64(r), np.int64(0)
-    if O.WRITES_INT[op]:
-        word, integer = np.int64(0), np.int64(r)
-    return word, integer, np.int64(second), np.int64(table[op]) + c, np.int64(flags)
+    return np.int64(r), z, z, t + c, np.int64(flags)
 
 
 @njit(cache=True)

@@ -1,8 +1,9 @@
 """The float64 format as a unit: host floats, no 68000 time, sine and cosine from libm.
 
-Exception events follow IEEE 754 on the host (an infinity from finite operands is
-an overflow, x / 0 a division by zero, a NaN from non-NaN operands invalid); they
-are counted, not raised, so the reference run always completes.
+The ideal reference reports no exception events: its IEEE 754 results (infinities,
+NaNs) pass through, and its kernel is kept to the arithmetic alone, since it sets
+the speed every other format is measured against (a classifying branch per
+operation cost it 60 %).
 """
 from __future__ import annotations
 
@@ -12,52 +13,36 @@ import numpy as np
 from numba import njit
 
 from emulator import ops as O
-from emulator.formats.unit import DIVZERO, INVALID, OVERFLOW, NumberFormat
+from emulator.formats.unit import NumberFormat
 
 from . import cmp, decode, encode, to_int
 
 __all__ = ["Float64", "UNIT", "real_op", "value"]
 
 
-@njit(cache=True)
-def _events(x, y, r, op):
-    """IEEE 754 events of ``r = x op y`` on the host."""
-    finite_in = math.isfinite(x) and math.isfinite(y)
-    if op == O.DIV and y == 0.0 and finite_in:
-        return DIVZERO if x != 0.0 else INVALID
-    if math.isnan(r) and not (math.isnan(x) or math.isnan(y)):
-        return INVALID
-    if math.isinf(r) and finite_in:
-        return OVERFLOW
-    return 0
-
-
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def real_op(table, k, op, x, y, n):
     """One REAL operation on host floats (the interface of emulator.formats.unit)."""
     z = np.int64(0)
     if op == O.ADD:
-        r = x + y
-    elif op == O.SUB:
-        r = x - y
-    elif op == O.MUL:
-        r = x * y
-    elif op == O.DIV:
-        r = x / y
-    elif op == O.NEG:
+        return x + y, z, 0.0, z, z
+    if op == O.SUB:
+        return x - y, z, 0.0, z, z
+    if op == O.MUL:
+        return x * y, z, 0.0, z, z
+    if op == O.DIV:
+        return x / y, z, 0.0, z, z
+    if op == O.NEG:
         return -x, z, 0.0, z, z
-    elif op == O.ABS:
+    if op == O.ABS:
         return abs(x), z, 0.0, z, z
-    elif op == O.CMP:
+    if op == O.CMP:
         return 0.0, np.int64(cmp(x, y)), 0.0, z, z
-    elif op == O.I2F:
+    if op == O.I2F:
         return float(n), z, 0.0, z, z
-    elif op == O.F2I:
-        bad = not (-2147483648.0 <= x <= 2147483647.0)
-        return 0.0, np.int64(to_int(x)), 0.0, z, np.int64(INVALID if bad else 0)
-    else:                                   # SINCOS
-        return math.sin(x), z, math.cos(x), z, z
-    return r, z, 0.0, z, np.int64(_events(x, y, r, op))
+    if op == O.F2I:
+        return 0.0, np.int64(to_int(x)), 0.0, z, z
+    return math.sin(x), z, math.cos(x), z, z       # SINCOS
 
 
 @njit(cache=True)
@@ -71,7 +56,7 @@ class Float64(NumberFormat):
     word_dtype = np.float64
     word_bits = 64
     capabilities = frozenset({"sincos"})
-    exceptions = ("overflow", "invalid", "divzero")
+    exceptions = ()
     timed = False
     real_op = real_op
     value = value

@@ -71,11 +71,14 @@ def load_table(path: str | None = None) -> np.ndarray:
     return table
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def cycles(table, opcode, a, b):
-    """Clocks of REAL ``opcode`` on binary32 words ``a``, ``b`` (-1 if unsupported)."""
-    if opcode < 0 or opcode >= table.shape[0] or table[opcode, META, SUPPORTED] == 0.0:
-        return np.int64(-1)
+    """Clocks of REAL ``opcode`` on binary32 words ``a``, ``b`` (-1 for an opcode without a
+    routine: a program holding one is refused before it runs, so no run asks).
+
+    Inlined where it is called: as a separate call inside the format's kernel it cost
+    the executor a quarter of its time.
+    """
     f = features(opcode, a, b)
     cls = f[0]
     if cls < 0:

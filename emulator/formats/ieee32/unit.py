@@ -45,7 +45,7 @@ def events(op, x, y, r):
     return 0
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def real_op(table, k, op, x, y, n):
     """One REAL operation: lb1sf68's result, the fitted clocks of statement and routine."""
     z = np.int64(0)
@@ -74,7 +74,9 @@ def real_op(table, k, op, x, y, n):
             word = np.int64(kernels.mul(x, y))
         else:
             word = np.int64(kernels.div(x, y))
-        flags = np.int64(events(op, x, y, word))
+        er = word >> FRAC_BITS & EXP_MAX
+        if er == 0 or er == EXP_MAX:            # only a zero, subnormal, inf or NaN has events
+            flags = np.int64(events(op, x, y, word))
     return word, integer, z, costs.cycles(table, op, x, y), flags
 
 
