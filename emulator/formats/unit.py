@@ -51,7 +51,7 @@ from emulator import ops as O
 from emulator.errors import ConfigError
 
 __all__ = ["FLAGS", "OVERFLOW", "UNDERFLOW", "INVALID", "DIVZERO", "N_FLAGS", "NumberFormat",
-           "flag_names"]
+           "WordFormat", "flag_names"]
 
 # exception events, bit i of a kernel's ``flags``
 FLAGS = ("overflow", "underflow", "invalid", "divzero")
@@ -185,3 +185,22 @@ class NumberFormat:
 
     def __repr__(self):
         return f"<number format {self.name!r}: {self.description}>"
+
+
+class WordFormat(NumberFormat):
+    """A format of 32-bit words with a codec module (``encode``/``decode`` of arrays) and a
+    costs module (``load_table()``, jitted ``wcet(table, op)``): FFP and ieee32."""
+    codec = None
+    costs = None
+
+    def encode(self, x):
+        return np.asarray(self.codec.encode(np.asarray(x, dtype=np.float64)), dtype=np.int64)
+
+    def decode(self, w):
+        return np.asarray(self.codec.decode(np.asarray(w, dtype=np.int64)), dtype=np.float64)
+
+    def prepare(self, program=None):
+        return self.costs.load_table()
+
+    def wcet(self, table, op):
+        return int(self.costs.wcet(table, op))

@@ -14,7 +14,7 @@ import numpy as np
 from numba import njit
 
 from emulator import ops as O
-from emulator.formats.unit import DIVZERO, OVERFLOW, UNDERFLOW, NumberFormat
+from emulator.formats.unit import DIVZERO, OVERFLOW, UNDERFLOW, WordFormat
 
 from . import codec, costs
 from .addsub import SUB_ENTRY, add_core
@@ -96,7 +96,7 @@ def value(w):
     return -v if w & _SIGN else v
 
 
-class FFP(NumberFormat):
+class FFP(WordFormat):
     name = "ffp"
     description = ("Motorola Fast Floating Point, the board's REAL: the project's 68000 runtime "
                    "(firmware/runtime/ffp), bit- and cycle-exact")
@@ -104,18 +104,8 @@ class FFP(NumberFormat):
     exceptions = ("overflow", "underflow", "divzero")
     real_op = real_op
     value = value
-
-    def encode(self, x):
-        return np.asarray(codec.encode(np.asarray(x, dtype=np.float64)), dtype=np.int64)
-
-    def decode(self, w):
-        return np.asarray(codec.decode(np.asarray(w, dtype=np.int64)), dtype=np.float64)
-
-    def prepare(self, program=None):
-        return costs.load_table()
-
-    def wcet(self, table, op):
-        return int(costs.wcet(table, op))
+    codec = codec
+    costs = costs
 
     def call_statements(self):
         return {op: seq for op, (_, seq) in costs.CALLS.items()}

@@ -17,7 +17,7 @@ import numpy as np
 from numba import njit
 
 from emulator import ops as O
-from emulator.formats.unit import DIVZERO, INVALID, OVERFLOW, UNDERFLOW, NumberFormat
+from emulator.formats.unit import DIVZERO, INVALID, OVERFLOW, UNDERFLOW, WordFormat
 
 from . import codec, costs, kernels
 from .fields import EXP_MAX, FRAC_BITS, FRAC_MASK, MAG_MASK
@@ -92,7 +92,7 @@ def value(w):
     return s * (f | (1 << FRAC_BITS)) * 2.0 ** (e - 150)
 
 
-class IEEE32(NumberFormat):
+class IEEE32(WordFormat):
     name = "ieee32"
     description = ("IEEE 754 binary32 as libgcc's 68000 soft-float (lb1sf68) computes it, "
                    "costs fitted on the instruction-level 68000")
@@ -102,18 +102,8 @@ class IEEE32(NumberFormat):
     runtime_needs = ("libgcc",)
     real_op = real_op
     value = value
-
-    def encode(self, x):
-        return np.asarray(codec.encode(np.asarray(x, dtype=np.float64)), dtype=np.int64)
-
-    def decode(self, w):
-        return np.asarray(codec.decode(np.asarray(w, dtype=np.int64)), dtype=np.float64)
-
-    def prepare(self, program=None):
-        return costs.load_table()
-
-    def wcet(self, table, op):
-        return int(costs.wcet(table, op))
+    codec = codec
+    costs = costs
 
     def call_statements(self):
         return costs.call_statements()

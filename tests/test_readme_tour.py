@@ -1,0 +1,54 @@
+"""The README's tour, run end to end: every command in it runs and exits as the README says.
+
+The commands are read from README.md itself (the block under "A short tour"), so the tour
+cannot go stale; each runs in-process (tools.cli.main) in a scratch folder, with the
+user's data directory there too (``smc68k calibrate`` writes into it).
+"""
+import re
+import shlex
+from pathlib import Path
+
+import pytest
+
+from emulator.iss import toolchain
+from tools.cli import main
+
+README = Path(__file__).resolve().parents[1] / "README.md"
+# commands the README says fail on purpose, and their exit status
+EXPECTED = {"run --arith ieee32 --check": 1, "budget --arith ieee32 --format markdown": 1}
+NEEDS_ISS = ("calibrate", "verify-ffp", "verify-step")
+
+
+def tour():
+    text = README.read_text()
+    block = re.search(r"## A short tour\n+```\n(.*?)```", text, re.S).group(1)
+    out = []
+    for line in block.splitlines():
+        cmd = line.split("#", 1)[0].strip()
+        if cmd.startswith("smc68k "):
+            out.append(shlex.split(cmd)[1:])
+    return out
+
+
+def test_the_tour_is_read_from_the_readme():
+    commands = [" ".join(c) for c in tour()]
+    assert len(commands) >= 15 and "run" in commands and "budget --trace out/trace.npz" in commands
+
+
+@pytest.mark.parametrize("argv", tour(), ids=lambda a: " ".join(a))
+def test_every_tour_command_runs(argv, tmp_path_factory, monkeypatch, capsys):
+    if argv[0] in NEEDS_ISS:
+        reason = toolchain.missing()
+        if reason:
+            pytest.skip(f"needs the instruction-level 68000: {reason}")
+    folder = tmp_path_factory.getbasetemp() / "tour"        # one folder: run --out feeds budget --trace
+    folder.mkdir(exist_ok=True)
+    monkeypatch.chdir(folder)
+    monkeypatch.setenv("XDG_DATA_HOME", str(folder / "data"))
+    if argv[0] == "bench":
+        argv = argv + ["--duration", "4", "--repeats", "1"]     # the figures, not their precision
+    rc = main(argv)
+    cap = capsys.readouterr()
+    assert rc == EXPECTED.get(" ".join(argv), 0), cap.err
+    assert "Traceback" not in cap.err
+    assert cap.out.strip(), "printed nothing"
