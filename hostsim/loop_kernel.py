@@ -56,53 +56,64 @@ def closed_loop(machine, ports, world, board, out, state, stop_tick):
     DIVERGED when the plant left the bound (``state.x`` is then the last finite
     state: the one at the last sample).
     """
-    h = board.period_s / board.substeps
+    # the records' fields in locals: read once per call, not once per sample
+    table, code, rw, iv, inline_cost, acc = (machine.table, machine.code, machine.rw, machine.iv,
+                                             machine.inline_cost, machine.acc)
+    enc_slot, tick_slot, dac_slot = ports.enc_slot, ports.tick_slot, ports.dac_slot
+    latch_dst, latch_src, latch_bits = ports.latch_dst, ports.latch_src, ports.latch_bits
+    real_probe, int_probe = ports.real_probe, ports.int_probe
+    plants, phase_tick, dist = world.plants, world.phase_tick, world.dist
+    home, counts_per_rad = board.home, board.counts_per_rad
+    dac_mid, dac_volts = board.dac_mid, board.dac_volts
+    period_s, budget_cycles, clock_hz = board.period_s, board.budget_cycles, board.clock_hz
+    o_t, o_ticks, o_x, o_counts, o_codes, o_cycles, o_rp, o_ip = out
+    h = period_s / board.substeps
     c = state.counters
     x, v, x_prev = state.x, state.v, state.x_prev
     v_new = np.zeros(2)
     # the counters live in locals while the loop runs (an array would be reloaded at every
     # use, since the kernel's other stores might alias it) and go back on every exit
     tick, n, overruns, phase, powered = c[TICK], c[N], c[OVERRUNS], c[PHASE], c[POWERED]
-    rows = out.t.shape[0]
+    rows = o_t.shape[0]
     status = OK
     while tick < stop_tick:
         if n >= rows:
             status = FULL
             break
-        while phase + 1 < world.phase_tick.shape[0] and world.phase_tick[phase + 1] <= tick:
+        while phase + 1 < phase_tick.shape[0] and phase_tick[phase + 1] <= tick:
             phase += 1
-        p = world.plants[phase]
-        t_k = tick * board.period_s
+        p = plants[phase]
+        t_k = tick * period_s
         for j in range(2):
-            out.counts[n, j] = encoder16(x[j], board.home[j], board.counts_per_rad)
-            machine.iv[ports.enc_slot[j]] = out.counts[n, j]
-        machine.iv[ports.tick_slot] = tick
+            o_counts[n, j] = encoder16(x[j], home[j], counts_per_rad)
+            iv[enc_slot[j]] = o_counts[n, j]
+        iv[tick_slot] = tick
         if powered == 0:
-            for i in range(ports.latch_dst.shape[0]):     # power-up (Program.power_up)
-                machine.iv[ports.latch_dst[i]] = latched(machine.iv[ports.latch_src[i]],
-                                                         ports.latch_bits[i])
+            for i in range(latch_dst.shape[0]):     # power-up (Program.power_up)
+                iv[latch_dst[i]] = latched(iv[latch_src[i]],
+                                                         latch_bits[i])
             powered = 1
-        cycles = execute(machine.table, machine.code, machine.rw, machine.iv,  # noqa: F821
-                         machine.inline_cost, machine.acc)
+        cycles = execute(table, code, rw, iv,  # noqa: F821
+                         inline_cost, acc)
         for j in range(2):
-            out.codes[n, j] = machine.iv[ports.dac_slot[j]]
-            v_new[j] = dac12_volts(machine.iv[ports.dac_slot[j]], board.dac_mid, board.dac_volts)
-        for i in range(ports.real_probe.shape[0]):
-            out.real_probes[n, i] = machine.rw[ports.real_probe[i]]
-        for i in range(ports.int_probe.shape[0]):
-            out.int_probes[n, i] = machine.iv[ports.int_probe[i]]
-        out.t[n] = t_k
-        out.ticks[n] = tick
-        out.cycles[n] = cycles
-        out.x[n, :] = x
-        step = next_tick(cycles, board.budget_cycles)
+            o_codes[n, j] = iv[dac_slot[j]]
+            v_new[j] = dac12_volts(iv[dac_slot[j]], dac_mid, dac_volts)
+        for i in range(real_probe.shape[0]):
+            o_rp[n, i] = rw[real_probe[i]]
+        for i in range(int_probe.shape[0]):
+            o_ip[n, i] = iv[int_probe[i]]
+        o_t[n] = t_k
+        o_ticks[n] = tick
+        o_cycles[n] = cycles
+        o_x[n, :] = x
+        step = next_tick(cycles, budget_cycles)
         if step > 1:
             overruns += 1
-        t_write = t_k + cycles / board.clock_hz
-        t_next = (tick + step) * board.period_s
+        t_write = t_k + cycles / clock_hz
+        t_next = (tick + step) * period_s
         x_prev[:] = x
-        _advance(p, world.dist, x, v, t_k, min(t_write, t_next), h)
-        _advance(p, world.dist, x, v_new, t_write, t_next, h)
+        _advance(p, dist, x, v, t_k, min(t_write, t_next), h)
+        _advance(p, dist, x, v_new, t_write, t_next, h)
         v[:] = v_new
         n += 1
         tick += step
