@@ -208,7 +208,7 @@ def _listing(args) -> int:
 
 def _compare_args(p):
     add_config_args(p, arith=False)
-    refuse(p, ("--arith",), "compare runs every number format (float64, ffp, ieee32)")
+    refuse(p, ("--arith",), "compare runs every number format")
     p.add_argument("--format", choices=FORMATS, default="text", help="report format")
 
 
@@ -236,7 +236,7 @@ COMMANDS = {
                "cycles go (exit 1 if the worst case does not fit)", _budget_args, _budget),
     "listing": ("the program with each operation's cycles, grouped by firmware line",
                 _listing_args, _listing),
-    "compare": ("float64, ffp and ieee32 side by side: tracking, D/A codes, cycles, fit",
+    "compare": ("every number format side by side: tracking, D/A codes, cycles, fit",
                 _compare_args, _compare),
     "bench": ("real-time factor of the loop per format and the warm `smc68k run` time",
               _bench_args, _bench),
