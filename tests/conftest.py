@@ -1,2 +1,30 @@
-"""Import the project first, so numba's cache is keyed to the source before any test imports numba."""
+"""Import the project first, so numba's cache is keyed to the source before any test imports numba.
+
+Hypothesis profiles (the property suite, tests/test_props_*.py, takes its example counts
+from them; tests that set their own ``max_examples`` keep it):
+
+- ``ci`` (the default): 100 examples a property, derandomized (the same examples every run,
+  as CI needs), no deadline (the first example of a test may compile numba kernels).
+  The whole property suite (24 properties): 8 s on this 2-core machine with
+  numba's cache warm (add 10-20 s when the loops' kernels must first compile).
+- ``thorough``: ``SMC68K_HYPOTHESIS=thorough python3 -m pytest -q tests/test_props_*.py``;
+  1000 examples a property (the closed-loop properties take a quarter of it), random
+  seeds, no deadline.  Measured: 96 s on this machine.
+
+Both apply to every hypothesis test of the suite (derandomized in ci), not only to the
+property suite.
+"""
+import os
+
+from hypothesis import settings
+
 import emulator  # noqa: F401
+
+settings.register_profile("ci", max_examples=100, deadline=None, derandomize=True,
+                          print_blob=True)
+settings.register_profile("thorough", max_examples=1000, deadline=None, print_blob=True)
+
+_PROFILE = os.environ.get("SMC68K_HYPOTHESIS", "ci")
+if _PROFILE not in ("ci", "thorough"):
+    raise RuntimeError(f"SMC68K_HYPOTHESIS: one of ci, thorough (got {_PROFILE!r})")
+settings.load_profile(_PROFILE)
