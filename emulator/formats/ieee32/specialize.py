@@ -52,7 +52,8 @@ INT32_MAX = (1 << 31) - 1
 #: 0x7F000000 + 0x7F000000 = 0x7F800000).  The rounding cannot carry out of that
 #: binade (the largest sum, 2^129 - 2^105, is exact).  A sum below 2^128 that
 #: rounds up to it lands on exponent 255 with fraction 0: infinity, as in IEEE.
-#: Differences cannot overflow; multiply and divide test ``>= 255`` after
+#: A difference of like signs cannot overflow (a difference of unlike signs adds the
+#: magnitudes and meets the same corner, e.g. MAX - (-MAX)); multiply and divide test ``>= 255`` after
 #: rounding (IEEE), the default of ``round_pack``.
 ADD_INF_EXP = 256
 
