@@ -21,7 +21,7 @@ from hostsim.simulate import program_for, simulate
 
 DURATION = 4.0
 DAC_CODES = 1           # max |D/A code difference| to float64 on the same readings
-WCET_SHARE = 0.6       # fixed static worst case over FFP's (measured 0.56)
+WCET_SHARE = 0.65      # fixed static worst case over FFP's (0.61 with the measured forms)
 RMS_MARGIN_RAD = 0.02  # fixed's tracking RMS minus float64's, per joint
 
 

@@ -1,6 +1,6 @@
 """``smc68k calibrate``: measure the 68000 cost tables on the instruction-level 68000.
 
-Writes three tables into a directory: by default the user's
+Writes four tables into a directory: by default the user's
 (``~/.local/share/smc68k/costs``, emulator.costs.tables.user_dir), or ``--out DIR``,
 or with ``--package`` into the package itself (its read-only defaults: for the
 project's maintainers).  A run reads a user's tables only when told to
@@ -22,6 +22,10 @@ cross-toolchain and machine68k versions, the date).
   instruction sequence, clocks per branch path, and the maximum.
 - ``ffp_calls.json`` (package: emulator/formats/ffp/): the statement around each
   FFP routine call (emulator/formats/ffp/costs.py ``CALLS``).
+- ``fixed_costs.json`` (package: emulator/formats/fixed/): the clocks of every
+  instruction form the fixed-point statements are made of, and the per-bit rates
+  of ``MULU.W``, ``MULS.W`` and register-count shifts
+  (emulator/formats/fixed/forms.py).
 
 It also checks that emulator.formats.ieee32 equals the runtime bit for bit on
 every sample (NaN results: NaN-ness only; CMP: lb1sf68's __cmpsf2 gives 1 where
@@ -41,14 +45,15 @@ from emulator import ops
 from emulator.costs import inline as inline_costs
 from emulator.costs.statements import INLINE
 from emulator.formats.ffp import costs as ffp_costs
+from emulator.formats.fixed import costs as fixed_costs
 from emulator.formats.ieee32 import costs as ieee32_costs
 
-__all__ = ["main", "INLINE", "calibrate_ieee32", "calibrate_inline", "calibrate_ffp_calls",
+__all__ = ["main", "INLINE", "calibrate_ieee32", "calibrate_inline", "calibrate_ffp_calls", "calibrate_fixed",
            "compare_results", "PACKAGE_TABLES"]
 
 # file name -> its read-only default in the package
 PACKAGE_TABLES = {p.name: p for p in (ieee32_costs.TABLE_PATH, inline_costs.INLINE_PATH,
-                                      ffp_costs.TABLE_PATH)}
+                                      ffp_costs.TABLE_PATH, fixed_costs.TABLE_PATH)}
 MEASURED_OPS = (ops.ADD, ops.SUB, ops.MUL, ops.DIV, ops.NEG, ops.ABS, ops.CMP, ops.I2F, ops.F2I)
 
 def _made_by(command: str) -> dict:
@@ -265,6 +270,27 @@ def calibrate_ffp_calls(log=print) -> dict:
     return doc
 
 
+def calibrate_fixed(log=print) -> dict:
+    """Clocks of the fixed-point statements' instruction forms and rates, on the ISS."""
+    from emulator.formats.fixed import forms
+
+    got = forms.measure()
+    doc = {"cpu": "MC68000, no wait states",
+           "source": "each form after setup instructions that give the registers and flags "
+                     "named (emulator/formats/fixed/forms.py); the clocks of that one "
+                     "instruction by emulator.iss.timing; a rate: (clocks at n - clocks at 0) "
+                     "/ n, checked equal at every point of forms.RATE_POINTS",
+           "provenance": {**_made_by("smc68k calibrate"),
+                          "rate_points": list(forms.RATE_POINTS)},
+           "forms": {name: {"text": instr, "setup": setup, "cycles": got[name]}
+                     for name, (setup, instr) in forms.FORMS.items()},
+           "rates": {name: {"of": form, "cycles": got[name]}
+                     for name, (form, _, _) in forms.RATES.items()}}
+    log(f"fixed: {len(forms.FORMS)} instruction forms, rates "
+        + ", ".join(f"{n} {got[n]}" for n in forms.RATES))
+    return doc
+
+
 def _write(doc: dict, path: Path) -> None:
     path.parent.mkdir(parents=True, exist_ok=True)
     path.write_text(json.dumps(doc, indent=1, sort_keys=True) + "\n")
@@ -299,7 +325,7 @@ def main(argv=None) -> int:
     p.add_argument("--search", type=int, default=2000, help="worst-case search steps per op")
     where = p.add_mutually_exclusive_group()
     where.add_argument("--out", metavar="DIR",
-                       help="directory for the three tables (default: the user's, "
+                       help="directory for the four tables (default: the user's, "
                             "~/.local/share/smc68k/costs; runs read it with --costs DIR)")
     where.add_argument("--package", action="store_true",
                        help="overwrite the package's default tables (maintainers)")
@@ -322,6 +348,7 @@ def main(argv=None) -> int:
     _write(calibrate_ieee32(args.samples, args.seed, args.search), paths["lb1sf68.json"])
     _write(calibrate_inline(), paths["m68000_inline.json"])
     _write(calibrate_ffp_calls(), paths["ffp_calls.json"])
+    _write(calibrate_fixed(), paths["fixed_costs.json"])
     print(f"wrote {', '.join(str(v) for v in paths.values())} in {time.perf_counter() - t0:.1f} s")
     if out is not None:
         print(f"runs use them with --costs {out} (or SMC68K_COSTS={out})")

@@ -2,8 +2,9 @@
 
 A statement is built per operation (its shift counts follow from the fraction
 lengths of its operands and result) by :func:`statement` as a list of
-instructions, each with its clocks (MC68000 user manual, M68000UM section 8,
-the tables named in :data:`CLOCKS`) and the condition under which it runs
+instructions, each with its clocks (per instruction form, measured on the
+instruction-level 68000 by ``smc68k calibrate``: :mod:`.forms`,
+``fixed_costs.json``) and the condition under which it runs
 (:data:`WHEN`: always, on a sign, on the saturation path) or a data-dependent
 rate (clocks per one bit of ``|b|`` for ``MULU.W``, per bit pair change of ``b``
 for ``MULS.W``, per one bit of the quotient in the division loop).  The same
@@ -15,8 +16,8 @@ Register use: D0 the accumulator, D1 the second operand, D2 shift counts, D3-D7
 scratch; operands are 32-bit variables in memory (``in_a``, ``in_b``, results
 ``in_r``, ``in_s``), the addressing mode absolute long, as for the other formats.
 
-Shift counts are loaded with ``MOVEQ`` and applied by register (8 + 2n clocks on
-a long), so one text serves every count up to 63.  Rounding a right shift by
+Shift counts are loaded with ``MOVEQ`` and applied by register (clocks on a long
+measured as a base and a rate per bit), so one text serves every count up to 63.  Rounding a right shift by
 ``n`` (a value in a register, ``h = 2^(n-1)``):
 
 - floor: ``ASR`` alone (the bits shifted out are dropped toward -inf);
@@ -34,14 +35,19 @@ subtract: ``ADD.L``/``ADDX.L``/``CMP.L``/``SUB.L`` per bit, ``DBRA``), the
 """
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 from numba import njit
 
 from emulator import ops as O
+from emulator.costs import tables
+from emulator.costs.tables import locate
 
+from . import forms
 from .specialize import EVEN, FLOOR, NEAREST, ZERO
 
-__all__ = ["CLOCKS", "WHEN", "N_WHEN", "statement", "text", "cost_row", "cycles", "wcet",
+__all__ = ["TABLE_PATH", "load_json", "clocks", "WHEN", "N_WHEN", "statement", "text", "cost_row", "cycles", "wcet",
            "ALWAYS", "A_NEG", "A_POS", "B_NEG", "B_POS", "R_NEG", "R_POS", "OVF", "NOVF",
            "PER_ONE_B", "PER_TRANS_B", "PER_ONE_Q"]
 
@@ -52,29 +58,42 @@ WHEN = ("always", "a<0", "a>=0", "b<0", "b>=0", "r<0", "r>=0", "overflow", "no o
  PER_ONE_Q) = range(len(WHEN))
 N_WHEN = len(WHEN)
 
-#: Clocks of the instruction forms the statements use (M68000UM section 8; no wait states).
-CLOCKS = {
-    "move.l abs,dn": 20, "move.l dn,abs": 20,          # Table 8-3: 4 + abs.L ea (16) / 20(3/2)
-    "move.w abs,dn": 16, "move.w dn,abs": 16,          # Table 8-2
-    "move.l dn,dn": 4, "move.w dn,dn": 4, "moveq": 4,   # Tables 8-2, 8-3, 8-12
-    "move.l #,dn": 12,                                 # Table 8-3: #<data> long ea 8
-    "shift.l dn": 8, "shift.w dn": 6,                  # Table 8-7: + 2 per bit of the count
-    "shift.l #1": 10,                                  # Table 8-7: 8 + 2·1
-    "add.l dn,dn": 8, "sub.l dn,dn": 8, "addx.l dn,dn": 8, "cmp.l dn,dn": 6,   # 8-4, 8-11
-    "or.l dn,dn": 8, "and.l dn,dn": 8, "eor.l dn,dn": 8,                     # Table 8-4
-    "addi.l #,dn": 16, "addq.l": 8, "subq.l": 8,       # Tables 8-5
-    "tst.l dn": 4, "neg.l dn": 6, "not.l dn": 6, "swap": 4, "ext.l": 4,       # Table 8-6
-    "clr.l dn": 6,                                     # Table 8-6
-    "bcc taken": 10, "bcc not taken": 8,               # Table 8-9 (byte displacement)
-    "dbra loop": 10, "dbra exit": 14,                  # Table 8-9: cc false, count not / expired
-    "mulu.w dn,dn": 38, "muls.w dn,dn": 38,            # Table 8-4: + 2 per one / bit change
-    "tst.b dn": 4, "smi": 4, "smi true": 6,            # Table 8-6 / 8-9 (Scc on Dn)
-}
+TABLE_PATH = Path(__file__).resolve().parent / "fixed_costs.json"
+
+
+def load_json(path: str | None = None) -> dict:
+    """The instruction-form table as stored (text, clocks, provenance), written by
+    ``smc68k calibrate`` from :mod:`.forms` measured on the instruction-level 68000."""
+    return tables.load(Path(path) if path else TABLE_PATH, "fixed-point instruction form")
+
+
+def clocks(path: str | None = None) -> dict:
+    """``{form or rate: clocks}`` (:data:`.forms.FORMS`, :data:`.forms.RATES`), measured."""
+    doc = load_json(str(path) if path else None)
+    out = {name: int(e["cycles"]) for name, e in doc["forms"].items()}
+    out.update({name: int(e["cycles"]) for name, e in doc["rates"].items()})
+    missing = sorted((set(forms.FORMS) | set(forms.RATES)) - set(out))
+    if missing:
+        raise FileNotFoundError(f"{locate(TABLE_PATH)}: no clocks for {missing}; run "
+                                f"`smc68k calibrate`")
+    return out
+
+
+def _sh(c, size, n):
+    """A shift by a register count of ``n`` (MOVEQ'd into D2): base + rate per bit."""
+    return c[f"shift.{size} dn"] + c[f"shift.{size} per bit"] * n
+
+
+def _move_imm(c, value: int, reg: str) -> tuple:
+    """``MOVE.L #value`` as the assembler emits it: ``MOVEQ`` when it fits 8 signed bits."""
+    if -128 <= value <= 127:
+        return (f"moveq #{value},{reg}", c["moveq"], ALWAYS)
+    return (f"move.l #{value},{reg}", c["move.l #,dn"], ALWAYS)
 
 
 def _shift_right_round(n: int, rnd: int, signed: bool = True) -> list:
     """Right shift of D0 by ``n`` > 0 bits, rounded per ``rnd`` (the value's sign: R_*)."""
-    c = CLOCKS
+    c = clocks()
     out = [(f"moveq #{n},d2", c["moveq"], ALWAYS)]
     half = 1 << (n - 1)
     if rnd == ZERO and signed:
@@ -82,7 +101,7 @@ def _shift_right_round(n: int, rnd: int, signed: bool = True) -> list:
                 ("", c["bcc not taken"], R_NEG),
                 (f"addi.l #{(1 << n) - 1},d0", c["addi.l #,dn"], R_NEG), ("1:", 0, ALWAYS)]
     elif rnd == NEAREST:
-        out += [(f"move.l #{half},d1", c["move.l #,dn"], ALWAYS)]
+        out += [_move_imm(c, half, "d1")]
         if signed:
             out += [("tst.l d0", c["tst.l dn"], ALWAYS), ("bpl.s 1f", c["bcc taken"], R_POS),
                     ("", c["bcc not taken"], R_NEG), ("subq.l #1,d1", c["subq.l"], R_NEG),
@@ -90,18 +109,18 @@ def _shift_right_round(n: int, rnd: int, signed: bool = True) -> list:
         out += [("add.l d1,d0", c["add.l dn,dn"], ALWAYS)]
     elif rnd == EVEN:
         out += [("move.l d0,d1", c["move.l dn,dn"], ALWAYS),
-                ("lsr.l d2,d1", c["shift.l dn"] + 2 * n, ALWAYS),
+                ("lsr.l d2,d1", _sh(c, "l", n), ALWAYS),
                 ("moveq #1,d3", c["moveq"], ALWAYS), ("and.l d3,d1", c["and.l dn,dn"], ALWAYS),
                 (f"addi.l #{half - 1},d1", c["addi.l #,dn"], ALWAYS),
                 ("add.l d1,d0", c["add.l dn,dn"], ALWAYS)]
     # FLOOR: nothing before the shift (and on a magnitude, ZERO is the same)
     op = "asr.l" if signed else "lsr.l"
-    return out + [(f"{op} d2,d0", c["shift.l dn"] + 2 * n, ALWAYS)]
+    return out + [(f"{op} d2,d0", _sh(c, "l", n), ALWAYS)]
 
 
 def _saturate(reg: str = "d0") -> list:
     """BVC over the saturation: the extreme of the result's sign into ``reg``."""
-    c = CLOCKS
+    c = clocks()
     return [("bvc.s 9f", c["bcc taken"], NOVF), ("", c["bcc not taken"], OVF),
             ("move.l #0x7fffffff,d1", c["move.l #,dn"], OVF), ("tst.l d4", c["tst.l dn"], OVF),
             ("bpl.s 8f", c["bcc taken"], OVF), ("not.l d1", c["not.l dn"], OVF),
@@ -110,11 +129,11 @@ def _saturate(reg: str = "d0") -> list:
 
 def _align(reg: str, n: int, sign_src: str) -> list:
     """D<reg> shifted left by ``n`` (a finer fraction), V kept for the saturation check."""
-    c = CLOCKS
+    c = clocks()
     if n <= 0:
         return []
     return [(f"moveq #{n},d2", c["moveq"], ALWAYS),
-            (f"asl.l d2,{reg}", c["shift.l dn"] + 2 * n, ALWAYS)]
+            (f"asl.l d2,{reg}", _sh(c, "l", n), ALWAYS)]
 
 
 def _rescale(shift: int, rnd: int, signed: bool = True) -> list:
@@ -122,13 +141,13 @@ def _rescale(shift: int, rnd: int, signed: bool = True) -> list:
     if shift > 0:
         return _shift_right_round(shift, rnd, signed)
     if shift < 0:
-        return _align("d0", -shift, "d0") + [("move.l d0,d4", CLOCKS["move.l dn,dn"], ALWAYS)] \
+        return _align("d0", -shift, "d0") + [("move.l d0,d4", clocks()["move.l dn,dn"], ALWAYS)] \
             + _saturate()
     return []
 
 
 def _addsub(op, fa, fb, fo, wo, rnd) -> list:
-    c = CLOCKS
+    c = clocks()
     f = max(fa, fb)
     load = "move.w in_{0},d{1}; ext.l d{1}" if wo == 16 else "move.l in_{0},d{1}"
     lc = c["move.w abs,dn"] + c["ext.l"] if wo == 16 else c["move.l abs,dn"]
@@ -141,39 +160,38 @@ def _addsub(op, fa, fb, fo, wo, rnd) -> list:
 
 
 def _mul(fa, fb, fo, wo, rnd) -> list:
-    c = CLOCKS
+    c = clocks()
     s = fa + fb - fo
     if wo == 16:
         out = [("move.w in_a,d0", c["move.w abs,dn"], ALWAYS),
                ("move.w in_b,d1", c["move.w abs,dn"], ALWAYS),
-               ("muls.w d1,d0", c["muls.w dn,dn"], ALWAYS), ("", 2, PER_TRANS_B)]
+               ("muls.w d1,d0", c["muls.w dn,dn"], ALWAYS), ("", c["muls.w per bit change"], PER_TRANS_B)]
         return out + _rescale(s, rnd)
-    out = [("move.l in_a,d0", c["move.l abs,dn"], ALWAYS), ("smi d4", c["smi"], A_POS),
-           ("", c["smi true"], A_NEG), ("bpl.s 1f", c["bcc taken"], A_POS),
+    out = [("move.l in_a,d0", c["move.l abs,dn"], ALWAYS), ("smi d4", c["scc false"], A_POS),
+           ("", c["scc true"], A_NEG), ("bpl.s 1f", c["bcc taken"], A_POS),
            ("", c["bcc not taken"], A_NEG), ("neg.l d0", c["neg.l dn"], A_NEG), ("1:", 0, ALWAYS),
-           ("move.l in_b,d1", c["move.l abs,dn"], ALWAYS), ("smi d5", c["smi"], B_POS),
-           ("", c["smi true"], B_NEG), ("bpl.s 2f", c["bcc taken"], B_POS),
+           ("move.l in_b,d1", c["move.l abs,dn"], ALWAYS), ("smi d5", c["scc false"], B_POS),
+           ("", c["scc true"], B_NEG), ("bpl.s 2f", c["bcc taken"], B_POS),
            ("", c["bcc not taken"], B_NEG), ("neg.l d1", c["neg.l dn"], B_NEG), ("2:", 0, ALWAYS),
-           ("eor.b d5,d4", c["eor.l dn,dn"] - 4, ALWAYS),
+           ("eor.b d5,d4", c["eor.b dn,dn"], ALWAYS),
            # partial products: d3 = al·bl, d5 = ah·bl, d6 = al·bh, d7 = ah·bh
            ("move.l d0,d7; swap d7", c["move.l dn,dn"] + c["swap"], ALWAYS),
            ("move.w d0,d3; mulu.w d1,d3", c["move.w dn,dn"] + c["mulu.w dn,dn"], ALWAYS),
            ("move.w d7,d5; mulu.w d1,d5", c["move.w dn,dn"] + c["mulu.w dn,dn"], ALWAYS),
            ("swap d1", c["swap"], ALWAYS),
            ("move.w d0,d6; mulu.w d1,d6", c["move.w dn,dn"] + c["mulu.w dn,dn"], ALWAYS),
-           ("mulu.w d1,d7", c["mulu.w dn,dn"], ALWAYS), ("", 2, PER_ONE_B),
+           ("mulu.w d1,d7", c["mulu.w dn,dn"], ALWAYS), ("", 2 * c["mulu.w per one"], PER_ONE_B),
            # middle terms into the 64-bit sum d7:d3
            ("moveq #0,d1; add.l d6,d5; addx.l d1,d1; swap d1",
             c["moveq"] + c["add.l dn,dn"] + c["addx.l dn,dn"] + c["swap"], ALWAYS),
-           ("swap d5; move.w d5,d1; clr.w d5", c["swap"] + c["move.w dn,dn"] + 4, ALWAYS),
+           ("swap d5; move.w d5,d1; clr.w d5", c["swap"] + c["move.w dn,dn"] + c["clr.w dn"], ALWAYS),
            ("add.l d5,d3; addx.l d1,d7", c["add.l dn,dn"] + c["addx.l dn,dn"], ALWAYS)]
     # d7:d3 >> s into d0, rounded on the magnitude (ties away from zero: add half)
     if s > 0:
         out += [(f"moveq #{min(s, 32)},d2", c["moveq"], ALWAYS),
-                ("lsr.l d2,d3", c["shift.l dn"] + 2 * min(s, 32), ALWAYS),
+                ("lsr.l d2,d3", _sh(c, "l", min(s, 32)), ALWAYS),
                 (f"moveq #{max(32 - s, 0)},d2", c["moveq"], ALWAYS),
-                ("move.l d7,d0; lsl.l d2,d0", c["move.l dn,dn"] + c["shift.l dn"]
-                 + 2 * max(32 - s, 0), ALWAYS),
+                ("move.l d7,d0; lsl.l d2,d0", c["move.l dn,dn"] + _sh(c, "l", max(32 - s, 0)), ALWAYS),
                 ("or.l d3,d0", c["or.l dn,dn"], ALWAYS)]
         if rnd != FLOOR and rnd != ZERO:
             out += [("addx.l d1,d0", c["addx.l dn,dn"], ALWAYS)]   # the last bit out (nearest)
@@ -185,15 +203,15 @@ def _mul(fa, fb, fo, wo, rnd) -> list:
 
 
 def _div(fa, fb, fo, wo, rnd) -> list:
-    c = CLOCKS
+    c = clocks()
     k = fo - fa + fb                     # |a| · 2^k / |b|
-    out = [("move.l in_a,d0", c["move.l abs,dn"], ALWAYS), ("smi d4", c["smi"], A_POS),
-           ("", c["smi true"], A_NEG), ("bpl.s 1f", c["bcc taken"], A_POS),
+    out = [("move.l in_a,d0", c["move.l abs,dn"], ALWAYS), ("smi d4", c["scc false"], A_POS),
+           ("", c["scc true"], A_NEG), ("bpl.s 1f", c["bcc taken"], A_POS),
            ("", c["bcc not taken"], A_NEG), ("neg.l d0", c["neg.l dn"], A_NEG), ("1:", 0, ALWAYS),
-           ("move.l in_b,d2", c["move.l abs,dn"], ALWAYS), ("smi d5", c["smi"], B_POS),
-           ("", c["smi true"], B_NEG), ("bpl.s 2f", c["bcc taken"], B_POS),
+           ("move.l in_b,d2", c["move.l abs,dn"], ALWAYS), ("smi d5", c["scc false"], B_POS),
+           ("", c["scc true"], B_NEG), ("bpl.s 2f", c["bcc taken"], B_POS),
            ("", c["bcc not taken"], B_NEG), ("neg.l d2", c["neg.l dn"], B_NEG), ("2:", 0, ALWAYS),
-           ("eor.b d5,d4", c["eor.l dn,dn"] - 4, ALWAYS),
+           ("eor.b d5,d4", c["eor.b dn,dn"], ALWAYS),
            ("moveq #0,d1", c["moveq"], ALWAYS)]
     out += _align("d0", k, "d0") if k > 0 else _shift_right_round(-k, FLOOR, False) if k < 0 else []
     # 32 quotient bits: remainder d1, dividend/quotient d0, divisor d2, count d3
@@ -213,7 +231,7 @@ def _div(fa, fb, fo, wo, rnd) -> list:
 
 
 def _unary(op, fa, fo, rnd) -> list:
-    c = CLOCKS
+    c = clocks()
     out = [("move.l in_a,d0", c["move.l abs,dn"], ALWAYS)]
     if op == O.NEG:
         out += [("neg.l d0", c["neg.l dn"], ALWAYS)]
@@ -230,23 +248,36 @@ def _unary(op, fa, fo, rnd) -> list:
 
 
 def _cmp(fa, fb) -> list:
-    c = CLOCKS
+    c = clocks()
     f = max(fa, fb)
     out = [("move.l in_a,d0", c["move.l abs,dn"], ALWAYS)] + _align("d0", f - fa, "d0")
     out += [("move.l in_b,d1", c["move.l abs,dn"], ALWAYS)] + _align("d1", f - fb, "d1")
     return out + [("cmp.l d1,d0; sgt d2; slt d3; sub.b d3,d2; ext.w d2; ext.l d2",
-                   c["cmp.l dn,dn"] + 2 * c["smi"] + 2 + 4 + 2 * c["ext.l"], ALWAYS),
+                   c["cmp.l dn,dn"] + c["scc false"] + c["scc true"] + c["eor.b dn,dn"] + c["ext.w"] + c["ext.l"], ALWAYS),
                   ("move.l d2,in_r", c["move.l dn,abs"], ALWAYS)]
 
 
 def _sincos(fa, fo, fc, index_bits) -> list:
-    """Angle to binary angle (a 32 x 30-bit product by TURN_K), then two table reads."""
-    c = CLOCKS
-    out = [("move.l in_a,d0", c["move.l abs,dn"], ALWAYS)]
-    mulk = 4 * (c["move.w dn,dn"] + c["mulu.w dn,dn"]) + 2 * 30 + 40   # TURN_K has ~15 ones
-    out += [("jsr fix_angle", mulk, ALWAYS)]
-    per = (c["move.l dn,dn"] + c["shift.l dn"] + 2 * (30 - index_bits) + 12 + 16
-           + c["move.w dn,dn"] + c["mulu.w dn,dn"] + 2 * 8 + c["add.l dn,dn"] + 40)
+    """Angle to binary angle (a 32 x 30-bit product by TURN_K), then two table reads.
+
+    The clocks are the instruction forms of the two routines as they are planned
+    (the angle: four ``MULU.W`` with TURN_K's halves as the source, the 64-bit
+    shift by ``fa``; a table read: the quadrant, the index, two ``MOVE.W`` from the
+    table, one ``MULU.W`` by the 16 interpolation bits, half of them ones on average);
+    the routines are not yet written (verify-step does not run fixed).
+    """
+    from .trig import TURN_K
+    c = clocks()
+    ones_k = bin(TURN_K >> 16).count("1") + bin(TURN_K & 0xFFFF).count("1")
+    mulk = (c["jsr abs"] + c["rts"] + 4 * (c["move.w dn,dn"] + c["mulu.w dn,dn"])
+            + 2 * c["mulu.w per one"] * ones_k + 4 * c["add.l dn,dn"] + 2 * c["addx.l dn,dn"]
+            + 2 * _sh(c, "l", min(fa, 31)) + c["or.l dn,dn"])
+    out = [("move.l in_a,d0", c["move.l abs,dn"], ALWAYS), ("jsr fix_angle", mulk, ALWAYS)]
+    per = (c["jsr abs"] + c["rts"] + 2 * c["move.l dn,dn"] + 3 * c["moveq"] + _sh(c, "l", 30)
+           + c["and.l dn,dn"] + c["bcc taken"] + c["sub.l dn,dn"] + _sh(c, "l", 30 - index_bits)
+           + c["add.l dn,dn"] + c["lea abs,an"] + 2 * c["move.w (an,dn),dn"] + c["sub.l dn,dn"]
+           + _sh(c, "l", max(30 - index_bits - 16, 0)) + c["mulu.w dn,dn"]
+           + 8 * c["mulu.w per one"] + c["swap"] + c["add.l dn,dn"])
     for dst, f in (("in_r", fo), ("in_s", fc)):
         out += [("jsr fix_sin_phase", per, ALWAYS)] + _shift_right_round(max(14 + 16 - f, 1),
                                                                          NEAREST, True)
@@ -270,8 +301,8 @@ def statement(op, fa=0, fb=0, fo=0, fc=0, wo=32, rnd=NEAREST, index_bits=8) -> l
         body = _unary(op, fa, fo, rnd)
         if op == O.F2I:
             return body
-    store = ("move.w d0,in_r", CLOCKS["move.w dn,abs"]) if wo == 16 else \
-        ("move.l d0,in_r", CLOCKS["move.l dn,abs"])
+    store = ("move.w d0,in_r", clocks()["move.w dn,abs"]) if wo == 16 else \
+        ("move.l d0,in_r", clocks()["move.l dn,abs"])
     return body + [(store[0], store[1], ALWAYS)]
 
 

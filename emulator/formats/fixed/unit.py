@@ -118,6 +118,7 @@ class FixedFormat(NumberFormat):
     name = "fixed"
     exceptions = ("overflow", "divzero")
     capabilities = frozenset({"sincos"})
+    exact_costs = False          # the statements' forms are measured, the statements not yet run
     real_op = real_op
     value = value
 
