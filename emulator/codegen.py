@@ -137,7 +137,9 @@ def step_source(program: Program, arith: str, statements: Mapping[int, str]) -> 
     """The 68000 assembly of ``step`` and its slot variables (GNU as, ``-m68000``).
 
     ``statements``: ``{opcode: "instr; instr; ..."}`` with the placeholders
-    ``in_a, in_b, in_c, in_r, in_s, in_tab`` (as smc68k calibrate measured them).
+    ``in_a, in_b, in_c, in_r, in_s, in_tab`` (as smc68k calibrate measured them), or
+    ``{opcode: f}`` with ``f(program, k)`` giving operation ``k``'s own text (a format
+    whose statements differ per operation, as fixed point's shifts do).
     """
     _check_format(arith, program)
     rw, iv = _words(arith, program)
@@ -169,7 +171,9 @@ def step_source(program: Program, arith: str, statements: Mapping[int, str]) -> 
                                  f"which is not an operand of {O.NAMES[op]}")
             return names[m.group(1)]
 
-        lines = [_PLACEHOLDER.sub(fill, s) for s in split_statement(statements[op])]
+        st = statements[op]
+        st = st(program, k) if callable(st) else st       # a statement per operation
+        lines = [_PLACEHOLDER.sub(fill, s) for s in split_statement(st)]
         text.append(f"op_{k}:\t| {O.NAMES[op]}  {_where(program, k)}")
         text += [ln if ln.endswith(":") else "\t" + ln for ln in _localize(lines, k)]
     text += ["step_end:", "\trts", "", "\t.data", "\t.balign 4", "step_slots:"]

@@ -17,7 +17,7 @@ from numba import njit
 from emulator import ops as O
 from emulator.costs.statements import inline_path
 
-__all__ = ["execute"]
+__all__ = ["execute", "execute_ops"]
 
 # the opcode table's facts as bit masks (emulator.ops): one shift per test
 _RUNTIME = O.RUNTIME_MASK
@@ -87,8 +87,20 @@ def execute(table, code, rw, iv, inline_cost, acc):
     :class:`emulator.executor.Accumulators` (per-operation clocks and exception
     events, and the slot ranges in the copy compiled with ``LOG_RANGES``).
     """
+    return _execute(table, code, 0, code.shape[0], rw, iv, inline_cost, acc)
+
+
+@njit(cache=True, error_model="numpy")
+def execute_ops(table, code, k0, k1, rw, iv, inline_cost, acc):
+    """Run operations ``k0 .. k1 - 1`` of ``code`` (their indices are the program's, as a
+    format's table may hold a row per operation); return their clocks."""
+    return _execute(table, code, k0, k1, rw, iv, inline_cost, acc)
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _execute(table, code, k0, k1, rw, iv, inline_cost, acc):
     total = 0
-    for k in range(code.shape[0]):
+    for k in range(k0, k1):
         op = code[k, 0]
         d, a, b, c = code[k, 1], code[k, 2], code[k, 3], code[k, 4]
         if _RUNTIME >> op & 1:

@@ -71,14 +71,13 @@ def inputs_from_trace(program: Program, trace) -> np.ndarray:
 def run_executor(program: Program, fmt, inputs: np.ndarray) -> dict:
     """Run ``program`` in format ``fmt`` sample by sample, one operation at a time.
 
-    Through the same kernel as the closed loop (one-row code slices), so each
+    Through the same kernel as the closed loop (one operation at a time), so each
     operation's clocks are known.  Returns per sample: ``real``/``int`` slot words
     (32-bit), ``op_cycles`` (the executor's clocks of each operation), ``total``.
     """
     from emulator.executor import machine
 
     m = machine(program, fmt)
-    rows = [np.ascontiguousarray(program.code[k:k + 1]) for k in range(program.n_ops)]
     slots = [program.inputs.get(name) for name in INPUTS]
     n, n_ops = len(inputs), program.n_ops
     out = {"real": np.zeros((n, len(m.rw)), np.int64), "int": np.zeros((n, len(m.iv)), np.int64),
@@ -90,8 +89,8 @@ def run_executor(program: Program, fmt, inputs: np.ndarray) -> dict:
         if s == 0:
             program.power_up(m.iv)
         for k in range(n_ops):
-            out["op_cycles"][s, k] = m.kernel.execute(m.table, rows[k], m.rw, m.iv,
-                                                      m.inline_cost, m.acc)
+            out["op_cycles"][s, k] = m.kernel.execute_ops(m.table, m.code, k, k + 1, m.rw, m.iv,
+                                                          m.inline_cost, m.acc)
         out["real"][s] = m.rw.astype(np.int64) & M32
         out["int"][s] = m.iv & M32
     out["total"] = out["op_cycles"].sum(axis=1)
@@ -301,10 +300,12 @@ def _ok(r: dict) -> bool:
 def _long_enough(config, samples: int):
     """``config`` with a duration that gives ``samples`` steps even when steps overrun."""
     from emulator import formats
+    from hostsim.scaling import ranged_program
     from hostsim.simulate import program_for
 
     unit = formats.get(config.scenario.arith)
-    prog = program_for(config.firmware, config.board, unit.capabilities)
+    prog = ranged_program(config, unit,
+                          program_for(config.firmware, config.board, unit.capabilities))
     ticks = max(1, -(-int(unit.op_wcet(prog).sum()) // config.board.budget_cycles))
     duration = samples * ticks * config.board.period_s
     return replace(config, scenario=replace(config.scenario, duration_s=duration))

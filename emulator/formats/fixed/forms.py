@@ -65,9 +65,9 @@ FORMS = {
     "dbra exit": ("moveq #0,d3", "dbra d3,{L}"),
     "mulu.w dn,dn": ("moveq #0,d1; moveq #-1,d0", "mulu.w d1,d0"),
     "muls.w dn,dn": ("moveq #0,d1; moveq #-1,d0", "muls.w d1,d0"),
-    "move.w (an,dn),dn": ("lea in_tab,a0; moveq #2,d1", "move.w 0(a0,d1.w),d0"),
+    "move.w (an,dn),dn": ("lea in_tab,a0; moveq #2,d1", "move.w 2(a0,d1.l),d0"),
     "lea abs,an": ("", "lea in_tab,a0"),
-    "jsr abs": ("", "jsr {L}"),              # the target's RTS returns to the NOP
+    "jsr abs": ("", "jsr fm_far"),           # in another file: absolute long, as compiled code
     "rts": ("pea {L}", "rts"),
 }
 
@@ -124,7 +124,8 @@ def measure() -> dict:
     """
     from emulator.iss import target, toolchain
 
-    img = toolchain.assemble([("fixed_forms.s", source())])
+    far = "\t.text\n\t.globl fm_far\nfm_far:\n\trts\n"
+    img = toolchain.assemble([("fixed_forms.s", source()), ("far.s", far)])
     board = target.Board(img)
     got = {}
     for i, (key, _, _) in enumerate(_cases()):

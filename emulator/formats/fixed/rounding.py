@@ -14,7 +14,7 @@ from numba import njit
 from .primitives import MOD_BITS, bit_length, low_bits
 from .specialize import EVEN, FLOOR, NEAREST, SATURATE
 
-__all__ = ["round_fit", "word_range", "wrap", "HUGE_BITS"]
+__all__ = ["round_fit", "round_q", "fit", "word_range", "wrap", "HUGE_BITS"]
 
 #: Integers of more bits than this are beyond every word (<= 32 bits): no need to hold them.
 HUGE_BITS = 40
@@ -53,12 +53,9 @@ def _round_up(neg, qm, half_cmp, inexact, rnd):
 
 
 @njit(cache=True)
-def round_fit(neg, mag, exp, sticky, big, wo, so, rnd, ovf):
-    """``(word, overflowed)``: ``±(mag + d) · 2^exp`` rounded per ``rnd``, fitted per ``ovf``.
-
-    ``wo`` bits, signed when ``so`` (1) or unsigned (0); see the module for the
-    input's form.
-    """
+def round_q(neg, mag, exp, sticky, big, rnd):
+    """``(q, huge)``: the rounded magnitude of ``±(mag + d) · 2^exp`` (see the module), and
+    whether it is beyond every word (then ``q`` holds its low bits, for a wrapped word)."""
     huge = big
     if exp >= 0:                       # an integer: no rounding
         if mag != 0 and (big or bit_length(mag) + exp > HUGE_BITS):
@@ -81,6 +78,12 @@ def round_fit(neg, mag, exp, sticky, big, wo, so, rnd, ovf):
             else:
                 half_cmp = -1
         q = qm + _round_up(neg, qm, half_cmp, low != 0 or sticky, rnd)
+    return q, huge
+
+
+@njit(cache=True)
+def fit(neg, q, huge, wo, so, ovf):
+    """``(word, overflowed)``: the rounded magnitude ``q`` (:func:`round_q`) signed and fitted."""
     r = -q if neg else q
     lo, hi = word_range(wo, so)
     if not huge and lo <= r <= hi:
@@ -88,3 +91,14 @@ def round_fit(neg, mag, exp, sticky, big, wo, so, rnd, ovf):
     if ovf == SATURATE:
         return (lo if neg else hi), True
     return wrap(r, wo, so), True
+
+
+@njit(cache=True)
+def round_fit(neg, mag, exp, sticky, big, wo, so, rnd, ovf):
+    """``(word, overflowed)``: ``±(mag + d) · 2^exp`` rounded per ``rnd``, fitted per ``ovf``.
+
+    ``wo`` bits, signed when ``so`` (1) or unsigned (0); see the module for the
+    input's form.
+    """
+    q, huge = round_q(neg, mag, exp, sticky, big, rnd)
+    return fit(neg, q, huge, wo, so, ovf)

@@ -38,7 +38,7 @@ from emulator.errors import require
 from .rounding import round_fit
 from .specialize import INTERP_BITS, NEAREST, EVEN
 
-__all__ = ["SineTable", "TURN_K", "phase_of", "sin_phase", "sincos", "rom_bytes"]
+__all__ = ["SineTable", "TURN_K", "phase_of", "interpolate", "sin_phase", "sincos", "rom_bytes"]
 
 M32 = 0xFFFFFFFF
 QUARTER = 1 << 30
@@ -135,8 +135,9 @@ def phase_of(x, fx):
 
 
 @njit(cache=True)
-def sin_phase(p, table, index_bits, quarter, tf, wo, fo, so, rnd, ovf):
-    """sin of binary angle ``p`` (0 .. 2^32 - 1) from the table, as a word of the output format."""
+def interpolate(p, table, index_bits, quarter):
+    """``(neg, num, ubits, u)``: sin of binary angle ``p`` as ``±num · 2^-(tf + ubits)``, read
+    from the table and interpolated by the ``ubits`` phase bits ``u`` below the index."""
     neg = False
     if quarter:
         quad = p >> 30
@@ -156,6 +157,13 @@ def sin_phase(p, table, index_bits, quarter, tf, wo, fo, so, rnd, ovf):
     num = t0 << ubits
     if u != 0:
         num += (table[i + 1] - t0) * u
+    return neg, num, ubits, u
+
+
+@njit(cache=True)
+def sin_phase(p, table, index_bits, quarter, tf, wo, fo, so, rnd, ovf):
+    """sin of binary angle ``p`` (0 .. 2^32 - 1) from the table, as a word of the output format."""
+    neg, num, ubits, _ = interpolate(p, table, index_bits, quarter)
     return round_fit(neg != (num < 0), abs(num), fo - tf - ubits, False, False, wo, so, rnd, ovf)[0]
 
 

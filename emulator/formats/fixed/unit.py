@@ -29,10 +29,15 @@ from emulator import ops as O
 from emulator.errors import ConfigError, require
 from emulator.formats.unit import DIVZERO, OVERFLOW, NumberFormat
 
-from . import costs, kernels
+from . import code, costs, kernels
+from .addsub import cmp as cmp_k, sum_terms
+from .code import DIV_SHIFT_MAX
+from .divide import div as div_k, quotient_terms
+from .multiply import product_terms
+from .rounding import fit, round_fit, round_q
 from .scaling import Scaling, propose
-from .specialize import OVERFLOW as OVERFLOW_CODES, ROUNDING
-from .trig import SineTable, phase_of, sin_phase, QUARTER, M32
+from .specialize import INT32_BITS, OVERFLOW as OVERFLOW_CODES, ROUNDING, SATURATE, ZERO
+from .trig import SineTable, interpolate, phase_of, QUARTER, M32
 
 __all__ = ["FixedFormat", "UNIT", "real_op", "value", "COLUMNS"]
 
@@ -44,51 +49,73 @@ COLUMNS = ("op", "fa", "fb", "fo", "fc", "wo", "rnd", "ovf", "slot_frac", "sine"
 N_COLS = COST + costs.N_WHEN
 
 
-@njit(cache=True)
-def _sin(table, p, fo, wo, rnd, ovf):
-    return sin_phase(p, table[:, SINE], table[0, P_INDEX], table[0, P_QUARTER],
-                     table[0, P_TF], wo, fo, 1, rnd, ovf)
+@njit(cache=True, inline="always")
+def _path(neg, q, huge, wo):
+    """The fit's branch the statement takes on the rounded magnitude ``q`` (emulator.formats.fixed.code)."""
+    if huge or q >> 32 != 0:
+        return costs.OVF_HI
+    if q > (1 << (wo - 1)) - 1 + (1 if neg else 0):
+        return costs.OVF_LO
+    return costs.FITS
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def real_op(table, k, op, x, y, n):
     """One REAL operation on the words of operation ``k``'s formats (row ``k`` of ``table``)."""
     fa, fb, fo = table[k, FA], table[k, FB], table[k, FO]
     wo, rnd, ovf = table[k, WO], table[k, RND], table[k, OVF]
     z = np.int64(0)
-    word, integer, second, q = z, z, z, z
-    over = False
-    r_neg = False
-    if op == O.ADD or op == O.SUB or op == O.MUL or op == O.DIV:
-        word, over = kernels.binary_k(op, x, fa, y, fb, wo, fo, 1, rnd, ovf)
-        if op == O.ADD:
-            r_neg = kernels.cmp_k(x, fa, -y, fb) < 0
-        elif op == O.SUB:
-            r_neg = kernels.cmp_k(x, fa, y, fb) < 0
-        else:
-            r_neg = x != 0 and y != 0 and ((x < 0) != (y < 0))
-        if op == O.DIV and y != 0:
-            sh = fo - fa + fb
-            m = abs(x) << sh if 0 <= sh < 31 else abs(x)
-            q = m // abs(y)
-    elif op == O.CMP:
-        integer = np.int64(kernels.cmp_k(x, fa, y, fb))
-    elif op == O.F2I:
-        integer, over = kernels.to_int_k(x, fa)
-    elif op == O.I2F:
-        word, over = kernels.from_int_k(n, wo, fo, 1, rnd, ovf)
-        x = n
+    word, integer, second, flags = z, z, z, z
+    n_b, n_q, n_u = z, z, z
+    b_zero = False
+    path = costs.FITS
+    if op == O.CMP:
+        integer = np.int64(cmp_k(x, fa, y, fb))
     elif op == O.SINCOS:
         p = phase_of(x, fa)
-        word = _sin(table, p, fo, wo, rnd, ovf)
-        second = _sin(table, (p + QUARTER) & M32, table[k, FC], wo, rnd, ovf)
-    else:                                            # NEG, ABS
-        word, over = kernels.unary_k(op, x, fa, wo, fo, 1, rnd, ovf)
-        r_neg = word < 0
-    flags = z
-    if over:
-        flags = np.int64(DIVZERO if (op == O.DIV and y == 0) else OVERFLOW)
-    c = costs.cycles(table[k], COST, x < 0, y < 0, r_neg, over, y, q)
+        ib, quarter, tf = table[0, P_INDEX], table[0, P_QUARTER], table[0, P_TF]
+        sine = table[:, SINE]
+        neg, num, ub, u = interpolate(p, sine, ib, quarter)
+        word = round_fit(neg, num, fo - tf - ub, False, False, wo, 1, rnd, ovf)[0]
+        neg, num, ub, u2 = interpolate((p + QUARTER) & M32, sine, ib, quarter)
+        second = round_fit(neg, num, table[k, FC] - tf - ub, False, False, wo, 1, rnd, ovf)[0]
+        n_u = costs.ones(u) + costs.ones(u2)
+    elif op == O.DIV and y == 0:                     # specialize item 3; the code's |a| · 2^32
+        b_zero = True
+        word, _ = div_k(x, fa, y, fb, wo, fo, 1, rnd, ovf)
+        flags = np.int64(DIVZERO)
+        path = costs.OVF_HI if x != 0 else costs.FITS
+    else:
+        big, st = False, False
+        if op == O.ADD or op == O.SUB:
+            neg, mag, e, st, big = sum_terms(x, fo - fa, y if op == O.ADD else -y, fo - fb)
+        elif op == O.MUL:
+            neg, mag, e, st, big = product_terms(x, y, fo - fa - fb)
+            n_b = costs.ones(abs(y))
+        elif op == O.DIV:
+            kq = fo - fa + fb
+            neg, mag, e, st, big = quotient_terms(x, y, kq)
+            kq = min(max(kq, 0), DIV_SHIFT_MAX) + 2
+            n_q = costs.ones((abs(x) << kq) // abs(y))
+        elif op == O.NEG:
+            neg, mag, e = x > 0, abs(x), fo - fa
+        elif op == O.ABS:
+            neg, mag, e = False, abs(x), fo - fa
+        elif op == O.I2F:
+            neg, mag, e = n < 0, abs(n), fo
+        else:                                        # F2I: toward zero, saturated to int32
+            neg, mag, e = x < 0, abs(x), -fa
+            wo, rnd, ovf = np.int64(INT32_BITS), np.int64(ZERO), np.int64(SATURATE)
+        q, huge = round_q(neg, mag, e, st, big, rnd)
+        w, over = fit(neg, q, huge, wo, 1, ovf)
+        path = _path(neg, q, huge, wo)
+        if op == O.F2I:
+            integer = w
+        else:
+            word = w
+        if over:
+            flags = np.int64(OVERFLOW)
+    c = costs.cycles(table[k], COST, path, b_zero, n_b, n_q, n_u)
     return np.int64(word), np.int64(integer), np.int64(second), np.int64(c), flags
 
 
@@ -118,7 +145,7 @@ class FixedFormat(NumberFormat):
     name = "fixed"
     exceptions = ("overflow", "divzero")
     capabilities = frozenset({"sincos"})
-    exact_costs = False          # the statements' forms are measured, the statements not yet run
+    exact_costs = True           # verify-step: every operation's clocks equal the ISS's
     real_op = real_op
     value = value
 
@@ -214,9 +241,10 @@ class FixedFormat(NumberFormat):
         return t
 
     def statement_of(self, op, fa, fb, fo, fc=0):
-        """The instructions of one operation in these formats (emulator.formats.fixed.costs)."""
+        """The instructions of one operation in these formats (emulator.formats.fixed.code)."""
         return costs.statement(op, int(fa), int(fb), int(fo), int(fc), self.word_bits,
-                               ROUNDING[self.rounding], self.sine.index_bits)
+                               ROUNDING[self.rounding], OVERFLOW_CODES[self.overflow],
+                               self.sine.index_bits)
 
     def wcet(self, table, op):
         rows = [k for k in range(table.shape[0]) if table[k, WO] != 0 and table[k, OPC] == op]
@@ -241,6 +269,54 @@ class FixedFormat(NumberFormat):
                 continue
             out.append(costs.text(self.statement_of(int(op), *table[k, FA:FC + 1])))
         return out
+
+    # -- the 68000 form (code generation) -----------------------------------------
+    def _check_68000_form(self, program, table) -> None:
+        """Refuse a program whose statements are outside what the 68000 text computes exactly."""
+        if not (self.sine.quarter and self.sine.entry_bits == 16):
+            raise ConfigError("sine", "a quarter-wave table of 16-bit entries for the 68000 "
+                                      "routine fix_sin_phase", self.sine)
+        ovf = OVERFLOW_CODES[self.overflow]
+        for k, op in enumerate(program.code[:, 0]):
+            op = int(op)
+            if not O.IS_RUNTIME[op]:
+                continue
+            why = code.unsupported(op, *(int(v) for v in table[k, FA:FC + 1]), self.word_bits)
+            if why is None and op == O.DIV and ovf != SATURATE:
+                why = "a quotient under wrap (its zero-divisor case saturates)"
+            if why:
+                path, line = program.lines[int(program.code[k, 6])]
+                raise ConfigError("scaling", f"fraction lengths the 68000 statements compute "
+                                             f"exactly (op {k} {O.NAMES[op]} at {path}:{line}: "
+                                             f"{why})", None)
+
+    def call_statements(self) -> dict:
+        """``{opcode: statement(program, k) -> text}``: each operation's own statement (its
+        shifts follow the fraction lengths), for emulator.codegen."""
+        cache = {}
+
+        def text_of(program, k):
+            key = id(program)
+            if key not in cache:
+                cache.clear()
+                table = self.prepare(program)
+                self._check_68000_form(program, table)
+                cache[key] = (program, table)
+            table = cache[key][1]
+            return costs.text(self.statement_of(int(program.code[k, 0]), *table[k, FA:FC + 1]))
+
+        return {op: text_of for op in sorted(self.opcodes)}
+
+    def runtime_sources(self) -> list:
+        """fix_sin_phase.s and the ROM sine table (with its shifts) it reads."""
+        n = self.sine.index_bits
+        words = [int(w) for w in self.sine.entries] + [0]     # one word past the last entry
+        lines = ["| the ROM sine table of the fixed format, made by emulator/formats/fixed/unit.py",
+                 "\t.text", "\t.globl fix_sine_tab, fix_sine_sh, fix_sine_ush", "\t.balign 2",
+                 f"fix_sine_sh:\t.word {30 - n}", f"fix_sine_ush:\t.word {14 - n}", "fix_sine_tab:"]
+        lines += [f"\t.word {', '.join(str(w) for w in words[i:i + 8])}"
+                  for i in range(0, len(words), 8)]
+        return [code.SIN_SOURCE, ("fix_sine_tab.s", "\n".join(lines) + "\n")]
 
     @property
     def rom_bytes(self) -> int:
