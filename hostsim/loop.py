@@ -17,7 +17,7 @@ from emulator.formats import get as get_format
 from emulator.jitcache import specialize
 from hostsim.loop_kernel import DIVERGED, DIVERGENCE_BOUND, FULL, OK
 
-__all__ = ["MachineRec", "Ports", "World", "LoopBoard", "Outputs", "LoopState", "loop_for",
+__all__ = ["MachineRec", "Ports", "World", "LoopBoard", "Outputs", "LoopState", "Timing", "loop_for",
            "new_outputs", "new_state", "OK", "DIVERGED", "FULL", "DIVERGENCE_BOUND"]
 
 MachineRec = namedtuple("MachineRec", ["table", "code", "rw", "iv", "inline_cost", "acc"])
@@ -34,17 +34,28 @@ LoopBoard.__doc__ = "The board's scales and timing, and the plant's RK4 substeps
 Outputs = namedtuple("Outputs", ["t", "ticks", "x", "counts", "codes", "cycles", "real_probes",
                                  "int_probes"])
 Outputs.__doc__ = "One row per sample."
+Timing = namedtuple("Timing", ["mode", "cycles", "machine", "ports"])
+Timing.__doc__ = ("Whose cycles delay the D/A write (loop_kernel OWN, DELAY_OF, DELAY_FIXED): "
+                  "the given cycles (DELAY_FIXED), or another format's program and its ports "
+                  "(DELAY_OF; otherwise the run's own machine and ports, unused).")
 LoopState = namedtuple("LoopState", ["x", "v", "x_prev", "counters"])
 LoopState.__doc__ = ("Plant state, held D/A voltages, the state at the last sample, and "
                      "(tick, samples, overruns, phase, powered).")
 
 
-def loop_for(fmt, ranges: bool = False):
+def loop_for(fmt, ranges: bool = False, timer=None):
     """The module holding ``closed_loop`` compiled for format ``fmt`` (``ranges``: with the
-    executor that logs the slot ranges)."""
+    executor that logs the slot ranges; ``timer``: the format whose program runs beside it
+    for the computation delay, ``Timing.mode`` DELAY_OF)."""
     unit = get_format(fmt)
-    return specialize("hostsim.loop_kernel", {"execute": executor_for(unit, ranges).execute},
-                      unit.jit_key + ("-ranges" if ranges else ""))
+    own = executor_for(unit, ranges).execute
+    key = unit.jit_key + ("-ranges" if ranges else "")
+    if timer is None:
+        return specialize("hostsim.loop_kernel", {"execute": own, "execute_timer": own}, key)
+    timer = get_format(timer)
+    return specialize("hostsim.loop_kernel",
+                      {"execute": own, "execute_timer": executor_for(timer).execute},
+                      f"{key}-timer-{timer.jit_key}")
 
 
 def new_outputs(n_rows: int, n_real_probes: int, n_int_probes: int, word_dtype) -> Outputs:

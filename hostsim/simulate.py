@@ -19,6 +19,7 @@ from hostsim.trace import OpCycles, Trace
 __all__ = ["simulate", "program_for", "CHUNK_SAMPLES"]
 
 CHUNK_SAMPLES = 2000    # samples per call of the loop kernel (progress is reported between)
+MAX_DELAY_PERIODS = 100  # the largest --delay-s, in sample periods
 
 
 @lru_cache(maxsize=32)
@@ -50,7 +51,7 @@ def _config(config, firmware, scenario) -> Config:
 
 
 def simulate(config: Config | None = None, *, firmware=None, log_ranges: bool = False,
-             progress=None, **scenario) -> Trace:
+             progress=None, delay_of=None, delay_s=None, **scenario) -> Trace:
     """Run the closed loop.
 
     Parameters
@@ -64,6 +65,14 @@ def simulate(config: Config | None = None, *, firmware=None, log_ranges: bool = 
         Record every slot's min and max over the run (``trace.program.real_range``).
     progress : callable, optional
         ``progress(samples_done, samples_total)`` between chunks of the loop.
+    delay_of : str, optional
+        Write the D/A codes after the computation time of this format instead of the
+        run's own: its program runs on the same port readings in lockstep, and its cycles
+        at each step delay the write (and decide the overruns).  The run's arithmetic and
+        its ``cycles`` stay its own.
+    delay_s : float, optional
+        Write the D/A codes this many seconds after each sample instead (rounded to
+        whole clocks; 0: no computation delay).  Not with ``delay_of``.
     **scenario
         :class:`Scenario` fields applied to the config, e.g. ``payload_kg=0.0,
         duration_s=4.0, arith="ieee32"``.
@@ -77,24 +86,14 @@ def simulate(config: Config | None = None, *, firmware=None, log_ranges: bool = 
     cfg = _config(config, firmware, scenario)
     sc, board = cfg.scenario, cfg.board
     unit = formats.get(sc.arith)
+    timer = _timer(cfg, delay_of, delay_s)
     prog = scaling.ranged_program(cfg, unit, program_for(cfg.firmware, board, unit.capabilities))
     cfg.check_trace_memory(len(prog.probes))
     m = machine(prog, unit, ranges=log_ranges)
 
     real_names = [n for n, (kind, _) in prog.probes.items() if kind == "real"]
     int_names = [n for n, (kind, _) in prog.probes.items() if kind != "real"]
-    latches = list(prog.latches.items())
-    # an input the firmware does not read is written to a scratch slot past its own
-    scratch = len(m.iv)
-    m.iv = np.concatenate([m.iv, np.zeros(1, np.int64)])
-    slot = lambda name: prog.inputs.get(name, scratch)  # noqa: E731
-    ports = loop.Ports(
-        np.array([slot("encoder1"), slot("encoder2")], np.int64), np.int64(slot("tick")),
-        np.array([prog.outputs["dac1"], prog.outputs["dac2"]], np.int64),
-        np.array([d for d, _ in latches], np.int64), np.array([s for _, (s, _) in latches], np.int64),
-        np.array([b for _, (_, b) in latches], np.int64),
-        np.array([prog.probes[n][1] for n in real_names], np.int64),
-        np.array([prog.probes[n][1] for n in int_names], np.int64))
+    ports = _ports(prog, m, real_names, int_names)
     plants, phase_tick = _plant_phases(cfg)
     home = np.array(cfg.firmware.home, dtype=float)
     world = loop.World(plants, phase_tick, np.asarray(sc.disturbance, dtype=float))
@@ -108,19 +107,68 @@ def simulate(config: Config | None = None, *, firmware=None, log_ranges: bool = 
     state = loop.new_state([home[0] + sc.initial_offset[0], home[1] + sc.initial_offset[1],
                             0.0, 0.0], [0.0, 0.0])             # power-up: 0 V until the first write
     rec = loop.MachineRec(m.table, m.code, m.rw, m.iv, m.inline_cost, m.acc)
-    kernel = loop_kernel = loop.loop_for(unit, log_ranges)
+    kernel = loop_kernel = loop.loop_for(unit, log_ranges,
+                                         timer[0] if timer[1] is not None else None)
+    mode = (loop_kernel.DELAY_OF if timer[1] is not None else
+            loop_kernel.DELAY_FIXED if delay_s is not None else loop_kernel.OWN)
+    if timer[1] is not None:
+        tm = timer[1]
+        timing = loop.Timing(mode, np.int64(0),
+                             loop.MachineRec(tm.table, tm.code, tm.rw, tm.iv, tm.inline_cost,
+                                             tm.acc), _ports(tm.program, tm, [], []))
+    else:
+        timing = loop.Timing(mode, np.int64(round((delay_s or 0.0) * board.clock_hz)), rec,
+                             ports)
     status = loop.OK
     stop = 0
     while stop < n_ticks:
         stop = min(n_ticks, stop + CHUNK_SAMPLES)
-        status = kernel.closed_loop(rec, ports, world, lboard, out, state, stop)
+        status = kernel.closed_loop(rec, ports, world, lboard, out, state, stop, timing)
         if progress is not None:
             progress(int(min(state.counters[loop_kernel.TICK], n_ticks)), n_ticks)
         if status == loop.DIVERGED:
             break
     n = int(state.counters[loop_kernel.N])
-    return _trace(cfg, unit, prog, m, out, state, n, status, real_names, int_names, log_ranges,
-                  substeps)
+    tr = _trace(cfg, unit, prog, m, out, state, n, status, real_names, int_names, log_ranges,
+                substeps)
+    tr.meta["delay_of"] = timer[0].name if timer[1] is not None else None
+    tr.meta["delay_s"] = None if delay_s is None else float(delay_s)
+    return tr
+
+
+def _ports(prog, m, real_names, int_names) -> loop.Ports:
+    """Where ``prog``'s ports and probes are; an input it does not read goes to a scratch
+    slot appended to ``m.iv``."""
+    latches = list(prog.latches.items())
+    scratch = len(m.iv)
+    m.iv = np.concatenate([m.iv, np.zeros(1, np.int64)])
+    slot = lambda name: prog.inputs.get(name, scratch)  # noqa: E731
+    return loop.Ports(
+        np.array([slot("encoder1"), slot("encoder2")], np.int64), np.int64(slot("tick")),
+        np.array([prog.outputs["dac1"], prog.outputs["dac2"]], np.int64),
+        np.array([d for d, _ in latches], np.int64), np.array([s for _, (s, _) in latches], np.int64),
+        np.array([b for _, (_, b) in latches], np.int64),
+        np.array([prog.probes[n][1] for n in real_names], np.int64),
+        np.array([prog.probes[n][1] for n in int_names], np.int64))
+
+
+def _timer(cfg, delay_of, delay_s):
+    """``(unit, machine)`` of the format whose computation time the run takes, or
+    ``(None, None)``; checks ``delay_of`` and ``delay_s``."""
+    if delay_of is not None and delay_s is not None:
+        raise ConfigError("delay_s", "not given together with delay_of (one delay)", delay_s)
+    if delay_s is not None:
+        ok = isinstance(delay_s, (int, float)) and not isinstance(delay_s, bool)
+        ok = ok and 0.0 <= float(delay_s) <= MAX_DELAY_PERIODS * cfg.board.period_s
+        if not ok:
+            raise ConfigError("delay_s", f"seconds from 0 to {MAX_DELAY_PERIODS} sample periods "
+                                         f"({MAX_DELAY_PERIODS * cfg.board.period_s:g} s)", delay_s)
+    if delay_of is None:
+        return None, None
+    unit = formats.get(delay_of)
+    prog = scaling.ranged_program(cfg, unit,
+                                  program_for(cfg.firmware, cfg.board, unit.capabilities))
+    return unit, machine(prog, unit)
 
 
 def _payloads(cfg):

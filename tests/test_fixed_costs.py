@@ -54,25 +54,75 @@ def test_stored_forms_equal_the_iss():
     assert stored == got
 
 
-@needs_iss
-def test_a_statement_shape_costs_what_the_iss_counts():
-    """The ADD statement (no data-dependent part but the saturation branch) as one routine:
-    its measured clocks equal its cost row on the no-overflow path."""
+# shapes (op, fa, fb, fo, fc) from the paper's program and around it: both alignments of a
+# sum, left and right rescaling, a product beyond 32 bits of shift, a quotient, the sine
+ISS_SHAPES = [(O.ADD, 45, 28, 28, 0), (O.ADD, 29, 29, 35, 0), (O.SUB, 24, 30, 24, 0),
+              (O.SUB, 29, 28, 28, 0), (O.MUL, 28, 32, 32, 0), (O.MUL, 21, 45, 36, 0),
+              (O.MUL, 30, 32, 34, 0), (O.MUL, 20, 20, 8, 0), (O.DIV, 24, 26, 27, 0),
+              (O.DIV, 28, 28, 29, 0), (O.NEG, 21, 0, 21, 0), (O.ABS, 24, 0, 20, 0),
+              (O.CMP, 29, 31, 0, 0), (O.I2F, 0, 0, 21, 0), (O.F2I, 17, 0, 0, 0),
+              (O.SINCOS, 29, 0, 29, 29), (O.SINCOS, 39, 0, 30, 28)]
+EDGES = [0, 1, -1, 2**31 - 1, -2**31, 3, -7, 1 << 20, -(1 << 27)]
+
+
+def _iss_cases(seed):
+    rng = np.random.default_rng(seed)
+    rand = [int(v) for v in rng.integers(-2**31, 2**31, 12)]
+    small = [int(v) >> int(s) for v, s in zip(rng.integers(-2**31, 2**31, 12),
+                                             rng.integers(0, 31, 12))]
+    xs = EDGES + rand + small
+    return [(x, xs[(i * 7 + 3) % len(xs)]) for i, x in enumerate(xs)]
+
+
+def _board_for(unit, instrs):
     from emulator.iss import target
-
-    instrs = costs.statement(O.ADD, 29, 30, 29)
-    src = "\n".join(["\t.data", "\t.balign 4", "\t.globl in_a, in_b, in_r",
-                     "in_a:\t.long 0", "in_b:\t.long 0", "in_r:\t.long 0", "\t.text",
-                     "\t.globl st", "st:"] + ["\t" + t for t in costs.text(instrs).split("; ")]
-                    + ["\trts"]) + "\n"
-    # numeric local labels of GNU as: "1:" may repeat; the text uses forward ones only
-    img = toolchain.assemble([("st.s", src)])
-    r = target.Board(img).call("st", memory={"in_a": 3 << 20, "in_b": 5 << 20})
-    row = costs.cost_row(instrs)
-    want = row[costs.ALWAYS] + row[costs.A_POS] + row[costs.B_POS] + row[costs.R_POS] \
-        + row[costs.NOVF]
-    assert r.cycles - forms_rts() == want
+    body = ["\t" + t for t in costs.text(instrs).split("; ")]
+    src = "\n".join(["\t.data", "\t.balign 4", "\t.globl in_a, in_b, in_r, in_s",
+                     "in_a:\t.long 0", "in_b:\t.long 0", "in_r:\t.long 0", "in_s:\t.long 0",
+                     "\t.text", "\t.globl st", "st:"] + body + ["\trts"]) + "\n"
+    img = toolchain.assemble(unit.runtime_sources() + [("st.s", src)])
+    return img, target.Board(img)
 
 
-def forms_rts() -> int:
-    return costs.clocks()["rts"]
+def _signed(v):
+    v &= 0xFFFFFFFF
+    return v - (1 << 32) if v >> 31 else v
+
+
+@needs_iss
+@pytest.mark.parametrize("rounding", ["nearest", "floor", "zero", "even"])
+@pytest.mark.parametrize("overflow", ["saturate", "wrap"])
+def test_statements_compute_and_cost_what_the_executor_says(rounding, overflow):
+    """Each statement on the ISS: its result words equal the executor's kernel and its
+    clocks (final RTS excluded) equal the kernel's, on edge and seeded operands."""
+    from emulator.formats.fixed import unit as U
+    from emulator.formats.fixed.specialize import OVERFLOW, ROUNDING
+
+    unit = U.FixedFormat(rounding=rounding, overflow=overflow)
+    rts = costs.clocks()["rts"]
+    bad = []
+    for shape in ISS_SHAPES:
+        op, fa, fb, fo, fc = shape
+        if op == O.DIV and overflow == "wrap":
+            continue                 # not a 68000 statement (unit._check_68000_form)
+        instrs = unit.statement_of(op, fa, fb, fo, fc)
+        img, board = _board_for(unit, instrs)
+        table = np.zeros((300, U.N_COLS), np.int64)
+        table[:len(unit.sine.entries), U.SINE] = unit.sine.entries
+        table[0, U.P_INDEX], table[0, U.P_QUARTER], table[0, U.P_TF] = (
+            unit.sine.index_bits, 1, unit.sine.frac_bits)
+        k = 7
+        table[k, U.OPC:U.OVF + 1] = (op, fa, fb, fo, fc, 32, ROUNDING[rounding],
+                                     OVERFLOW[overflow])
+        table[k, U.COST:] = costs.cost_row(instrs)
+        for x, y in _iss_cases(hash(shape) % 2**32):
+            if op == O.SINCOS:
+                x = x >> 2              # |angle| within the phase's 2^32 bound (trig)
+            r = board.call("st", memory={"in_a": x, "in_b": y})
+            w, i, second, cy, _ = U.real_op(table, k, op, x, y, x)
+            want = i if op in (O.CMP, O.F2I) else w
+            got = (_signed(board.r32(img.address("in_r"))), _signed(board.r32(img.address("in_s"))),
+                   r.cycles - rts)
+            if got != (want, second if op == O.SINCOS else 0, cy):
+                bad.append((O.NAMES[op], shape, x, y, got, (want, second, cy)))
+    assert not bad, bad[:5]

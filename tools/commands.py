@@ -6,7 +6,7 @@ import sys
 from dataclasses import replace
 
 from emulator.errors import ConfigError
-from tools.options import add_config_args, config_from_args, refuse
+from tools.options import add_config_args, add_delay_args, config_from_args, delay_from_args, refuse
 from tools.report import FORMATS, Report, Table
 
 __all__ = ["COMMANDS", "warn"]
@@ -58,6 +58,7 @@ def _write_outputs(trace, out_dir) -> list:
 def _run_args(p):
     from hostsim.verdict import Thresholds
     add_config_args(p)
+    add_delay_args(p)
     p.add_argument("--out", metavar="DIR", help="write trace.npz and the figures here")
     p.add_argument("--json", action="store_true",
                    help="print the summary, with its verdict, as one JSON object")
@@ -84,10 +85,17 @@ def _run(args) -> int:
     if args.out:
         writable_dir(args.out, "--out")
     warn("run", [cfg])
-    trace = _simulate(cfg, not args.json)
+    delay = delay_from_args(args)
+    trace = _simulate(cfg, not args.json, **delay)
     summary = trace.summary()
     judged = verdict(summary, thresholds)
     report = _summary_report(summary)
+    if delay:
+        report.data.update(delay)
+        report.notes.append("computation delay: " + (f"{delay['delay_of']}'s on the same readings"
+                                                      if "delay_of" in delay else
+                                                      f"{delay['delay_s']:g} s")
+                            + f" (the arithmetic is {cfg.scenario.arith}'s)")
     if args.json:
         report.data["verdict"] = judged
     elif not judged["ok"]:
@@ -208,13 +216,18 @@ def _listing(args) -> int:
 
 def _compare_args(p):
     add_config_args(p, arith=False)
-    refuse(p, ("--arith",), "compare runs every number format (float64, ffp, ieee32)")
+    refuse(p, ("--arith",), "compare runs every number format (float64, ffp, ieee32, fixed)")
+    from emulator import formats
+    p.add_argument("--common-delay", choices=formats.names(), default="ffp", metavar="FORMAT",
+                   help="the second table runs every format with this format's computation "
+                        "delay (default %(default)s)")
     p.add_argument("--format", choices=FORMATS, default="text", help="report format")
 
 
 def _compare(args) -> int:
     from tools.compare import compare_report
-    print(compare_report(_checked_config("compare", args)).render(args.format))
+    print(compare_report(_checked_config("compare", args),
+                         common_delay=args.common_delay).render(args.format))
     return 0
 
 

@@ -1,4 +1,11 @@
-"""``smc68k compare``: the same experiment in every number format, side by side."""
+"""``smc68k compare``: the same experiment in every number format, side by side.
+
+The first table runs each format with its own computation delay (float64: none),
+so it mixes what the arithmetic does with what the delay does; the second runs
+every format with one common delay (by default FFP's: the FFP program on the
+same port readings, in lockstep, times each D/A write), so the tracking there
+differs by the arithmetic alone.
+"""
 from __future__ import annotations
 
 from dataclasses import replace
@@ -9,14 +16,14 @@ from emulator import formats
 from tools.budget import budget_report, profile
 from tools.report import Report, Table
 
-__all__ = ["available_formats", "compare_report"]
+__all__ = ["available_formats", "compare_report", "common_delay_table"]
 
 
 def available_formats():
     return list(formats.available())
 
 
-def compare_report(cfg, names=None) -> Report:
+def compare_report(cfg, names=None, common_delay="ffp") -> Report:
     names = names or available_formats()
     if "float64" not in names:
         names = ["float64"] + list(names)
@@ -46,9 +53,32 @@ def compare_report(cfg, names=None) -> Report:
     table = Table("per number format", [
         "arith", "max|e| j1", "max|e| j2", "rms j1", "rms j2", "max|Δcode| vs f64",
         "cyc min", "mean", "max", "worst case", "fits", "max rate Hz", "overruns"], rows)
+    tables = [table]
+    if common_delay is not None:
+        tables.append(common_delay_table(cfg, list(results), common_delay, data))
     sc, board = cfg.scenario, cfg.board
     title = (f"smc68k compare: payload {sc.payload_kg:g} kg, {board.clock_hz / 1e6:g} MHz, "
              f"period {board.period_s * 1e3:g} ms, errors in rad after {sc.transient_s:g} s")
     notes = ["max|Δcode| compares each sample's D/A codes with the float64 run's; '-' where the "
              "runs sample at different ticks (overruns)."]
-    return Report(title, {"formats": data}, [table], notes)
+    if common_delay is not None:
+        notes.append(f"'with {common_delay}'s delay': every format's D/A codes written after "
+                     f"{common_delay}'s computation time on the same readings (its program run "
+                     f"in lockstep): the arithmetic apart from the delay.")
+    return Report(title, {"formats": data, "common_delay": common_delay}, tables, notes)
+
+
+def common_delay_table(cfg, names, common: str, data: list) -> Table:
+    """Tracking of every format with ``common``'s computation delay (adds it to ``data``)."""
+    from hostsim.simulate import simulate
+
+    rows = []
+    for name, entry in zip(names, data):
+        c = replace(cfg, scenario=replace(cfg.scenario, arith=name))
+        s = simulate(c, delay_of=common).summary()
+        entry[f"with_{common}_delay"] = {"max_error_rad": s["max_error_rad"],
+                                         "rms_error_rad": s["rms_error_rad"]}
+        rows.append([name, s["max_error_rad"][0], s["max_error_rad"][1], s["rms_error_rad"][0],
+                     s["rms_error_rad"][1]])
+    return Table(f"with {common}'s delay (the same computation time for every format)",
+                 ["arith", "max|e| j1", "max|e| j2", "rms j1", "rms j2"], rows)

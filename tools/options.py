@@ -22,7 +22,8 @@ from hostsim.arm_params import ArmParams
 from hostsim.config import DEFAULT_ARITH, Config, Scenario
 
 __all__ = ["OneLineParser", "add_arith_arg", "add_payload_args", "add_scenario_args", "add_board_args",
-           "add_firmware_args", "add_config_args", "refuse", "config_from_args",
+           "add_firmware_args", "add_config_args", "add_delay_args", "delay_from_args", "refuse",
+           "config_from_args",
            "join_negative_values", "option_name", "for_the_command_line", "FIRMWARE_RANGES"]
 
 # Ranges of the controller's numbers (firmware.config checks only that they are > 0).
@@ -189,6 +190,27 @@ def add_firmware_args(p):
                    help="speed over the timer ticks since the last sample (not one period)")
     f.add_argument("--segment-times", type=_triple, default=Trajectory434.times, metavar="T1,T2,T3",
                    help="4-3-4 segment durations (s)")
+
+
+def add_delay_args(p):
+    """``--delay-of FORMAT`` / ``--delay-s S``: the computation delay apart from the arithmetic."""
+    g = p.add_argument_group("computation delay (arithmetic apart from time)")
+    d = g.add_mutually_exclusive_group()
+    d.add_argument("--delay-of", choices=formats.names(), metavar="FORMAT",
+                   help="write the D/A codes after another format's computation time (its "
+                        "program run on the same readings), e.g. float64 with ffp's delay")
+    d.add_argument("--delay-s", type=float, metavar="S",
+                   help="write the D/A codes S seconds after each sample (0: no delay)")
+
+
+def delay_from_args(args) -> dict:
+    """The ``simulate`` keywords of :func:`add_delay_args` (empty when neither was given)."""
+    out = {}
+    if getattr(args, "delay_of", None) is not None:
+        out["delay_of"] = args.delay_of
+    if getattr(args, "delay_s", None) is not None:
+        out["delay_s"] = args.delay_s
+    return out
 
 
 def add_config_args(p, arith_default=DEFAULT_ARITH, duration=True, *, arith=True, payload=True):

@@ -1,0 +1,57 @@
+"""verify-step for the fixed-point format: its statements (one per operation, shifts from
+the fraction lengths) and fix_sin_phase.s on the ISS, against the executor."""
+import numpy as np
+import pytest
+
+from emulator import codegen, formats
+from emulator import ops as O
+from emulator.errors import ConfigError
+from emulator.formats.fixed.unit import FixedFormat
+from emulator.iss import toolchain
+from hostsim.config import Config, Scenario
+from tools import verify_step as V
+
+REASON = toolchain.missing(libgcc=False)
+needs_iss = pytest.mark.skipif(REASON is not None, reason=f"needs the ISS: {REASON}")
+SAMPLES = 8
+
+
+@needs_iss
+def test_fixed_step_on_the_68000_equals_the_executor():
+    r = V.verify(Config(scenario=Scenario(arith="fixed")), samples=SAMPLES)
+    assert r["ok"] and r["exact_costs"] and r["samples"] == SAMPLES, r["examples"]
+    assert r["real_word_mismatches"] == r["int_word_mismatches"] == r["code_mismatches"] == 0
+    assert r["op_cycle_mismatches"] == 0
+    assert r["cycles"]["steps_executor_equals_iss"] == SAMPLES
+    assert {p["op"] for p in r["per_op"]} >= {"mul", "div", "sincos", "add", "f2i", "i2f"}
+
+
+@needs_iss
+def test_a_wrong_shift_is_caught_at_its_operation():
+    cfg = Config(scenario=Scenario(arith="fixed", duration_s=4 * Config().board.period_s))
+    from hostsim.simulate import simulate
+    trace = simulate(cfg)
+    prog = trace.program
+    inputs = V.inputs_from_trace(prog, trace)[:2]
+    exe = V.run_executor(prog, "fixed", inputs)
+    st = V.statements("fixed")
+    right = st[O.MUL]
+    first = int(np.flatnonzero(prog.code[:, 0] == O.MUL)[0])
+    st[O.MUL] = lambda p, k: right(p, k).replace("moveq #0,d2", "moveq #1,d2", 1) \
+        if k == first else right(p, k)
+    r = V.compare(prog, "fixed", exe, V.run_iss(codegen.compile_step(prog, "fixed", st), inputs))
+    assert not r["ok"]
+    assert r["examples"][0]["where"].startswith(f"op {first} mul ")
+
+
+def test_the_68000_form_refuses_what_it_cannot_compute():
+    from hostsim.simulate import program_for
+    from hostsim import scaling as hs
+    cfg = Config()
+    unit = FixedFormat(overflow="wrap")
+    prog = hs.ranged_program(cfg, unit, program_for(cfg.firmware, cfg.board, unit.capabilities))
+    text_of = unit.call_statements()[O.DIV]
+    k = int(np.flatnonzero(prog.code[:, 0] == O.DIV)[0])
+    with pytest.raises(ConfigError, match="quotient under wrap"):
+        text_of(prog, k)
+    assert formats.get("fixed").has_68000_form
