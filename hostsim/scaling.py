@@ -78,13 +78,18 @@ def ranged_program(cfg, unit, program):
     key = _key(cfg)
     if key not in _CACHE:
         p, max_abs, _ = log_ranges(scenario_configs(cfg))
-        _CACHE[key] = (fingerprint(p), max_abs)
-    fp, max_abs = _CACHE[key]
+        _CACHE[key] = (fingerprint(p), max_abs, {})
+    fp, max_abs, made = _CACHE[key]
+    hit = made.get(id(program))
+    if hit is not None and hit[0] is program:   # the same object each run: a format's
+        return hit[1]                           # prepared table is kept for it
     if fp != fingerprint(program):
         raise ConfigError("scaling", "a scaling file (smc68k scale): the float64 program "
                                      "differs from this format's", unit.name)
-    return program.with_ranges(-max_abs, max_abs, np.zeros(len(program.int_init), np.int64),
-                               np.zeros(len(program.int_init), np.int64))
+    ranged = program.with_ranges(-max_abs, max_abs, np.zeros(len(program.int_init), np.int64),
+                                 np.zeros(len(program.int_init), np.int64))
+    made[id(program)] = (program, ranged)
+    return ranged
 
 
 def propose_scaling(cfg, word_bits=32, margin_bits=2, extra=()):

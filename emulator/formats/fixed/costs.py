@@ -9,6 +9,7 @@ the executor charges a row with :func:`cycles` on the path the operands take.
 """
 from __future__ import annotations
 
+import functools
 from pathlib import Path
 
 import numpy as np
@@ -37,7 +38,13 @@ def load_json(path: str | None = None) -> dict:
 
 def clocks(path: str | None = None) -> dict:
     """``{form or rate: clocks}`` (:data:`.forms.FORMS`, :data:`.forms.RATES`), measured."""
-    doc = load_json(str(path) if path else None)
+    p = locate(Path(path) if path else TABLE_PATH)
+    return _clocks(str(p), p.stat().st_mtime if p.exists() else 0.0)
+
+
+@functools.lru_cache(maxsize=8)
+def _clocks(path: str, mtime: float) -> dict:
+    doc = load_json(path)
     out = {name: int(e["cycles"]) for name, e in doc["forms"].items()}
     out.update({name: int(e["cycles"]) for name, e in doc["rates"].items()})
     missing = sorted((set(forms.FORMS) | set(forms.RATES)) - set(out))
@@ -68,6 +75,13 @@ text = code.text
 def cost_row(instrs) -> np.ndarray:
     """Clocks per condition (:data:`.code.WHEN`), int64."""
     c = clocks()
+    return _row(tuple(instrs), tuple(sorted(c.items())))
+
+
+@functools.lru_cache(maxsize=4096)
+def _row(instrs: tuple, c: tuple) -> np.ndarray:
+    """:func:`cost_row` of a statement (its instructions and the clocks as tuples: a key)."""
+    c = dict(c)
     row = np.zeros(N_WHEN, np.int64)
     for instr in instrs:
         row[instr[3]] += clocks_of(instr, c)
@@ -76,25 +90,26 @@ def cost_row(instrs) -> np.ndarray:
 
 @njit(cache=True, inline="always")
 def ones(x):
-    """How many bits of the non-negative ``x`` are one."""
-    n = 0
-    while x:
-        x &= x - 1
-        n += 1
-    return n
+    """How many bits of the non-negative ``x`` (< 2^63) are one (a SWAR count, no loop)."""
+    x = x - ((x >> 1) & 0x5555555555555555)
+    x = (x & 0x3333333333333333) + ((x >> 2) & 0x3333333333333333)
+    x = (x + (x >> 4)) & 0x0F0F0F0F0F0F0F0F
+    return ((x * 0x0101010101010101) & 0x7FFFFFFFFFFFFFFF) >> 56
 
 
 @njit(cache=True, inline="always")
-def cycles(row, base, path, b_zero, n_b, n_q, n_u):
-    """Clocks of one operation: its cost row (from column ``base``) on this path.
+def cycles(table, k, base, path, b_zero, n_b, n_q, n_u):
+    """Clocks of operation ``k``: its cost row (row ``k`` of ``table`` from column ``base``)
+    on this path.
 
     ``path``: FITS, OVF_HI or OVF_LO (the fit's branches); ``b_zero``: a zero
     divisor; ``n_b``, ``n_q``, ``n_u``: the ones of ``|b|`` (MUL), of the division
     loop's quotient and of the interpolation bits (SINCOS, both reads).
     """
-    c = row[base + ALWAYS] + row[base + path]
-    c += row[base + B_Z] if b_zero else row[base + B_NZ]
-    return c + row[base + PER_ONE_B] * n_b + row[base + PER_ONE_Q] * n_q + row[base + PER_ONE_U] * n_u
+    c = table[k, base + ALWAYS] + table[k, base + path]
+    c += table[k, base + B_Z] if b_zero else table[k, base + B_NZ]
+    return (c + table[k, base + PER_ONE_B] * n_b + table[k, base + PER_ONE_Q] * n_q
+            + table[k, base + PER_ONE_U] * n_u)
 
 
 #: Most ones a count can have: |b| (32 bits), the quotient (64), the two reads' u (2 x 16).

@@ -47,6 +47,7 @@ COLUMNS = ("op", "fa", "fb", "fo", "fc", "wo", "rnd", "ovf", "slot_frac", "sine"
            "quarter", "table_frac", "cost")
 (OPC, FA, FB, FO, FC, WO, RND, OVF, SLOT_F, SINE, P_INDEX, P_QUARTER, P_TF, COST) = range(len(COLUMNS))
 N_COLS = COST + costs.N_WHEN
+PREPARED_KEPT = 8        # programs whose prepared tables a unit keeps
 
 
 @njit(cache=True, inline="always")
@@ -115,7 +116,7 @@ def real_op(table, k, op, x, y, n):
             word = w
         if over:
             flags = np.int64(OVERFLOW)
-    c = costs.cycles(table[k], COST, path, b_zero, n_b, n_q, n_u)
+    c = costs.cycles(table, k, COST, path, b_zero, n_b, n_q, n_u)
     return np.int64(word), np.int64(integer), np.int64(second), np.int64(c), flags
 
 
@@ -169,6 +170,7 @@ class FixedFormat(NumberFormat):
         self.rounding, self.overflow = rounding, overflow
         self.scaling = scaling
         self.sine = sine if sine is not None else SineTable()
+        self._prepared = {}          # id(program) -> (program, its table)
         self.description = (f"fixed point, {word_bits}-bit words with a fraction length per "
                             f"value ({rounding}, {overflow}; sine table "
                             f"{self.sine.rom_bytes} ROM bytes)")
@@ -217,6 +219,16 @@ class FixedFormat(NumberFormat):
     def prepare(self, program=None):
         if program is None:
             return np.zeros((1, N_COLS), np.int64)
+        hit = self._prepared.get(id(program))
+        if hit is not None and hit[0] is program:       # the kernels only read the table
+            return hit[1]
+        table = self._prepare(program)
+        if len(self._prepared) >= PREPARED_KEPT:
+            self._prepared.clear()
+        self._prepared[id(program)] = (program, table)
+        return table
+
+    def _prepare(self, program):
         sc = self.scaling_for(program)
         frac = np.asarray(sc.frac, np.int64)
         entries = self.sine.entries
