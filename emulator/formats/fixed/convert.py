@@ -28,7 +28,10 @@ def quantize(x, wo, fo, so, rnd, ovf):
         return round_fit(y < 0, mag, -2, False, True, wo, so, rnd, ovf)
     t = ay * 4.0
     m = math.floor(t)
-    return round_fit(y < 0, int(m), -2, t != m, False, wo, so, rnd, ovf)
+    # a scaling below the float range (x subnormal, fo < 0) leaves 0: the value is still
+    # non-zero, below every lsb, and has x's sign
+    return round_fit(x < 0, int(m), -2, t != m or (y == 0.0 and x != 0.0), False, wo, so, rnd,
+                     ovf)
 
 
 @njit(cache=True)
