@@ -25,7 +25,9 @@ code does, in sign-magnitude:
 
 The only data-dependent paths are the fit's two branches, the division's
 zero-divisor test and its loop (one bit of quotient per pass), and the
-multiplies (``MULU.W``: clocks per one bit of the source).
+multiplies (``MULU.W``: clocks per one bit of the source).  A quotient develops
+the 34 bits a result can need (32 and two below the point), after one compare
+that sends a larger one to the saturation.
 
 Registers: D0/D1 the magnitude, D4 the sign mask, D2 shift counts, D3 D5 D6 D7
 scratch, A0 the sine table; operands are 32-bit variables in memory (``in_a``,
@@ -42,14 +44,17 @@ from emulator.errors import ConfigError
 from .specialize import EVEN, FLOOR, NEAREST, SATURATE, ZERO
 from .trig import TURN_K
 
-__all__ = ["WHEN", "N_WHEN", "ALWAYS", "FITS", "OVF_HI", "OVF_LO", "B_NZ", "B_Z", "PER_ONE_B",
+__all__ = ["WHEN", "N_WHEN", "ALWAYS", "FITS", "OVF_HI", "OVF_LO", "B_NZ", "B_Z", "Q_FITS",
+           "Q_BIG", "PER_ONE_B",
            "PER_ONE_Q", "PER_ONE_U", "statement", "text", "unsupported", "DIV_SHIFT_MAX",
            "SUM_ALIGN_MAX", "SHIFT_MAX", "routine_forms", "SIN_SOURCE"]
 
 #: Conditions of an instruction (columns of a cost row).
 WHEN = ("always", "fits", "overflow: high long", "overflow: low long", "b != 0", "b = 0",
-        "per one of |b|", "per one of the quotient", "per one of the interpolation bits")
-(ALWAYS, FITS, OVF_HI, OVF_LO, B_NZ, B_Z, PER_ONE_B, PER_ONE_Q, PER_ONE_U) = range(len(WHEN))
+        "quotient below 2^34", "quotient from 2^34", "per one of |b|",
+        "per one of the quotient", "per one of the interpolation bits")
+(ALWAYS, FITS, OVF_HI, OVF_LO, B_NZ, B_Z, Q_FITS, Q_BIG, PER_ONE_B, PER_ONE_Q,
+ PER_ONE_U) = range(len(WHEN))
 N_WHEN = len(WHEN)
 
 #: Shapes the statements compute exactly (see :func:`unsupported`).
@@ -78,8 +83,19 @@ def _imm(value: int, reg: str, when=ALWAYS) -> tuple:
 
 
 def _shift(op: str, n: int, reg: str, when=ALWAYS) -> list:
-    """``op.l`` of ``reg`` by ``n`` (0 .. 63) bits, the count MOVEQ'd into D2."""
-    return [_i(f"moveq #{n},d2", "moveq", when), _i(f"{op}.l d2,{reg}", "shift.l dn", when, n)]
+    """``op.l`` of ``reg`` by ``n`` (0 .. 63) bits, the count MOVEQ'd into D2; from 16 bits
+    on, 16 of them by ``SWAP`` (and ``CLR.W`` or ``EXT.L``), the rest by the shift."""
+    out = []
+    if 16 <= n < 32:
+        half = {"lsr": [("clr.w", "clr.w dn"), ("swap", "swap")],
+                "lsl": [("swap", "swap"), ("clr.w", "clr.w dn")],
+                "asr": [("swap", "swap"), ("ext.l", "ext.l")]}[op]
+        out = [_i(f"{m} {reg}", f, when) for m, f in half]
+        n -= 16
+        if n == 0:
+            return out
+    return out + [_i(f"moveq #{n},d2", "moveq", when), _i(f"{op}.l d2,{reg}", "shift.l dn",
+                                                          when, n)]
 
 
 def _mask(src: str, dst: str) -> list:
@@ -124,13 +140,16 @@ def _round(s: int, rnd: int) -> list:
     return []                                # ZERO: the magnitude truncated
 
 
-def _shift64(s: int) -> list:
-    """D1:D0 >> s (s > 0) or << -s; a left shift leaves D1 non-zero iff bits reach it."""
+def _shift64(s: int, keep_hi: bool = True) -> list:
+    """D1:D0 >> s (s > 0) or << -s; a left shift leaves D1 non-zero iff bits reach it.
+
+    ``keep_hi=False`` with 0 < s < 32: D1 is left unshifted (the fit compares it with 2^s).
+    """
     if s > 0:
         if s < 32:
             return (_shift("lsr", s, "d0") + [_i("move.l d1,d3", "move.l dn,dn")]
                     + _shift("lsl", 32 - s, "d3") + [_i("or.l d3,d0", "or.l dn,dn")]
-                    + _shift("lsr", s, "d1"))
+                    + (_shift("lsr", s, "d1") if keep_hi else []))
         out = [_i("move.l d1,d0", "move.l dn,dn")]
         if s > 32:
             out += _shift("lsr", s - 32, "d0")
@@ -144,13 +163,19 @@ def _shift64(s: int) -> list:
     return [_i("or.l d0,d1", "or.l dn,dn"), _i("moveq #0,d0", "moveq")]
 
 
-def _fit(wo: int, ovf: int) -> list:
-    """Saturate the magnitude D1:D0 to ``2^(wo-1) - 1 - mask`` (the extreme of the sign)."""
+def _fit(wo: int, ovf: int, s: int = 0) -> list:
+    """Saturate the magnitude D1:D0 to ``2^(wo-1) - 1 - mask`` (the extreme of the sign).
+
+    ``0 < s < 32``: D1 is the high long before a right shift by ``s``, so the high long of
+    the result is non-zero iff D1 >= 2^s (one compare instead of shifting it).
+    """
     if ovf != SATURATE:
         return []
     top = (1 << (wo - 1)) - 1
     bound, sat = _imm(top, "d5"), _imm(top, "d0")
-    return [_i("tst.l d1", "tst.l dn"), _i("bne.s 8f", "bcc taken", OVF_HI),
+    high = ([_i(f"cmp.l #{1 << s:#x},d1", "cmp.l #,dn"), _i("bcc.s 8f", "bcc taken", OVF_HI)]
+            if 0 < s < 32 else [_i("tst.l d1", "tst.l dn"), _i("bne.s 8f", "bcc taken", OVF_HI)])
+    return high + [
             _i("", "bcc not taken", FITS), _i("", "bcc not taken", OVF_LO),
             _i(bound[0], bound[1], FITS), _i("", bound[1], OVF_LO),
             _i("sub.l d4,d5", "sub.l dn,dn", FITS), _i("", "sub.l dn,dn", OVF_LO),
@@ -163,7 +188,8 @@ def _fit(wo: int, ovf: int) -> list:
 
 def _funnel(s: int, wo: int, rnd: int, ovf: int, dst: str = "in_r") -> list:
     """Round the magnitude D1:D0 (sign mask D4) by ``s`` bits, fit it, sign it, store it."""
-    out = (_round(s, rnd) if s > 0 else []) + _shift64(s) + _fit(wo, ovf) + _apply("d4", "d0")
+    out = ((_round(s, rnd) if s > 0 else []) + _shift64(s, keep_hi=False) + _fit(wo, ovf, s)
+           + _apply("d4", "d0"))
     if wo < 32 and ovf != SATURATE:         # wrap: the low word, sign-extended in its long
         out += [_i("ext.l d0", "ext.l")]
     return out + [_i(f"move.l d0,{dst}", "move.l dn,abs")]
@@ -175,13 +201,13 @@ def _load_mag(var: str, reg: str, mask: str) -> list:
 
 
 def _load64(var: str, lo: str, hi: str, d: int) -> list:
-    """The signed long ``var`` as the 64-bit ``hi:lo``, shifted left by ``d`` (0 .. 31)."""
-    out = [_i(f"move.l {var},{lo}", "move.l abs,dn")] + _mask(lo, hi)
-    if d:
-        out += (_shift("lsl", d, hi) + [_i(f"move.l {lo},d3", "move.l dn,dn")]
-                + _shift("lsr", 32 - d, "d3") + [_i(f"or.l d3,{hi}", "or.l dn,dn")]
-                + _shift("lsl", d, lo))
-    return out
+    """The signed long ``var`` as the 64-bit ``hi:lo``, shifted left by ``d`` (0 .. 31):
+    the high long is the long shifted right arithmetically by 32 - d."""
+    out = [_i(f"move.l {var},{lo}", "move.l abs,dn")]
+    if not d:
+        return out + _mask(lo, hi)
+    return (out + [_i(f"move.l {lo},{hi}", "move.l dn,dn")] + _shift("asr", 32 - d, hi)
+            + _shift("lsl", d, lo))
 
 
 def _sum64(op: int, fa: int, fb: int) -> list:
@@ -228,24 +254,33 @@ def _div(fa, fb, fo, wo, rnd, ovf) -> list:
             _i("bne.s 1f", "bcc taken", B_NZ), _i("", "bcc not taken", B_Z),
             # a / 0: the magnitude |a| · 2^32 saturates to the extreme of a's sign, 0 / 0 is 0
             _i("move.l d0,d1", "move.l dn,dn", B_Z), _i("moveq #0,d0", "moveq", B_Z),
-            _i("bra.s 7f", "bra", B_Z)]
-    # |a| · 2^k as D1:D0, then 64 passes of shift, compare, subtract (remainder D7)
+            _i("bra.w 7f", "bra.w", B_Z)]           # over the division: a word displacement
+    # |a| · 2^k as D1:D0 (N); its top 30 bits N >> 34 against |b|: from there the quotient
+    # reaches 2^34 (an overflow: D1 is non-zero at 7); else they are the first remainder
     body = ([_i("1: moveq #0,d1", "moveq"), _i("move.l d0,d3", "move.l dn,dn")]
             + _shift("lsr", 32 - k, "d3") + [_i("or.l d3,d1", "or.l dn,dn")]
-            + _shift("lsl", k, "d0")
-            + [_i("moveq #0,d7", "moveq"), _i("moveq #63,d3", "moveq"),
-               _i("5: add.l d0,d0", "add.l dn,dn", times=64),
-               _i("addx.l d1,d1", "addx.l dn,dn", times=64),
-               _i("addx.l d7,d7", "addx.l dn,dn", times=64),
-               _i("cmp.l d6,d7", "cmp.l dn,dn", times=64),
-               _i("bcs.s 6f", "bcc taken", times=64),
+            + _shift("lsl", k, "d0") + [_i("move.l d1,d7", "move.l dn,dn")]
+            + _shift("lsr", 2, "d7")
+            + [_i("cmp.l d6,d7", "cmp.l dn,dn"), _i("bcc.w 7f", "bcc.w taken", Q_BIG),
+               _i("", "bcc.w not taken", Q_FITS)])
+    # the other 34 bits of N, then 34 passes of shift, compare, subtract (remainder D7)
+    loop = ([_i("move.l d0,d3", "move.l dn,dn")] + _shift("lsr", 2, "d3")
+            + _shift("lsl", 30, "d1") + [_i("or.l d3,d1", "or.l dn,dn")]
+            + _shift("lsl", 30, "d0")
+            + [_i("moveq #33,d3", "moveq"),
+               _i("5: add.l d0,d0", "add.l dn,dn", times=34),
+               _i("addx.l d1,d1", "addx.l dn,dn", times=34),
+               _i("addx.l d7,d7", "addx.l dn,dn", times=34),
+               _i("cmp.l d6,d7", "cmp.l dn,dn", times=34),
+               _i("bcs.s 6f", "bcc taken", times=34),
                _i("", "bcc taken", PER_ONE_Q, times=-1), _i("", "bcc not taken", PER_ONE_Q),
                _i("sub.l d6,d7", "sub.l dn,dn", PER_ONE_Q), _i("addq.l #1,d0", "addq.l", PER_ONE_Q),
-               _i("6: dbra d3,5b", "dbra loop", times=63), _i("", "dbra exit"),
+               _i("6: dbra d3,5b", "dbra loop", times=33), _i("", "dbra exit"),
                # the remainder, if any, as a sticky lsb: (r | -r) >> 31
                _i("move.l d7,d3", "move.l dn,dn"), _i("neg.l d3", "neg.l dn"),
                _i("or.l d7,d3", "or.l dn,dn")] + _shift("lsr", 31, "d3")
             + [_i("or.l d3,d0", "or.l dn,dn")] + _round(2, rnd) + _shift64(2))
+    body += _on(Q_FITS, loop)
     return out + _on(B_NZ, body) + [_i("7:", None)] + _funnel(0, wo, rnd, ovf)
 
 

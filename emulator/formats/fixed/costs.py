@@ -20,12 +20,12 @@ from emulator.costs.tables import locate
 
 from . import code, forms
 from .code import (ALWAYS, B_NZ, B_Z, FITS, N_WHEN, OVF_HI, OVF_LO, PER_ONE_B, PER_ONE_Q,
-                   PER_ONE_U, WHEN)
+                   PER_ONE_U, Q_BIG, Q_FITS, WHEN)
 from .specialize import NEAREST, SATURATE
 
 __all__ = ["TABLE_PATH", "load_json", "clocks", "clocks_of", "statement", "text", "cost_row",
            "ones", "cycles", "wcet", "WHEN", "N_WHEN", "ALWAYS", "FITS", "OVF_HI", "OVF_LO",
-           "B_NZ", "B_Z", "PER_ONE_B", "PER_ONE_Q", "PER_ONE_U"]
+           "B_NZ", "B_Z", "Q_FITS", "Q_BIG", "PER_ONE_B", "PER_ONE_Q", "PER_ONE_U"]
 
 TABLE_PATH = Path(__file__).resolve().parent / "fixed_costs.json"
 
@@ -98,26 +98,30 @@ def ones(x):
 
 
 @njit(cache=True, inline="always")
-def cycles(table, k, base, path, b_zero, n_b, n_q, n_u):
+def cycles(table, k, base, path, b_zero, q_big, n_b, n_q, n_u):
     """Clocks of operation ``k``: its cost row (row ``k`` of ``table`` from column ``base``)
     on this path.
 
     ``path``: FITS, OVF_HI or OVF_LO (the fit's branches); ``b_zero``: a zero
-    divisor; ``n_b``, ``n_q``, ``n_u``: the ones of ``|b|`` (MUL), of the division
+    divisor; ``q_big``: a quotient of 34 bits or more; ``n_b``, ``n_q``, ``n_u``: the ones of ``|b|`` (MUL), of the division
     loop's quotient and of the interpolation bits (SINCOS, both reads).
     """
     c = table[k, base + ALWAYS] + table[k, base + path]
-    c += table[k, base + B_Z] if b_zero else table[k, base + B_NZ]
+    if b_zero:
+        c += table[k, base + B_Z]
+    else:
+        c += table[k, base + B_NZ] + (table[k, base + Q_BIG] if q_big else table[k, base + Q_FITS])
     return (c + table[k, base + PER_ONE_B] * n_b + table[k, base + PER_ONE_Q] * n_q
             + table[k, base + PER_ONE_U] * n_u)
 
 
-#: Most ones a count can have: |b| (32 bits), the quotient (64), the two reads' u (2 x 16).
-MAX_ONES = {PER_ONE_B: 32, PER_ONE_Q: 64, PER_ONE_U: 32}
+#: Most ones a count can have: |b| (32 bits), the quotient (34), the two reads' u (2 x 16).
+MAX_ONES = {PER_ONE_B: 32, PER_ONE_Q: 34, PER_ONE_U: 32}
 
 
 def wcet(row: np.ndarray) -> int:
     """The row's worst case: the slowest path of each branch, every data bit set."""
     r = [int(x) for x in row]
-    return (r[ALWAYS] + max(r[FITS], r[OVF_HI], r[OVF_LO]) + max(r[B_NZ], r[B_Z])
+    divisor = max(r[B_Z], r[B_NZ] + max(r[Q_FITS], r[Q_BIG]))
+    return (r[ALWAYS] + max(r[FITS], r[OVF_HI], r[OVF_LO]) + divisor
             + sum(n * r[k] for k, n in MAX_ONES.items()))

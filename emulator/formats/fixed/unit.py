@@ -68,7 +68,7 @@ def real_op(table, k, op, x, y, n):
     z = np.int64(0)
     word, integer, second, flags = z, z, z, z
     n_b, n_q, n_u = z, z, z
-    b_zero = False
+    b_zero, q_big = False, False
     path = costs.FITS
     if op == O.CMP:
         integer = np.int64(cmp_k(x, fa, y, fb))
@@ -97,7 +97,9 @@ def real_op(table, k, op, x, y, n):
             kq = fo - fa + fb
             neg, mag, e, st, big = quotient_terms(x, y, kq)
             kq = min(max(kq, 0), DIV_SHIFT_MAX) + 2
-            n_q = costs.ones((abs(x) << kq) // abs(y))
+            q2 = (abs(x) << kq) // abs(y)            # the statement's quotient, 2 bits below
+            q_big = q2 >> 34 != 0
+            n_q = 0 if q_big else costs.ones(q2)
         elif op == O.NEG:
             neg, mag, e = x > 0, abs(x), fo - fa
         elif op == O.ABS:
@@ -116,7 +118,7 @@ def real_op(table, k, op, x, y, n):
             word = w
         if over:
             flags = np.int64(OVERFLOW)
-    c = costs.cycles(table, k, COST, path, b_zero, n_b, n_q, n_u)
+    c = costs.cycles(table, k, COST, path, b_zero, q_big, n_b, n_q, n_u)
     return np.int64(word), np.int64(integer), np.int64(second), np.int64(c), flags
 
 
