@@ -4,7 +4,7 @@ Figures measured on the paper's experiment (4 s, 32-bit words, margin 2 bits,
 nearest, saturate): 0 overflows with and without the load; D/A codes within 1
 code of float64's on the same port readings; tracking RMS after the transient
 within 0.02 rad of float64's run with the same computation delay (``delay_of``:
-the fixed step takes ~91,000 clocks, ~11 ms); static worst case 95 % of FFP's
+the fixed step takes ~77,000 clocks, ~9.6 ms); static worst case 81 % of FFP's
 (the statements are exact 64-bit sign-magnitude code, verify-step holds them to
 the ISS).
 """
@@ -23,7 +23,7 @@ from hostsim.simulate import program_for, simulate
 
 DURATION = 4.0
 DAC_CODES = 1           # max |D/A code difference| to float64 on the same readings
-WCET_SHARE = 1.0       # fixed static worst case over FFP's (0.95 measured)
+WCET_SHARE = 0.85      # fixed static worst case over FFP's (0.81 measured)
 RMS_MARGIN_RAD = 0.02  # fixed's tracking RMS minus float64's, per joint
 
 
