@@ -28,6 +28,10 @@ def test_compare_has_every_format_and_float64_is_its_own_reference(capsys):
     assert rows["float64"]["max_abs_dcode_vs_float64"] == 0
     assert rows["ffp"]["fits"] and not rows["ieee32"]["fits"]
     assert rows["ieee32"]["max_abs_dcode_vs_float64"] is None      # it samples other ticks
+    # on float64's own port readings the formats write its codes to within one code
+    assert rows["float64"]["max_abs_dcode_same_readings"] == 0
+    assert all(r["max_abs_dcode_same_readings"] <= 1 for r in rows.values())
+    assert all(r["overflows"] == 0 for r in rows.values())
 
 
 def test_figures_writes_the_papers_six(tmp_path, capsys):

@@ -39,19 +39,23 @@ def compare_report(cfg, names=None, common_delay="ffp") -> Report:
         n = min(trace.steps, ref.steps)
         same_ticks = np.array_equal(trace.ticks[:n], ref.ticks[:n])
         dcode = (int(np.max(np.abs(trace.codes[:n] - ref.codes[:n]))) if same_ticks and n else None)
+        open_loop = _open_loop_dcode(trace.program, name, ref)
         entry = {"arith": name, "status": trace.status, "max_error_rad": s["max_error_rad"],
                  "rms_error_rad": s["rms_error_rad"], "max_abs_dcode_vs_float64": dcode,
+                 "max_abs_dcode_same_readings": open_loop, "overflows": s["overflows"],
                  "cycles": s["cycles"], "wcet_cycles": b["wcet_cycles"], "fits": b["fits"],
                  "utilization": b["utilization"], "max_sample_rate_hz": b["max_sample_rate_hz"],
                  "overruns": trace.overruns}
         data.append(entry)
         rate = b["max_sample_rate_hz"]
         rows.append([name, s["max_error_rad"][0], s["max_error_rad"][1], s["rms_error_rad"][0],
-                     s["rms_error_rad"][1], "-" if dcode is None else dcode,
+                     s["rms_error_rad"][1], "-" if dcode is None else dcode, open_loop,
+                     s["overflows"],
                      s["cycles"]["min"], s["cycles"]["mean"], s["cycles"]["max"], b["wcet_cycles"],
                      "yes" if b["fits"] else "NO", "∞" if rate is None else rate, trace.overruns])
     table = Table("per number format", [
         "arith", "max|e| j1", "max|e| j2", "rms j1", "rms j2", "max|Δcode| vs f64",
+        "same readings", "overflows",
         "cyc min", "mean", "max", "worst case", "fits", "max rate Hz", "overruns"], rows)
     tables = [table]
     if common_delay is not None:
@@ -60,12 +64,23 @@ def compare_report(cfg, names=None, common_delay="ffp") -> Report:
     title = (f"smc68k compare: payload {sc.payload_kg:g} kg, {board.clock_hz / 1e6:g} MHz, "
              f"period {board.period_s * 1e3:g} ms, errors in rad after {sc.transient_s:g} s")
     notes = ["max|Δcode| compares each sample's D/A codes with the float64 run's; '-' where the "
-             "runs sample at different ticks (overruns)."]
+             "runs sample at different ticks (overruns).  'same readings': the format's program "
+             "run open loop on the float64 run's port readings, its codes against float64's "
+             "(the arithmetic alone)."]
     if common_delay is not None:
         notes.append(f"'with {common_delay}'s delay': every format's D/A codes written after "
                      f"{common_delay}'s computation time on the same readings (its program run "
                      f"in lockstep): the arithmetic apart from the delay.")
     return Report(title, {"formats": data, "common_delay": common_delay}, tables, notes)
+
+
+def _open_loop_dcode(program, name, ref) -> int:
+    """Max |Δ D/A code| of ``program`` in format ``name`` on ``ref``'s port readings."""
+    from emulator.evaluate import run_steps
+    readings = {"encoder1": ref.counts[:, 0], "encoder2": ref.counts[:, 1], "tick": ref.ticks}
+    out, _ = run_steps(program, name, {k: v for k, v in readings.items() if k in program.inputs})
+    codes = np.stack([out["dac1"], out["dac2"]], axis=1)
+    return int(np.max(np.abs(codes - ref.codes))) if len(codes) else 0
 
 
 def common_delay_table(cfg, names, common: str, data: list) -> Table:
