@@ -23,17 +23,17 @@ __all__ = ["Accumulators", "new_accumulators", "executor_for", "Machine", "machi
 Accumulators = namedtuple("Accumulators", [
     "op_sum", "op_min", "op_max",      # clocks per operation over the steps run
     "op_flags",                        # exception events per (operation, FLAGS bit)
-    "ranges",                          # bool: log the slot ranges below
     "real_lo", "real_hi", "int_lo", "int_hi"])
 Accumulators.__doc__ = """What the executor adds up over the steps it runs (numpy arrays)."""
 
 
-def new_accumulators(n_ops: int, n_real: int = 0, n_int: int = 0, ranges: bool = False):
-    """Fresh :class:`Accumulators` for a program of ``n_ops`` operations and its slots."""
+def new_accumulators(n_ops: int, n_real: int = 0, n_int: int = 0):
+    """Fresh :class:`Accumulators` for a program of ``n_ops`` operations and its slots (the
+    slot ranges are filled only by the executor copy that logs them: ``executor_for``)."""
     big = np.iinfo(np.int64).max
     return Accumulators(np.zeros(n_ops, np.int64), np.full(n_ops, big, np.int64),
                         np.zeros(n_ops, np.int64), np.zeros((n_ops, N_FLAGS), np.int64),
-                        bool(ranges), np.full(n_real, np.inf), np.full(n_real, -np.inf),
+                        np.full(n_real, np.inf), np.full(n_real, -np.inf),
                         np.full(n_int, big, np.int64), np.full(n_int, -big - 1, np.int64))
 
 
@@ -93,7 +93,7 @@ def machine(program, fmt, ranges: bool = False) -> Machine:
     """``program`` loaded in format ``fmt`` (checked: its opcodes must be the format's)."""
     unit = formats.get(fmt)
     unit.check(program)
-    acc = new_accumulators(program.n_ops, len(program.real_init), len(program.int_init), ranges)
+    acc = new_accumulators(program.n_ops, len(program.real_init), len(program.int_init))
     table = unit.prepare(program)
     return Machine(unit, program, table, np.ascontiguousarray(program.code),
                    initial_words(unit, program, table), program.int_init.copy(), unit.inline_cost(),

@@ -20,7 +20,6 @@ from dataclasses import replace
 
 import numpy as np
 
-from emulator import ops as O
 from emulator.errors import ConfigError
 from emulator.executor import machine
 from emulator.formats.fixed.scaling import Scaling, fingerprint, propose
@@ -72,8 +71,7 @@ def _key(cfg):
 
 def ranged_program(cfg, unit, program):
     """``program`` with the default scenarios' ranges, if ``unit`` asks for them; else as is."""
-    wants = getattr(unit, "wants_ranges", None)
-    if wants is None or not wants(program):
+    if not unit.wants_ranges(program):
         return program
     key = _key(cfg)
     if key not in _CACHE:

@@ -107,10 +107,9 @@ def simulate(config: Config | None = None, *, firmware=None, log_ranges: bool = 
     state = loop.new_state([home[0] + sc.initial_offset[0], home[1] + sc.initial_offset[1],
                             0.0, 0.0], [0.0, 0.0])             # power-up: 0 V until the first write
     rec = loop.MachineRec(m.table, m.code, m.rw, m.iv, m.inline_cost, m.acc)
-    kernel = loop_kernel = loop.loop_for(unit, log_ranges,
-                                         timer[0] if timer[1] is not None else None)
-    mode = (loop_kernel.DELAY_OF if timer[1] is not None else
-            loop_kernel.DELAY_FIXED if delay_s is not None else loop_kernel.OWN)
+    kernel = loop.loop_for(unit, log_ranges, timer[0] if timer[1] is not None else None)
+    mode = (kernel.DELAY_OF if timer[1] is not None else
+            kernel.DELAY_FIXED if delay_s is not None else kernel.OWN)
     if timer[1] is not None:
         tm = timer[1]
         timing = loop.Timing(mode, np.int64(0),
@@ -125,10 +124,10 @@ def simulate(config: Config | None = None, *, firmware=None, log_ranges: bool = 
         stop = min(n_ticks, stop + CHUNK_SAMPLES)
         status = kernel.closed_loop(rec, ports, world, lboard, out, state, stop, timing)
         if progress is not None:
-            progress(int(min(state.counters[loop_kernel.TICK], n_ticks)), n_ticks)
+            progress(int(min(state.counters[kernel.TICK], n_ticks)), n_ticks)
         if status == loop.DIVERGED:
             break
-    n = int(state.counters[loop_kernel.N])
+    n = int(state.counters[kernel.N])
     tr = _trace(cfg, unit, prog, m, out, state, n, status, real_names, int_names, log_ranges,
                 substeps)
     tr.meta["delay_of"] = timer[0].name if timer[1] is not None else None

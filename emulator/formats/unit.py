@@ -135,6 +135,11 @@ class NumberFormat:
         out[runtime] = [self.wcet(table, int(op)) for op in ops[runtime]]
         return out
 
+    def wants_ranges(self, program) -> bool:
+        """True when :meth:`prepare` needs ``program`` to carry its slots' ranges (from a
+        range-logged float64 run: hostsim.scaling supplies them); False by default."""
+        return False
+
     # -- what programs may use ------------------------------------------------
     def check(self, program) -> None:
         """Refuse, before any run, a program with a RUNTIME opcode this format lacks."""
