@@ -25,6 +25,11 @@ Data-dependent times (the manual gives only maxima for some):
 - ``Bcc``, ``DBcc``, ``Scc``: the condition is evaluated from the SR before the
   instruction.
 
+Errata of the manual's tables, taken as the part behaves:
+
+- ``ANDI.L #imm,Dn`` is 16(3/0), not the 14(3/0) of Table 8-5 (a cross-check
+  against a second cycle-exact 68000 emulator and the hardware it was measured on).
+
 :func:`decode` reads an instruction at ``pc`` and returns its :class:`Timed`:
 a fixed clock count, or a function of the machine state before the
 instruction.  An encoding the model does not know (68010+ forms such as
@@ -324,7 +329,10 @@ def _fam0(D: _Decoder) -> Timed:
         if size < 2:
             c = 8
         else:
-            c = {0: 16, 1: 14, 2: 16, 3: 16, 5: 16, 6: 14}[kind]
+            # ANDI.L #,Dn: the user manual's Table 8-5 says 14(3/0), a known erratum;
+            # the part takes 16(3/0) like ORI.L and EORI.L (only CMPI.L, which writes
+            # nothing back, takes 14)
+            c = {0: 16, 1: 16, 2: 16, 3: 16, 5: 16, 6: 14}[kind]
         return _t(f"{name}.{sz} #,Dn", length, c)
     if kind == 6:
         c = (8 if size < 2 else 12) + _eat(ea, size)
