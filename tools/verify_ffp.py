@@ -10,7 +10,14 @@ Cases per routine (seeded): ``--samples`` "typical" operands (the distributions 
 ``TYPICAL``; the reported mean/min/max are over these), ``--samples // 2`` words drawn
 uniformly from all valid FFP words (or int32 values), and the directed boundary
 cases (zero, smallest and largest magnitudes, exponent overflow and underflow,
-cancellation, rounding carries, int32 limits, multiples of pi/2).
+cancellation, rounding carries, int32 limits, multiples of pi/2), and the directed
+operands of :mod:`tools.ffp_paths` that reach the paths random operands almost never
+take (mul's rounding carry, div's overflowing second quotient digit).
+
+Instruction coverage: every instruction of each routine that some case executed
+(:mod:`emulator.iss.coverage`); a block proved unreachable (``ffp_paths.UNREACHABLE``)
+is reported as such, and any other instruction no case reached is a failure, so no
+path of the runtime goes unverified.
 
 Exit status 0 only if there is no mismatch of any kind; 2 if the toolchain or
 machine68k is missing (the message says how to install them).
@@ -25,9 +32,11 @@ from pathlib import Path
 
 from emulator.formats import ffp
 from emulator.formats.ffp import kernels as K
+from tools import ffp_paths
 from tools.report import FORMATS, Report, Table
 
-__all__ = ["main", "verify", "sources", "case_count", "ROUTINES", "TYPICAL", "MAX_SAMPLES"]
+__all__ = ["main", "verify", "sources", "case_count", "routine_coverage", "ROUTINES", "TYPICAL",
+           "MAX_SAMPLES"]
 
 RUNTIME = Path(__file__).resolve().parents[1] / "firmware" / "runtime" / "ffp"
 ROUTINES = ("add", "sub", "mul", "div", "cmp", "neg", "abs", "i2f", "f2i", "sincos")
@@ -199,9 +208,46 @@ def _on_68000(board, routine, a, b):
     return res, v, r.cycles, ccr_ok, clobbered
 
 
+def _directed(routine):
+    return _boundary(routine) + ffp_paths.directed(routine)
+
+
 def case_count(samples: int, routines=ROUTINES) -> int:
-    """Cases :func:`verify` runs: per routine the typical, the uniform and the boundary ones."""
-    return sum(samples + samples // 2 + len(_boundary(r)) for r in routines)
+    """Cases :func:`verify` runs: per routine the typical, the uniform and the directed ones."""
+    return sum(samples + samples // 2 + len(_directed(r)) for r in routines)
+
+
+def _board():
+    from emulator.iss import coverage, target, toolchain
+    return target.Board(toolchain.assemble([str(p) for p in sources()],
+                                           asflags=coverage.KEEP_LABELS))
+
+
+def routine_coverage(board, routines=ROUTINES) -> dict:
+    """Per routine: instructions, reached, proved unreachable, and the missed addresses.
+
+    ``board`` is the one :func:`verify` ran the cases on (its image assembled with the
+    local labels kept); a routine's code is its global label's block
+    (:func:`emulator.iss.coverage.code_map`), ``ffp_sub``'s included in ``sub``.
+    """
+    from emulator.iss import coverage
+    img = board.image
+    code = coverage.code_map(img, sources())
+    ran = board.executed
+    out = {}
+    for routine in routines:
+        pcs = code[SYMBOLS[routine]]
+        proved = set()
+        for first, after, _why in ffp_paths.UNREACHABLE.get(routine, ()):
+            lo, hi = img.address(first), img.address(after)
+            proved |= {pc for pc in pcs if lo <= pc < hi}
+        missed = [pc for pc in pcs if pc not in ran and pc not in proved]
+        reached = sum(pc in ran for pc in pcs)
+        out[routine] = {"instructions": len(pcs), "reached": reached,
+                        "proved_unreachable": len(proved), "missed": len(missed),
+                        "missed_at": [img.symbol_at(pc) for pc in missed[:5]],
+                        "percent": 100.0 * reached / max(1, len(pcs) - len(proved))}
+    return out
 
 
 def verify(samples: int = 2000, seed: int = 1, routines=ROUTINES, board=None,
@@ -211,13 +257,12 @@ def verify(samples: int = 2000, seed: int = 1, routines=ROUTINES, board=None,
     ``advance(n)``, if given, is called after each case with n = 1 (a progress bar).
     """
     if board is None:
-        from emulator.iss import target, toolchain
-        board = target.Board(toolchain.assemble([str(p) for p in sources()]))
+        board = _board()
     out = {}
     for routine in routines:
         rng = random.Random(f"{seed}:{routine}")
         typical = [_typical(routine, rng) for _ in range(samples)]
-        rest = [_uniform(routine, rng) for _ in range(samples // 2)] + _boundary(routine)
+        rest = [_uniform(routine, rng) for _ in range(samples // 2)] + _directed(routine)
         stats = {"cases": 0, "result": 0, "v": 0, "cycles": 0, "ccr": 0, "clobbered": 0,
                  "over_wcet": 0, "examples": [], "wcet": ffp.wcet(routine),
                  "motorola": ffp.motorola_cycles(routine)}
@@ -261,12 +306,16 @@ def verify(samples: int = 2000, seed: int = 1, routines=ROUTINES, board=None,
         stats["max_all"] = max(cyc_all)
         stats["min_all"] = min(cyc_all)
         out[routine] = stats
+    for routine, cov in routine_coverage(board, routines).items():
+        out[routine]["coverage"] = cov
     return out
 
 
 def mismatches(results: dict) -> int:
+    """Mismatches of every kind, and instructions no case reached (an unverified path)."""
     return sum(s[k] for s in results.values()
-               for k in ("result", "v", "cycles", "ccr", "clobbered", "over_wcet"))
+               for k in ("result", "v", "cycles", "ccr", "clobbered", "over_wcet")) + sum(
+        s["coverage"]["missed"] for s in results.values() if "coverage" in s)
 
 
 def report(results: dict, samples: int, seed: int) -> Report:
@@ -290,8 +339,19 @@ def report(results: dict, samples: int, seed: int) -> Report:
                    "Motorola avg", "mean vs Motorola"], rows)
     typical = Table("typical operands", ["routine", "distribution"],
                     [[r, TYPICAL[r]] for r in results])
+    cov_rows = []
+    for routine, st in results.items():
+        c = st["coverage"]
+        cov_rows.append([routine, c["instructions"], c["reached"], c["proved_unreachable"],
+                         c["missed"], f"{c['percent']:.1f} %",
+                         ", ".join(c["missed_at"]) or "-"])
+        for first, after, why in ffp_paths.UNREACHABLE.get(routine, ()):
+            notes.append(f"{routine}: {first} .. {after} proved unreachable: {why}")
+    cover = Table("instruction coverage (of the reachable instructions)",
+                  ["routine", "instructions", "reached", "proved unreachable", "missed",
+                   "coverage", "first missed"], cov_rows)
     data = {"seed": seed, "samples": samples, "mismatches": total, "routines": results}
-    return Report(title, data, [table, typical], notes)
+    return Report(title, data, [table, cover, typical], notes)
 
 
 def _routines(text):

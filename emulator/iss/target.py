@@ -159,6 +159,13 @@ class Board:
         self._decoded: dict[int, timing.Timed] = {}
         self._activate()
 
+    @property
+    def executed(self) -> frozenset:
+        """Addresses of every instruction this board has executed in any call so far
+        (the timing model decodes each address once; instruction coverage,
+        :mod:`emulator.iss.coverage`)."""
+        return frozenset(self._decoded)
+
     def _activate(self) -> None:
         """Make this board the owner of the process's one machine68k machine.
 
