@@ -11,7 +11,7 @@ writes, and its class:
   cost is the same in every format, from the inline table).
 
 Operand kinds: ``REAL`` (a real slot), ``INT`` (an integer slot), ``TABLE`` (the
-first real slot of a ROM table), ``COUNT`` (a constant: the table's length), or
+first real slot of a ROM table), ``COUNT`` (a constant: a table's length, a port's width), or
 ``None`` (no operand).  A result is ``REAL`` or ``INT``; ``second`` names the
 operand field that receives a second REAL result (SINCOS: the cosine in ``c``).
 
@@ -67,8 +67,9 @@ TABLE = (
     # --- inline 68000 code: integers, and moves of REAL words
     OpSpec(16, "iadd", (_I, _I, None), _I, INLINE, doc="a + b (32-bit, wrapping)"),
     OpSpec(17, "isub", (_I, _I, None), _I, INLINE, doc="a - b (32-bit, wrapping)"),
-    OpSpec(18, "idiff16", (_I, _I, None), _I, INLINE,
-           doc="(a - b) mod 2^16, sign-extended: the wrap-safe encoder difference"),
+    OpSpec(18, "idiff", (_I, _I, COUNT), _I, INLINE,
+           doc="(a - b) mod 2^c, sign-extended from c bits: the wrap-safe difference of a "
+               "c-bit encoder port (c: the port width, 8 to 32, a constant)"),
     OpSpec(19, "iand", (_I, _I, None), _I, INLINE, doc="a & b"),
     OpSpec(20, "ixor", (_I, _I, None), _I, INLINE, doc="a ^ b"),
     OpSpec(21, "iclamp", (_I, _I, _I), _I, INLINE, doc="min(max(a, b), c)"),
@@ -110,7 +111,7 @@ SECOND_C_MASK = _mask(lambda s: s.second == "c")
 # opcode constants, named as in the table (ADD, SUB, ..., RLOAD)
 globals().update({s.name.upper(): s.code for s in TABLE})
 ADD: int; SUB: int; MUL: int; DIV: int; NEG: int; ABS: int; CMP: int; I2F: int; F2I: int
-SINCOS: int; IADD: int; ISUB: int; IDIFF16: int; IAND: int; IXOR: int; ICLAMP: int; IMOV: int
+SINCOS: int; IADD: int; ISUB: int; IDIFF: int; IAND: int; IXOR: int; ICLAMP: int; IMOV: int
 RSEL: int; RMOV: int; ILT: int; IEQ0: int; RLOAD: int
 __all__ += [s.name.upper() for s in TABLE]
 

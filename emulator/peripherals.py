@@ -1,4 +1,5 @@
-"""The board's ports: two 16-bit encoder counters, two 12-bit D/A converters, the sample timer.
+"""The board's ports: two encoder counters (16 bits on the paper's board), two D/A converters
+(12 bits), the sample timer.
 
 Pure functions with jitted kernels, so the closed loop (numba) and the
 property tests use the same arithmetic.
@@ -12,8 +13,9 @@ import numpy as np
 from numba import njit
 
 __all__ = ["BoardConfig", "CLOCK_HZ_RANGE", "PERIOD_S_RANGE", "MIN_COUNTS_PER_TURN", "GEAR_RANGE",
-           "DAC_VOLTS_RANGE", "DAC_BITS", "encoder16", "diff16", "dac12_volts", "dac12_code",
-           "next_tick"]
+           "DAC_VOLTS_RANGE", "DAC_BITS", "ENCODER_BITS", "DAC_OFFSET_SHARE", "DAC_GAIN_ERROR_RANGE",
+           "encoder_port", "wrap_diff", "encoder16", "diff16", "dac_volts", "dac12_volts",
+           "dac12_code", "next_tick"]
 
 from emulator.errors import integer_within, require, within
 
@@ -33,7 +35,18 @@ MIN_COUNTS_PER_TURN = 4
 GEAR_RANGE = (1.0, 1000.0)
 # D/A full scale: the amplifier inputs of the time took from ±1 V to ±24 V.
 DAC_VOLTS_RANGE = (1.0, 24.0)
-DAC_BITS = (8, 10, 12, 14, 16)
+# D/A width: every width from 8 to 16 bits (the firmware's offset-binary code and the
+# clamp work for any); the converters of the time were 8, 10, 12, 14 and 16 bits.
+DAC_BITS = tuple(range(8, 17))
+# Encoder port width: an 8-bit counter (the narrowest the 68000 differences with SUB.B) to
+# the 32-bit register of the firmware's count (emulator.costs.statements: the difference
+# of each width).
+ENCODER_BITS = (8, 32)
+# The converter's errors, applied where the plant sees the D/A output: an offset of at most
+# a tenth of half scale (the parts of the time: ±½ to a few LSB) and a gain error of ±10 %
+# (data sheets: ±0.1 to ±1 % of full scale).
+DAC_OFFSET_SHARE = 0.1
+DAC_GAIN_ERROR_RANGE = (-0.1, 0.1)
 
 
 @dataclass(frozen=True)
@@ -45,8 +58,13 @@ class BoardConfig:
     joint turn, 1:60), the one value of it in the project (the arm's dynamics,
     hostsim.arm_params, are referred to the joint and need none; the encoder is on
     the motor shaft), so a joint turn is ``counts_per_turn * gear`` counts; ``dac_volts``: D/A full scale ±V;
-    ``period_s``: sample timer period; ``clock_hz``: CPU clock.  Each is refused
-    outside the ranges above with a :class:`emulator.errors.ConfigError`.
+    ``period_s``: sample timer period; ``clock_hz``: CPU clock; ``dac_bits``: D/A width;
+    ``encoder_bits``: the encoder port's width (the counter wraps modulo 2^bits; the
+    firmware's wrap-safe difference reads a motion of less than 2^(bits-1) counts a
+    sample); ``dac_offset_lsb``, ``dac_gain_error``: the converter's offset (in codes) and
+    relative gain error, in the voltage the plant receives (the firmware does not know
+    them; 0 and 0: the ideal converter).  Each is refused outside the ranges above with a
+    :class:`emulator.errors.ConfigError`.
     """
     clock_hz: float = 8e6
     period_s: float = 0.015
@@ -54,6 +72,9 @@ class BoardConfig:
     gear: float = 60.0
     dac_volts: float = 10.0
     dac_bits: int = 12
+    encoder_bits: int = 16
+    dac_offset_lsb: float = 0.0
+    dac_gain_error: float = 0.0
 
     def __post_init__(self):
         within("clock_hz", self.clock_hz, *CLOCK_HZ_RANGE, "Hz")
@@ -62,8 +83,13 @@ class BoardConfig:
         integer_within("counts_per_turn", self.counts_per_turn, MIN_COUNTS_PER_TURN,
                        int(2**31 // self.gear))
         within("dac_volts", self.dac_volts, *DAC_VOLTS_RANGE, "V")
-        require(self.dac_bits in DAC_BITS, "dac_bits", f"one of {', '.join(map(str, DAC_BITS))}",
-                self.dac_bits)
+        integer_within("dac_bits", self.dac_bits, DAC_BITS[0], DAC_BITS[-1])
+        integer_within("encoder_bits", self.encoder_bits, *ENCODER_BITS)
+        most = DAC_OFFSET_SHARE * self.dac_mid
+        within("dac_offset_lsb", self.dac_offset_lsb, -most, most,
+               f"codes (a tenth of half scale at {self.dac_bits} bits)")
+        within("dac_gain_error", self.dac_gain_error, *DAC_GAIN_ERROR_RANGE,
+               "(relative: -0.1 is 10 % low)")
         # implied by the two lower bounds; kept so that a change of range cannot divide by 0
         require(self.budget_cycles >= 1, "clock_hz * period_s", "at least one clock cycle per period",
                 self.clock_hz * self.period_s)
@@ -91,24 +117,58 @@ class BoardConfig:
     def codes_per_volt(self) -> float:
         return self.dac_mid / self.dac_volts
 
+    @property
+    def port_half(self) -> int:
+        """2^(encoder_bits - 1): the wrap-safe difference reads motions below this (counts)."""
+        return 1 << (self.encoder_bits - 1)
+
+    def volts(self, codes):
+        """The voltage the plant receives for D/A ``codes`` (scalar or array), the converter's
+        offset and gain error included (:func:`dac_volts`)."""
+        return dac_volts(codes, self.dac_mid, self.dac_volts, self.dac_offset_lsb,
+                         self.dac_gain_error)
+
+
+@njit(cache=True)
+def encoder_port(theta, theta_home, counts_per_rad, bits):
+    """A ``bits``-wide port's reading: whole counts since home, modulo 2^bits (0 .. 2^bits - 1)."""
+    return np.int64(math.floor((theta - theta_home) * counts_per_rad)) & ((np.int64(1) << bits) - 1)
+
+
+@njit(cache=True)
+def wrap_diff(new, old, bits):
+    """(new − old) mod 2^bits as a signed ``bits``-bit number: exact while |motion| < 2^(bits-1)."""
+    m = np.int64(1) << bits
+    d = (new - old) & (m - 1)
+    return d - m if d >= m >> 1 else d
+
 
 @njit(cache=True)
 def encoder16(theta, theta_home, counts_per_rad):
-    """The 16-bit port's reading: whole counts since home, modulo 2^16 (0..65535)."""
-    return np.int64(math.floor((theta - theta_home) * counts_per_rad)) & 0xFFFF
+    """The paper's 16-bit port (:func:`encoder_port` with 16 bits)."""
+    return encoder_port(theta, theta_home, counts_per_rad, 16)
 
 
 @njit(cache=True)
 def diff16(new, old):
-    """(new − old) mod 2^16 as a signed 16-bit number: exact while |motion| < 2^15 counts."""
-    d = (new - old) & 0xFFFF
-    return d - 0x10000 if d >= 0x8000 else d
+    """:func:`wrap_diff` of the paper's 16-bit port."""
+    return wrap_diff(new, old, 16)
+
+
+@njit(cache=True)
+def dac_volts(code, mid, volts_full, offset_lsb, gain_error):
+    """Output voltage of an offset-binary D/A for ``code`` (code ``mid`` = 0 V ideally):
+    ``(code − mid + offset_lsb) · (volts_full / mid) · (1 + gain_error)``.
+
+    With no offset and no gain error, exactly ``(code − mid) · (volts_full / mid)`` (adding
+    0.0 and multiplying by 1.0 change no bit)."""
+    return (code - mid + offset_lsb) * (volts_full / mid) * (1.0 + gain_error)
 
 
 @njit(cache=True)
 def dac12_volts(code, mid, volts_full):
-    """Output voltage of an offset-binary D/A for ``code`` (code ``mid`` = 0 V)."""
-    return (code - mid) * (volts_full / mid)
+    """Output voltage of an ideal offset-binary D/A for ``code`` (code ``mid`` = 0 V)."""
+    return dac_volts(code, mid, volts_full, 0.0, 0.0)
 
 
 @njit(cache=True)

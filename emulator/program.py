@@ -22,6 +22,7 @@ import numpy as np
 from numba import njit
 
 from emulator import ops as O
+from emulator.errors import integer_within
 
 _FIRMWARE_DIR = os.path.normpath(
     os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "firmware"))
@@ -465,9 +466,16 @@ class Tracer:
         self._emit(O.F2I, r.slot, self.real(x).slot)
         return r
 
+    def diff(self, new, old, bits: int) -> Int:
+        """(new - old) mod 2^bits sign-extended: the wrap-safe difference of ``bits``-wide
+        counts (8 to 32; the 68000 text of each width: emulator.costs.statements)."""
+        from emulator.peripherals import ENCODER_BITS
+        integer_within("bits", bits, *ENCODER_BITS)
+        return self.emit_int(O.IDIFF, self.int_(new).slot, self.int_(old).slot, int(bits))
+
     def diff16(self, new, old) -> Int:
-        """(new - old) mod 2^16 sign-extended: the wrap-safe difference of 16-bit counts."""
-        return self.emit_int(O.IDIFF16, self.int_(new).slot, self.int_(old).slot)
+        """:meth:`diff` of 16-bit counts (the paper's encoder ports)."""
+        return self.diff(new, old, 16)
 
     def clamp(self, n, lo: int, hi: int) -> Int:
         """min(max(n, lo), hi) on integers."""

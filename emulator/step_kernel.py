@@ -16,6 +16,7 @@ from numba import njit
 
 from emulator import ops as O
 from emulator.costs.statements import inline_path
+from emulator.peripherals import wrap_diff
 
 __all__ = ["execute", "execute_ops"]
 
@@ -39,9 +40,6 @@ def _integer_op(op, a, b, c):
         return _wrap32(a + b)
     if op == O.ISUB:
         return _wrap32(a - b)
-    if op == O.IDIFF16:
-        d = (a - b) & 0xFFFF
-        return d - 0x10000 if d >= 0x8000 else d
     if op == O.IAND:
         return a & b
     if op == O.IXOR:
@@ -126,6 +124,9 @@ def _execute(table, code, k0, k1, rw, iv, inline_cost, acc):
             elif op == O.RMOV:
                 rw[d] = rw[a]
                 path = 0
+            elif op == O.IDIFF:                 # c: the port width, a constant
+                iv[d] = wrap_diff(iv[a], iv[b], c)
+                path = inline_path(op, 0, 0, c)
             else:
                 path = inline_path(op, iv[a], iv[b], iv[c])
                 iv[d] = _integer_op(op, iv[a], iv[b], iv[c])

@@ -7,14 +7,21 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-from emulator.errors import positive, require
+from emulator.errors import positive, require, within
+from firmware.sensors import SPEED_ESTIMATES
 from firmware.trajectory import Trajectory434
 from firmware.validate import finite as _finite
 from firmware.validate import pair as _pair
 
-__all__ = ["FirmwareConfig", "Trajectory434", "SWITCHING_LAWS"]
+__all__ = ["FirmwareConfig", "Trajectory434", "SWITCHING_LAWS", "SPEED_ESTIMATES", "SPEED_FILTER_S",
+           "SPEED_FILTER_S_RANGE"]
 
 SWITCHING_LAWS = ("smooth", "sign")
+# The filtered speed estimate's time constant: one period of the paper's board by default
+# (a = 1/2 at 15 ms); from 10 us (no filtering at any period allowed) to 10 s (longer than
+# the 3-s move: the estimate would follow nothing).
+SPEED_FILTER_S = 0.015
+SPEED_FILTER_S_RANGE = (1e-5, 10.0)
 
 
 @dataclass(frozen=True)
@@ -31,7 +38,11 @@ class FirmwareConfig:
     ``trajectory_table``: the desired path precomputed per tick in ROM tables
     instead of evaluated from the 4-3-4 polynomials each sample;
     ``speed_from_ticks``: the speed divides by the timer ticks since the last
-    sample instead of assuming one period (matters when steps overrun).
+    sample instead of assuming one period (matters when steps overrun);
+    ``speed_estimate``: "backward" (the difference over one period), "filtered" (that
+    difference through a first-order low-pass of time constant ``speed_filter_s``,
+    firmware.sensors) or "ticks" (the same as ``speed_from_ticks=True``: either sets
+    the other).
     """
     sigma_s: float = 5.0
     sigma_d: float = 5.0
@@ -47,6 +58,8 @@ class FirmwareConfig:
     trajectory_table: bool = False
     speed_from_ticks: bool = False
     trajectory: Trajectory434 = field(default_factory=Trajectory434)
+    speed_estimate: str = "backward"
+    speed_filter_s: float = SPEED_FILTER_S
 
     def __post_init__(self):
         positive("sigma_s", self.sigma_s)
@@ -61,6 +74,18 @@ class FirmwareConfig:
         object.__setattr__(self, "h3", _pair("h3", self.h3, positive))
         positive("l1", self.l1)
         positive("g", self.g)
+        self._speed_estimate()
+
+    def _speed_estimate(self):
+        """``speed_from_ticks`` and ``speed_estimate="ticks"`` are one choice: set both."""
+        require(self.speed_estimate in SPEED_ESTIMATES, "speed_estimate",
+                f"one of {', '.join(SPEED_ESTIMATES)}", self.speed_estimate)
+        require(not (self.speed_from_ticks and self.speed_estimate == "filtered"), "speed_from_ticks",
+                "False with speed_estimate 'filtered' (one speed estimate)", self.speed_from_ticks)
+        ticks = bool(self.speed_from_ticks) or self.speed_estimate == "ticks"
+        object.__setattr__(self, "speed_from_ticks", ticks)
+        object.__setattr__(self, "speed_estimate", "ticks" if ticks else self.speed_estimate)
+        within("speed_filter_s", self.speed_filter_s, *SPEED_FILTER_S_RANGE, "s")
 
     # -- the firmware interface (emulator.firmware_api) ---------------------------
     name = "smc"

@@ -21,7 +21,7 @@ def control_step(fw, cfg, board: BoardConfig) -> None:
     traj = cfg.trajectory
     with fw.block("sensors"):
         (th1, om1), (th2, om2) = sensors.joint_angles_and_speeds(
-            fw, board, traj.start, cfg.speed_from_ticks)
+            fw, board, traj.start, cfg.speed_from_ticks, cfg.speed_estimate, cfg.speed_filter_s)
     with fw.block("trajectory"):
         tick = fw.input("tick")
         if cfg.trajectory_table:

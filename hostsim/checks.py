@@ -16,11 +16,8 @@ from firmware.trajectory import evaluate
 from hostsim.arm_params import rigid_body_parameters
 from hostsim.config import Config
 
-__all__ = ["config_warnings", "CHECKS", "PORT_WRAP_COUNTS"]
+__all__ = ["config_warnings", "CHECKS"]
 
-# diff16 is exact while a joint moves less than 2^15 counts between two samples; the
-# warning comes at half that, since the arm may move faster than the desired path.
-PORT_WRAP_COUNTS = 2**14
 
 
 def _payload_changes_after_the_end(cfg: Config) -> list[str]:
@@ -58,17 +55,19 @@ def _encoder_resolution(cfg: Config) -> list[str]:
 
 
 def _encoder_port_wrap(cfg: Config) -> list[str]:
-    """The desired path's fastest motion per sample, in counts, against the 16-bit port."""
+    """The desired path's fastest motion per sample, in counts, against the port's width."""
     b, traj = cfg.board, getattr(cfg.firmware, "trajectory", None)
     if traj is None:                             # a law without the 4-3-4 path
         return []
     _, qd_dot, _ = evaluate(traj, np.linspace(0.0, traj.duration, 2001))
     per_sample = float(np.max(np.abs(qd_dot))) * b.period_s * b.counts_per_rad
-    if per_sample < PORT_WRAP_COUNTS:
+    # the port's difference is exact below 2^(bits-1) counts a sample; the warning comes at
+    # half that (2^14 on the paper's 16-bit port): the arm may move faster than the path
+    if per_sample < b.port_half // 2:
         return []
     return [f"--counts-per-turn {b.counts_per_turn}: the path moves up to {per_sample:,.0f} "
-            f"counts a sample, near the 16-bit port's wrap-safe 32,768: readings may be "
-            f"taken for a motion the other way"]
+            f"counts a sample, near the {b.encoder_bits}-bit port's wrap-safe {b.port_half:,} "
+            f"(--encoder-bits): readings may be taken for a motion the other way"]
 
 
 def _eq37(cfg: Config) -> list[str]:

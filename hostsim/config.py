@@ -148,13 +148,15 @@ class Config:
             require(6 * 4 * ticks <= ADDRESS_SPACE_BYTES, "trajectory.times / period_s",
                     f"a ROM trajectory of at most {ADDRESS_SPACE_BYTES // 24:,} ticks "
                     f"(6 tables of 32-bit words in the 68000's 16 MiB)", f"{ticks:,} ticks")
-        # the firmware counts from home by sign-extending its 16-bit power-up reading
-        # (firmware.sensors): a start beyond 2^15 counts from home is read a turn of the
-        # port away
-        reach = 2 ** 15 / self.board.counts_per_rad
+        # the firmware counts from home by sign-extending its power-up reading from the
+        # port's width (firmware.sensors): a start beyond 2^(bits-1) counts from home is
+        # read a turn of the port away
+        bits = self.board.encoder_bits
+        reach = self.board.port_half / self.board.counts_per_rad
         require(bool(np.all(np.abs(np.asarray(sc.initial_offset)) < reach)), "initial_offset",
-                f"two angles within ±{reach:.4g} rad (2^15 counts of the 16-bit port from "
-                f"home, what the firmware's power-up reading covers)", sc.initial_offset)
+                f"two angles within ±{reach:.4g} rad (2^{bits - 1} counts of the {bits}-bit "
+                f"port from home, what the firmware's power-up reading covers)",
+                sc.initial_offset)
         require(self.n_samples() >= 1, "duration_s",
                 f"at least one sample period ({self.board.period_s:g} s)", sc.duration_s)
         need = self.trace_bytes()

@@ -29,8 +29,10 @@ World = namedtuple("World", ["plants", "phase_tick", "dist"])
 World.__doc__ = ("The plant parameter vector per phase (from tick phase_tick[i] on), and the "
                  "disturbance u_r (2, 3).")
 LoopBoard = namedtuple("LoopBoard", ["home", "counts_per_rad", "dac_mid", "dac_volts",
-                                     "period_s", "budget_cycles", "clock_hz", "substeps"])
-LoopBoard.__doc__ = "The board's scales and timing, and the plant's RK4 substeps."
+                                     "period_s", "budget_cycles", "clock_hz", "substeps",
+                                     "encoder_bits", "dac_offset_lsb", "dac_gain_error"])
+LoopBoard.__doc__ = ("The board's scales and timing, the plant's RK4 substeps, the encoder "
+                     "port's width and the D/A's offset (codes) and gain error.")
 Outputs = namedtuple("Outputs", ["t", "ticks", "x", "counts", "codes", "cycles", "real_probes",
                                  "int_probes"])
 Outputs.__doc__ = "One row per sample."

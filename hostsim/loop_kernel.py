@@ -6,7 +6,7 @@ takes, see ``timing``) are globals that :func:`emulator.jitcache.specialize`
 sets in a private copy of this module.
 
 Each timer tick k (time t_k = k·T):
-1. the encoder ports latch the plant's angles (16-bit counts);
+1. the encoder ports latch the plant's angles (counts modulo 2^encoder_bits);
 2. the firmware step runs on the emulated 68000 and takes ``cycles``;
 3. the D/A codes are written at t_k + cycles / f_clk: until then the plant
    keeps the previous voltages (ARCHITECTURE.md, "One sample period");
@@ -22,7 +22,7 @@ import math
 import numpy as np
 from numba import njit
 
-from emulator.peripherals import dac12_volts, encoder16, next_tick
+from emulator.peripherals import dac_volts as dac_output, encoder_port, next_tick
 from emulator.program import latched
 from hostsim.plant import rk4_advance
 
@@ -74,6 +74,7 @@ def closed_loop(machine, ports, world, board, out, state, stop_tick, timing):
     plants, phase_tick, dist = world.plants, world.phase_tick, world.dist
     home, counts_per_rad = board.home, board.counts_per_rad
     dac_mid, dac_volts = board.dac_mid, board.dac_volts
+    encoder_bits, dac_offset, dac_gain = board.encoder_bits, board.dac_offset_lsb, board.dac_gain_error
     period_s, budget_cycles, clock_hz = board.period_s, board.budget_cycles, board.clock_hz
     o_t, o_ticks, o_x, o_counts, o_codes, o_cycles, o_rp, o_ip = out
     tm, tp, timing_mode = timing.machine, timing.ports, timing.mode
@@ -95,7 +96,7 @@ def closed_loop(machine, ports, world, board, out, state, stop_tick, timing):
         p = plants[phase]
         t_k = tick * period_s
         for j in range(2):
-            o_counts[n, j] = encoder16(x[j], home[j], counts_per_rad)
+            o_counts[n, j] = encoder_port(x[j], home[j], counts_per_rad, encoder_bits)
             iv[enc_slot[j]] = o_counts[n, j]
         iv[tick_slot] = tick
         if timing_mode == DELAY_OF:                        # the other program, same readings
@@ -118,7 +119,7 @@ def closed_loop(machine, ports, world, board, out, state, stop_tick, timing):
             delay = timing.cycles
         for j in range(2):
             o_codes[n, j] = iv[dac_slot[j]]
-            v_new[j] = dac12_volts(iv[dac_slot[j]], dac_mid, dac_volts)
+            v_new[j] = dac_output(iv[dac_slot[j]], dac_mid, dac_volts, dac_offset, dac_gain)
         for i in range(real_probe.shape[0]):
             o_rp[n, i] = rw[real_probe[i]]
         for i in range(int_probe.shape[0]):

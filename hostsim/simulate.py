@@ -1,7 +1,7 @@
 """``simulate(config) -> Trace``: the paper's experiment (or any firmware) in the loop, as one function."""
 from __future__ import annotations
 
-from dataclasses import fields, replace
+from dataclasses import asdict, fields, replace
 from functools import lru_cache
 
 import numpy as np
@@ -101,7 +101,8 @@ def simulate(config: Config | None = None, *, firmware=None, log_ranges: bool = 
     lboard = loop.LoopBoard(home, float(board.counts_per_rad), np.int64(board.dac_mid),
                             float(board.dac_volts), float(board.period_s),
                             np.int64(board.budget_cycles), float(board.clock_hz),
-                            np.int64(substeps))
+                            np.int64(substeps), np.int64(board.encoder_bits),
+                            float(board.dac_offset_lsb), float(board.dac_gain_error))
     n_ticks = cfg.n_samples()
     out = loop.new_outputs(n_ticks, len(real_names), len(int_names), unit.word_dtype)
     state = loop.new_state([home[0] + sc.initial_offset[0], home[1] + sc.initial_offset[1],
@@ -203,7 +204,7 @@ def _trace(cfg, unit, prog, m, out, state, n, status, real_names, int_names, log
         if numerical:
             text += f"; {numerical}"
     codes = out.codes[:n]
-    volts = (codes - board.dac_mid) * (board.dac_volts / board.dac_mid)
+    volts = board.volts(codes)
     if log_ranges:
         prog = prog.with_ranges(m.acc.real_lo, m.acc.real_hi, m.acc.int_lo, m.acc.int_hi)
     acc = m.acc
@@ -219,4 +220,7 @@ def _trace(cfg, unit, prog, m, out, state, n, status, real_names, int_names, log
               "dac_max": board.dac_max, "dac_volts": board.dac_volts,
               "switching": getattr(cfg.firmware, "switching", None),
               "factored": getattr(cfg.firmware, "factored", None), "profile": "gcc",
-              "substeps": substeps})
+              "substeps": substeps, "board": asdict(board),
+              "speed_estimate": getattr(cfg.firmware, "speed_estimate", None),
+              "speed_filter_s": (cfg.firmware.speed_filter_s if getattr(
+                  cfg.firmware, "speed_estimate", None) == "filtered" else None)})

@@ -173,11 +173,14 @@ class Trace:
         full = np.ones_like(after)
         dac_max = self.meta.get("dac_max", 4095)
         dcode = np.abs(np.diff(self.codes.astype(np.int64), axis=0))
+        dvolts = np.abs(np.diff(self.volts, axis=0))
         cyc = self.cycles
         return {
             "arith": self.meta.get("arith"),
             "firmware": self.meta.get("firmware"),
             "payload_kg": self.meta.get("payload_kg"),
+            "board": self.meta.get("board"),
+            "speed_estimate": self.meta.get("speed_estimate"),
             "steps": self.steps,
             "status": self.status,
             "transient_s": transient_s,
@@ -190,6 +193,8 @@ class Trace:
             "dac_saturations": [int(np.sum((self.codes[:, j] <= 0) | (self.codes[:, j] >= dac_max)))
                                 for j in range(2)],
             "chattering_codes": [float(dcode[:, j].mean()) if len(dcode) else 0.0 for j in range(2)],
+            "chattering_volts": [float(dvolts[:, j].mean()) if len(dvolts) else 0.0
+                                 for j in range(2)],
             "cycles": {"min": int(cyc.min()) if self.steps else 0,
                        "mean": float(cyc.mean()) if self.steps else 0.0,
                        "max": int(cyc.max()) if self.steps else 0},

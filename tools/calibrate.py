@@ -43,12 +43,12 @@ import numpy as np
 
 from emulator import ops
 from emulator.costs import inline as inline_costs
-from emulator.costs.statements import INLINE
+from emulator.costs.statements import INLINE, sequence
 from emulator.formats.ffp import costs as ffp_costs
 from emulator.formats.fixed import costs as fixed_costs
 from emulator.formats.ieee32 import costs as ieee32_costs
 
-__all__ = ["main", "INLINE", "calibrate_ieee32", "calibrate_inline", "calibrate_ffp_calls", "calibrate_fixed",
+__all__ = ["main", "INLINE", "inline_routine", "calibrate_ieee32", "calibrate_inline", "calibrate_ffp_calls", "calibrate_fixed",
            "compare_results", "PACKAGE_TABLES"]
 
 # file name -> its read-only default in the package
@@ -202,12 +202,26 @@ def calibrate_ieee32(samples: int, seed: int, search: int, log=print) -> dict:
     return doc
 
 
+def inline_routine(op: int, c: int = 0) -> str:
+    """The label of the routine that runs inline ``op``'s text for constant operand ``c``
+    (one routine per opcode; IDIFF: one per port width)."""
+    return f"inl_{ops.NAMES[op]}" + (str(int(c)) if op == ops.IDIFF else "")
+
+
+def _inline_routines() -> dict:
+    """``{label: text}`` of every inline routine calibrate measures."""
+    out = {}
+    for op, (_, paths) in INLINE.items():
+        for _label, _a, _b, c in paths:
+            out[inline_routine(op, c)] = sequence(op, c)
+    return out
+
+
 def _inline_source() -> str:
     lines = ["\t.data", "\t.balign 4", "\t.globl in_a, in_b, in_c, in_r",
              "in_a:\t.long 0", "in_b:\t.long 0", "in_c:\t.long 0", "in_r:\t.long 0",
              "in_tab:\t.space 16", "\t.text"]
-    for op, (seq, _) in INLINE.items():
-        name = f"inl_{ops.NAMES[op]}"
+    for name, seq in _inline_routines().items():
         lines += [f"\t.globl {name}", f"{name}:"]
         lines += ["\t" + part.strip() for part in seq.split(";")]
         lines += ["\trts"]
@@ -229,9 +243,11 @@ def calibrate_inline(log=print) -> dict:
     for op, (seq, paths) in INLINE.items():
         measured = []
         for label, a, b, c in paths:
-            r = board.call(f"inl_{ops.NAMES[op]}", memory={"in_a": a, "in_b": b, "in_c": c})
+            r = board.call(inline_routine(op, c), memory={"in_a": a, "in_b": b, "in_c": c})
             measured.append({"path": label, "cycles": r.cycles - 16,
                              "musashi": r.musashi_cycles - 16})
+            if sequence(op, c) != seq:                 # a text per path (IDIFF: the width)
+                measured[-1]["sequence"] = sequence(op, c)
         cyc = [p["cycles"] for p in measured]
         doc["ops"][ops.NAMES[op]] = {"opcode": op, "sequence": seq, "paths": measured,
                                      "cycles": max(cyc), "min": min(cyc)}
@@ -329,6 +345,9 @@ def main(argv=None) -> int:
                             "~/.local/share/smc68k/costs; runs read it with --costs DIR)")
     where.add_argument("--package", action="store_true",
                        help="overwrite the package's default tables (maintainers)")
+    p.add_argument("--only", choices=sorted(PACKAGE_TABLES), action="append", metavar="TABLE",
+                   help="measure only this table (repeatable; one of "
+                        f"{', '.join(sorted(PACKAGE_TABLES))}; default: all four)")
     args = p.parse_args(argv)
     if args.samples < 10 or args.search < 0:
         sys.stderr.write("smc68k calibrate: error: --samples must be >= 10, --search >= 0\n")
@@ -344,12 +363,14 @@ def main(argv=None) -> int:
         return 2
     paths = {name: (out / name if out is not None else default)
              for name, default in PACKAGE_TABLES.items()}
+    makers = {"lb1sf68.json": lambda: calibrate_ieee32(args.samples, args.seed, args.search),
+              "m68000_inline.json": calibrate_inline, "ffp_calls.json": calibrate_ffp_calls,
+              "fixed_costs.json": calibrate_fixed}
+    chosen = [name for name in makers if not args.only or name in args.only]
     t0 = time.perf_counter()
-    _write(calibrate_ieee32(args.samples, args.seed, args.search), paths["lb1sf68.json"])
-    _write(calibrate_inline(), paths["m68000_inline.json"])
-    _write(calibrate_ffp_calls(), paths["ffp_calls.json"])
-    _write(calibrate_fixed(), paths["fixed_costs.json"])
-    print(f"wrote {', '.join(str(v) for v in paths.values())} in {time.perf_counter() - t0:.1f} s")
+    for name in chosen:
+        _write(makers[name](), paths[name])
+    print(f"wrote {', '.join(str(paths[n]) for n in chosen)} in {time.perf_counter() - t0:.1f} s")
     if out is not None:
         print(f"runs use them with --costs {out} (or SMC68K_COSTS={out})")
     return 0

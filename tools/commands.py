@@ -32,19 +32,34 @@ def _summary_report(summary) -> Report:
         rows.append([j[k], summary["max_error_rad"][k], summary["rms_error_rad"][k],
                      summary["max_error_rad_whole_run"][k], summary["rms_error_rad_whole_run"][k],
                      summary["max_abs_volts"][k], summary["dac_saturations"][k],
-                     summary["chattering_codes"][k]])
+                     summary["chattering_codes"][k], summary["chattering_volts"][k]])
     cyc = summary["cycles"]
     title = (f"smc68k run: firmware {summary['firmware']}, payload {summary['payload_kg']:g} kg, "
              f"arith {summary['arith']}, {summary['steps']} samples")
     tables = [Table(f"tracking (after the first {summary['transient_s']:g} s / whole run)",
                     ["", "max |e| rad", "rms e rad", "max |e| (all)", "rms e (all)", "max |v| V",
-                     "D/A saturations", "chattering codes/sample"], rows),
+                     "D/A saturations", "chattering codes/sample", "chattering V/sample"], rows),
               Table("68000 time per step", ["cycles min", "mean", "max", "overruns"],
                     [[cyc["min"], cyc["mean"], cyc["max"], summary["overruns"]]]),
               Table("exception events of the number format (counted per operation)",
                     list(summary["exceptions"]), [list(summary["exceptions"].values())])]
     notes = [] if summary["status"] == "ok" else [f"STOPPED: {summary['status']}"]
+    if summary.get("board"):
+        notes.insert(0, "board: " + _board_line(summary["board"], summary.get("speed_estimate")))
     return Report(title, summary, tables, notes)
+
+
+def _board_line(board: dict, speed_estimate=None) -> str:
+    """The board that ran, in one line (a trace's ``meta["board"]``)."""
+    b = board
+    text = (f"{b['encoder_bits']}-bit encoder ports, {b['counts_per_turn']} counts/turn, "
+            f"{b['dac_bits']}-bit D/A ±{b['dac_volts']:g} V")
+    if b.get("dac_offset_lsb") or b.get("dac_gain_error"):
+        text += f" (offset {b['dac_offset_lsb']:g} LSB, gain error {b['dac_gain_error']:+g})"
+    text += f", period {b['period_s'] * 1e3:g} ms, {b['clock_hz'] / 1e6:g} MHz"
+    if speed_estimate:
+        text += f", speed estimate {speed_estimate}"
+    return text
 
 
 def _write_outputs(trace, out_dir) -> list:

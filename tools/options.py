@@ -16,8 +16,8 @@ from dataclasses import replace
 
 from emulator import formats
 from emulator.errors import ConfigError, within
-from emulator.peripherals import BoardConfig
-from firmware.config import SWITCHING_LAWS, FirmwareConfig, Trajectory434
+from emulator.peripherals import DAC_BITS, ENCODER_BITS, BoardConfig
+from firmware.config import SPEED_ESTIMATES, SWITCHING_LAWS, FirmwareConfig, Trajectory434
 from hostsim.arm_params import ArmParams
 from hostsim.config import DEFAULT_ARITH, Config, Scenario
 
@@ -37,6 +37,10 @@ FIRMWARE_RANGES = {"sigma_s": (1e-3, 1e4), "sigma_d": (1e-3, 1e4), "delta": (1e-
 _OPTIONS = {"arith": "--arith", "payload_kg": "--payload", "payload_changes": "--payload-change",
             "disturbance": "--disturbance", "duration_s": "--duration", "substeps": "--substeps",
             "period_s": "--period", "clock_hz": "--clock-hz", "counts_per_turn": "--counts-per-turn",
+            "encoder_bits": "--encoder-bits", "dac_bits": "--dac-bits", "dac_volts": "--dac-volts",
+            "dac_offset_lsb": "--dac-offset-lsb", "dac_gain_error": "--dac-gain-error",
+            "speed_estimate": "--speed-estimate", "speed_filter_s": "--speed-filter-s",
+            "speed_from_ticks": "--speed-from-ticks",
             "sigma_s": "--sigma-s", "sigma_d": "--sigma-d", "delta": "--delta",
             "beta_hat": "--beta", "switching": "--switching", "trajectory.times": "--segment-times",
             "max_error_rad": "--max-error", "max_saturation_share": "--max-saturation",
@@ -166,6 +170,19 @@ def add_board_args(p):
                    help="CPU clock (default %(default)g Hz)")
     b.add_argument("--counts-per-turn", type=int, default=BoardConfig.counts_per_turn,
                    help="encoder counts per motor turn (default %(default)s)")
+    b.add_argument("--encoder-bits", type=int, default=BoardConfig.encoder_bits, metavar="N",
+                   help=f"encoder port width, {ENCODER_BITS[0]}-{ENCODER_BITS[1]} bits (default "
+                        f"%(default)s; the firmware's wrap-safe difference follows it)")
+    b.add_argument("--dac-bits", type=int, default=BoardConfig.dac_bits, metavar="N",
+                   help=f"D/A width, {DAC_BITS[0]}-{DAC_BITS[-1]} bits (default %(default)s)")
+    b.add_argument("--dac-volts", type=float, default=BoardConfig.dac_volts, metavar="V",
+                   help="D/A full scale ±V (default %(default)s)")
+    b.add_argument("--dac-offset-lsb", type=float, default=BoardConfig.dac_offset_lsb,
+                   metavar="CODES", help="the converter's offset error, in codes, in the "
+                                         "voltage the plant receives (default 0)")
+    b.add_argument("--dac-gain-error", type=float, default=BoardConfig.dac_gain_error,
+                   metavar="G", help="the converter's relative gain error (0.01: 1 %% high; "
+                                     "default 0)")
 
 
 def add_firmware_args(p):
@@ -186,8 +203,15 @@ def add_firmware_args(p):
                    help="one sin/cos call per angle and cos(θ1+θ2) by the addition theorem")
     f.add_argument("--trajectory-table", action="store_true",
                    help="desired path from per-tick ROM tables instead of the 4-3-4 polynomials")
+    f.add_argument("--speed-estimate", choices=SPEED_ESTIMATES, default=None,
+                   help="backward: difference over one period (default); filtered: through a "
+                        "first-order low-pass (--speed-filter-s); ticks: over the timer ticks "
+                        "since the last sample")
+    f.add_argument("--speed-filter-s", type=float, default=None, metavar="TAU",
+                   help=f"time constant of --speed-estimate filtered (default "
+                        f"{FirmwareConfig.speed_filter_s:g} s: a = T / (TAU + T))")
     f.add_argument("--speed-from-ticks", action="store_true",
-                   help="speed over the timer ticks since the last sample (not one period)")
+                   help="the same as --speed-estimate ticks")
     f.add_argument("--segment-times", type=_triple, default=Trajectory434.times, metavar="T1,T2,T3",
                    help="4-3-4 segment durations (s)")
 
@@ -236,6 +260,24 @@ def _firmware_in_range(args) -> None:
             within(f"{name}[{i}]", x, lo, hi)
 
 
+def _speed_estimate(args) -> dict:
+    """The FirmwareConfig keywords of ``--speed-estimate`` and ``--speed-filter-s``."""
+    out = {}
+    estimate = getattr(args, "speed_estimate", None)
+    if estimate is not None:
+        if args.speed_from_ticks and estimate != "ticks":
+            raise ConfigError("--speed-from-ticks", f"not given with --speed-estimate {estimate} "
+                                                    f"(it is --speed-estimate ticks)", True)
+        out["speed_estimate"] = estimate
+    tau = getattr(args, "speed_filter_s", None)
+    if tau is not None:
+        if (estimate or "backward") != "filtered":
+            raise ConfigError("--speed-filter-s", "given with --speed-estimate filtered only "
+                                                  "(the other estimates have no filter)", tau)
+        out["speed_filter_s"] = tau
+    return out
+
+
 def _chosen_firmware(name, smc):
     """The firmware of ``--firmware``; the Table IV options belong to ``smc`` only."""
     import firmware as laws
@@ -244,7 +286,8 @@ def _chosen_firmware(name, smc):
     if smc != FirmwareConfig():
         changed = [f"--{f.replace('_', '-')}" for f in ("sigma_s", "sigma_d", "delta", "beta_hat",
                                                        "switching", "factored", "trajectory_table",
-                                                       "speed_from_ticks", "trajectory")
+                                                       "speed_from_ticks", "speed_estimate",
+                                                       "speed_filter_s", "trajectory")
                    if getattr(smc, f) != getattr(FirmwareConfig(), f)]
         raise ConfigError("--firmware", f"smc for the controller options {', '.join(changed)} "
                                         f"(they set the paper's law)", name)
@@ -281,13 +324,19 @@ def config_from_args(args) -> Config:
                             disturbance=opt("disturbance", Scenario.disturbance),
                             arith=_arith(args))
         board = BoardConfig(clock_hz=args.clock_hz, period_s=args.period,
-                            counts_per_turn=args.counts_per_turn)
+                            counts_per_turn=args.counts_per_turn,
+                            encoder_bits=opt("encoder_bits", BoardConfig.encoder_bits),
+                            dac_bits=opt("dac_bits", BoardConfig.dac_bits),
+                            dac_volts=opt("dac_volts", BoardConfig.dac_volts),
+                            dac_offset_lsb=opt("dac_offset_lsb", BoardConfig.dac_offset_lsb),
+                            dac_gain_error=opt("dac_gain_error", BoardConfig.dac_gain_error))
         _firmware_in_range(args)
         firmware = FirmwareConfig(sigma_s=args.sigma_s, sigma_d=args.sigma_d, delta=args.delta,
                                   beta_hat=args.beta, switching=args.switching,
                                   factored=args.factored,
                                   trajectory_table=args.trajectory_table,
                                   speed_from_ticks=args.speed_from_ticks,
+                                  **_speed_estimate(args),
                                   trajectory=replace(Trajectory434(), times=args.segment_times))
         firmware = _chosen_firmware(opt("firmware", "smc"), firmware)
         if opt("costs", None):

@@ -45,17 +45,19 @@ _EXAMPLES = 12
 def statements(arith) -> dict[int, str]:
     """``{opcode: statement}``: the texts the cost tables were measured with.
 
-    Inline opcodes: emulator.costs.statements.INLINE; RUNTIME opcodes: the format
-    unit's ``call_statements()`` (refused for a format without a 68000 runtime).
+    Inline opcodes: emulator.costs.statements.INLINE (IDIFF: a function of the operation
+    giving the text of its port width); RUNTIME opcodes: the format unit's
+    ``call_statements()`` (refused for a format without a 68000 runtime).
     """
     from emulator import formats
-    from emulator.costs.statements import INLINE
+    from emulator.costs.statements import INLINE, sequence
 
     unit = formats.get(arith)
     if not unit.has_68000_form:
         raise ValueError(f"arith: {unit.name} is the host's format, not a 68000 one; verify-step "
                          f"runs a format with a 68000 runtime")
     out = {op: seq for op, (seq, _) in INLINE.items()}
+    out[O.IDIFF] = lambda program, k: sequence(O.IDIFF, int(program.code[k, C_C]))
     out.update(unit.call_statements())
     return out
 

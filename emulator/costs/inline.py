@@ -23,7 +23,7 @@ from emulator.costs.statements import INLINE, MAX_PATHS, inline_path
 from emulator.errors import ConfigError
 
 __all__ = ["INLINE_PATH", "INLINE_OPS", "MAX_PATHS", "load_inline", "load_paths", "load_json",
-           "cycles", "path_label"]
+           "cycles", "path_label", "worst_paths"]
 
 INLINE_PATH = Path(__file__).resolve().parent / "m68000_inline.json"
 INLINE_OPS = ops.INLINE_OPS
@@ -70,3 +70,14 @@ def cycles(op) -> int:
 def path_label(op: int, a: int, b: int, c: int) -> str:
     """The label (in ``statements.INLINE``) of the branch path inline ``op`` takes on a, b, c."""
     return INLINE[op][1][inline_path(op, a, b, c)][0]
+
+
+def worst_paths(code: np.ndarray, paths: np.ndarray) -> np.ndarray:
+    """Static worst-case clocks per operation of ``code`` (rows opcode, dst, a, b, c, ...)
+    from the per-path table ``paths`` (:func:`load_paths`): the slowest path an operation
+    can take; IDIFF takes the one path of its constant port width.  -1 for RUNTIME rows."""
+    ops_ = code[:, 0]
+    out = paths[ops_].max(axis=1).astype(np.int64)
+    for k in np.flatnonzero(ops_ == ops.IDIFF):
+        out[k] = paths[ops.IDIFF, inline_path(ops.IDIFF, 0, 0, int(code[k, 4]))]
+    return out

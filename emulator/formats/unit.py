@@ -130,7 +130,8 @@ class NumberFormat:
         if not self.timed:
             return np.zeros(len(ops), np.int64)
         table = self.prepare(program) if table is None else table
-        out = self.inline_cost()[ops].max(axis=1).astype(np.int64)   # the slowest path
+        from emulator.costs import inline
+        out = inline.worst_paths(program.code, self.inline_cost())   # the slowest path
         runtime = O.IS_RUNTIME[ops]
         out[runtime] = [self.wcet(table, int(op)) for op in ops[runtime]]
         return out

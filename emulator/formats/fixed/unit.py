@@ -268,7 +268,8 @@ class FixedFormat(NumberFormat):
         """Static worst case per operation: each operation's own statement (its shifts)."""
         table = self.prepare(program) if table is None else table
         ops = program.code[:, 0]
-        out = self.inline_cost()[ops].max(axis=1).astype(np.int64)
+        from emulator.costs import inline
+        out = inline.worst_paths(program.code, self.inline_cost())   # the slowest path
         for k in np.nonzero(O.IS_RUNTIME[ops])[0]:
             out[k] = costs.wcet(table[k, COST:])
         return out
