@@ -12,9 +12,10 @@ from hypothesis import example, given, settings, strategies as st
 
 from emulator import ops
 from emulator.costs import inline
-from emulator.costs.statements import INLINE, inline_path
+from emulator.costs.statements import DIFF_BITS, INLINE, inline_path
 from emulator.iss import toolchain
 from emulator.peripherals import next_tick
+from tools.calibrate import inline_routine
 
 # ----------------------------------------------------------------- the overrun rule
 BUDGET = 120_000        # 15 ms at 8 MHz, the paper's board
@@ -80,6 +81,18 @@ def rload_cases():
     return out
 
 
+def idiff_cases():
+    """Each port width n: readings (n-bit words in 32-bit variables) at and around the
+    wrap (a difference of ±2^(n-1), 0, ±1, a full turn), with (a - b) mod 2^n sign-extended."""
+    out = []
+    for n in DIFF_BITS:
+        m, h = 1 << n, 1 << (n - 1)
+        pairs = [(0, m - 1), (m - 1, 0), (h, 0), (h - 1, 0), (0, h), (h + 1, 0), (5, 7),
+                 (0x1FFF0 % m, 0x10), (0, 0)]
+        out += [((a, b, n), signed(((a - b + h) % m) - h)) for a, b in pairs]
+    return out
+
+
 CASES = {
     ops.ICLAMP: iclamp_cases(),
     ops.RSEL: [((cond, 5, 7), 5 if cond else 7) for cond in around(0) + [INT_MIN, INT_MAX]],
@@ -92,9 +105,7 @@ CASES = {
     ops.IXOR: [((a, b, 0), a ^ b) for a, b in [(5, 7), (-1, INT_MIN), (0, -1)]],
     ops.IMOV: [((a, 0, 0), a) for a in (0, -1, INT_MAX)],
     ops.RMOV: [((a, 0, 0), a) for a in (0, -1, INT_MAX)],
-    ops.IDIFF16: [((a, b, 0), ((a - b + 0x8000) & 0xFFFF) - 0x8000)
-                  for a, b in [(0, 0xFFFF), (0xFFFF, 0), (0x8000, 0), (0x7FFF, 0), (0x1FFF0, 0x10),
-                               (0, 0x8000), (0x18000, 0x7FFF)]],
+    ops.IDIFF: idiff_cases(),
 }
 
 
@@ -121,7 +132,7 @@ def test_iss_clocks_are_the_table_clocks_of_the_path_inline_path_picks(board, op
     taken = set()
     for (a, bb, c), want in CASES[op]:
         memory = {"in_a": word(a), "in_b": word(bb), "in_c": word(c), **table}
-        r = b.call(f"inl_{ops.NAMES[op]}", memory=memory)
+        r = b.call(inline_routine(op, c), memory=memory)
         path = int(inline_path(op, a, bb, c))
         assert r.cycles - RTS == paths[op, path], (ops.NAMES[op], (a, bb, c), INLINE[op][1][path][0])
         got = signed(b.r32(img.address("in_r")))

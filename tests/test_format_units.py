@@ -117,7 +117,10 @@ def test_the_toy_runs_the_papers_closed_loop_and_its_budget(toy):
     assert (trace.op_cycles.min[runtime] == COST).all() and (trace.op_cycles.max[runtime] == COST).all()
     assert "sincos" not in prog.capabilities and O.SINCOS not in set(prog.code[:, 0])
     b = budget_report(cfg, trace=trace).data
-    inline = toy.inline_cost()[prog.code[~runtime, 0]].max(axis=1).sum()
+    # inline code at its slowest path; IDIFF at the one path of its port width (16 bits)
+    paths = toy.inline_cost()
+    inline = sum(paths[op, c - 8] if op == O.IDIFF else paths[op].max()
+                 for op, c in prog.code[~runtime][:, [0, 4]])
     assert b["wcet_cycles"] == COST * int(runtime.sum()) + int(inline)
     assert b["observed"]["max"] <= b["wcet_cycles"]
 

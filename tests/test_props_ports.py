@@ -45,7 +45,7 @@ def firmware_sensors(board, home, readings):
 
 
 def port_readings(board, motion):
-    return [tuple(int(peripherals.encoder16(th, h, board.counts_per_rad))
+    return [tuple(int(peripherals.encoder_port(th, h, board.counts_per_rad, board.encoder_bits))
                   for th, h in zip(row, motion.home)) for row in motion.theta]
 
 

@@ -43,11 +43,12 @@ def test_boards_are_within_the_validated_ranges(b):
 def test_motions_respect_their_bounds(case):
     board, m = case
     assert m.max_accel <= 50.0
-    limit = (2**15 - 2) / (board.period_s * board.counts_per_rad)
+    half = 2 ** (board.encoder_bits - 1)                         # the port's wrap-safe motion
+    limit = (half - 2) / (board.period_s * board.counts_per_rad)
     assert np.all(np.abs(m.omega) <= limit * (1 + 1e-12))
     counts = np.floor((m.theta - m.home) * board.counts_per_rad)
-    assert np.all(np.abs(counts[0]) < 2**15)                    # the power-up assumption
-    assert np.all(np.abs(np.diff(counts, axis=0)) < 2**15)       # the port's difference
+    assert np.all(np.abs(counts[0]) < half)                     # the power-up assumption
+    assert np.all(np.abs(np.diff(counts, axis=0)) < half)        # the port's difference
 
 
 @given(ffp_words())

@@ -8,16 +8,19 @@ import numpy as np
 from hypothesis import strategies as st
 
 from emulator.errors import integer_within, positive, require, within
-from emulator.peripherals import (CLOCK_HZ_RANGE, DAC_BITS, DAC_VOLTS_RANGE, GEAR_RANGE,
-                                  MIN_COUNTS_PER_TURN, PERIOD_S_RANGE, BoardConfig)
+from emulator.peripherals import (CLOCK_HZ_RANGE, DAC_BITS, DAC_GAIN_ERROR_RANGE, DAC_OFFSET_SHARE,
+                                  DAC_VOLTS_RANGE, ENCODER_BITS, GEAR_RANGE, MIN_COUNTS_PER_TURN,
+                                  PERIOD_S_RANGE, BoardConfig)
 
 __all__ = ["boards", "encoder_counts", "joint_motions", "Motion", "dac_codes", "drive_volts",
            "PORT_MOD", "PORT_HALF", "port_speed_limit"]
 
-#: The encoder port counts modulo 2^16; the firmware's difference is exact below 2^15 counts.
+#: The paper's encoder port counts modulo 2^16; the firmware's difference is exact below
+#: 2^15 counts (a port of n bits: 2^n and 2^(n-1), ``BoardConfig.port_half``).
 PORT_MOD = 1 << 16
 PORT_HALF = 1 << 15
 _BOARD_FIELDS = tuple(f.name for f in fields(BoardConfig))
+_TRAVEL = 1 << 30        # counts: half the range of the firmware's signed 32-bit count
 
 
 def _log_floats(lo: float, hi: float):
@@ -40,7 +43,9 @@ def boards(**given):
         strategy (narrowed), e.g. ``period_s=0.015``; the other fields are drawn:
         ``clock_hz``, ``period_s``, ``gear`` log-uniformly over their ranges (ends
         included), ``counts_per_turn`` from 4 up to the most a signed 32-bit joint count
-        holds at that gear, ``dac_volts`` uniformly, ``dac_bits`` from ``DAC_BITS``.
+        holds at that gear, ``dac_volts`` uniformly, ``dac_bits`` from ``DAC_BITS``,
+        ``encoder_bits`` from 8 to 32 (8, 16 and 32 favoured), ``dac_offset_lsb`` and
+        ``dac_gain_error`` 0 (the ideal converter) or uniformly within their ranges.
 
     Returns
     -------
@@ -60,8 +65,13 @@ def boards(**given):
                   "period_s": _log_floats(*PERIOD_S_RANGE),
                   "gear": _log_floats(*GEAR_RANGE),
                   "dac_volts": st.floats(*DAC_VOLTS_RANGE),
-                  "dac_bits": st.sampled_from(DAC_BITS)}
-    draw_field.update({k: _strategy(v) for k, v in given.items() if k != "counts_per_turn"})
+                  "dac_bits": st.sampled_from(DAC_BITS),
+                  "encoder_bits": st.one_of(st.sampled_from([8, 16, 32]),
+                                            st.integers(*ENCODER_BITS)),
+                  "dac_gain_error": st.one_of(st.just(0.0), st.floats(*DAC_GAIN_ERROR_RANGE))}
+    offset_given = "dac_offset_lsb" in given
+    draw_field.update({k: _strategy(v) for k, v in given.items()
+                       if k not in ("counts_per_turn", "dac_offset_lsb")})
 
     @st.composite
     def build(draw):
@@ -71,28 +81,36 @@ def boards(**given):
         else:      # the upper bound depends on the gear (BoardConfig's own rule)
             kw["counts_per_turn"] = draw(st.integers(MIN_COUNTS_PER_TURN,
                                                      int(2**31 // kw["gear"])))
+        if offset_given:
+            kw["dac_offset_lsb"] = draw(_strategy(given["dac_offset_lsb"]))
+        else:      # the range is a share of half scale (BoardConfig's own rule)
+            most = DAC_OFFSET_SHARE * (1 << (kw["dac_bits"] - 1))
+            kw["dac_offset_lsb"] = draw(st.one_of(st.just(0.0), st.floats(-most, most)))
         return BoardConfig(**kw)
 
     return build()
 
 
-def encoder_counts(max_step: int = PORT_HALF - 1, min_size: int = 2, max_size: int = 64,
-                   joints: int = 1):
-    """Sequences of 16-bit encoder port readings that wrap, with a bounded motion per sample.
+def encoder_counts(max_step: int | None = None, min_size: int = 2, max_size: int = 64,
+                   joints: int = 1, bits: int = 16):
+    """Sequences of ``bits``-wide encoder port readings that wrap, with a bounded motion per sample.
 
-    Each reading is in 0 .. 65535; from one sample to the next the count moves by at most
-    ``max_step`` counts (either way), modulo 2^16, so the firmware's wrap-safe difference
-    (:func:`emulator.peripherals.diff16`) reads the motion exactly when ``max_step < 2^15``.
-    Starts near the wrap points (0, 65535, 2^15) are favoured.
+    Each reading is in 0 .. 2^bits - 1 (65535 for the paper's 16 bits); from one sample to
+    the next the count moves by at most ``max_step`` counts (either way), modulo 2^bits, so
+    the firmware's wrap-safe difference (:func:`emulator.peripherals.wrap_diff`) reads the
+    motion exactly when ``max_step < 2^(bits-1)``.  Starts near the wrap points (0,
+    2^bits - 1, 2^(bits-1)) are favoured.
 
     Parameters
     ----------
-    max_step : int
-        Largest motion per sample in counts, 0 .. 2^15 - 1.
+    max_step : int, optional
+        Largest motion per sample in counts, 0 .. 2^(bits-1) - 1 (the default).
     min_size, max_size : int
         Number of readings (samples), 1 <= min_size <= max_size <= 10000.
     joints : int
         1: a list of ints; more: a list of tuples, one reading per joint.
+    bits : int
+        The port's width, 8 to 32.
 
     Returns
     -------
@@ -107,19 +125,22 @@ def encoder_counts(max_step: int = PORT_HALF - 1, min_size: int = 2, max_size: i
     ...     assert all(abs(diff16(b, a)) <= 100 for a, b in zip(readings, readings[1:]))
     >>> test_steps_are_small()
     """
-    integer_within("max_step", max_step, 0, PORT_HALF - 1)
+    integer_within("bits", bits, *ENCODER_BITS)
+    mod, half = 1 << bits, 1 << (bits - 1)
+    max_step = half - 1 if max_step is None else max_step
+    integer_within("max_step", max_step, 0, half - 1)
     integer_within("max_size", max_size, 1, 10000)
     integer_within("min_size", min_size, 1, max_size)
     integer_within("joints", joints, 1, 16)
-    near_wrap = st.sampled_from([0, PORT_MOD - 1, PORT_HALF - 1, PORT_HALF]).flatmap(
-        lambda c: st.integers(-max_step, max_step).map(lambda d: (c + d) % PORT_MOD))
-    start = st.one_of(near_wrap, st.integers(0, PORT_MOD - 1))
+    near_wrap = st.sampled_from([0, mod - 1, half - 1, half]).flatmap(
+        lambda c: st.integers(-max_step, max_step).map(lambda d: (c + d) % mod))
+    start = st.one_of(near_wrap, st.integers(0, mod - 1))
     step = st.integers(-max_step, max_step)
 
     def walk(first, steps):
         out = [first]
         for d in steps:
-            out.append((out[-1] + d) % PORT_MOD)
+            out.append((out[-1] + d) % mod)
         return out
 
     @st.composite
@@ -154,9 +175,9 @@ def port_speed_limit(board: BoardConfig) -> float:
     """Fastest joint speed (rad/s) whose motion per sample the port's difference reads exactly.
 
     A motion of ``|omega| T`` rad moves the floored count by less than ``|omega| T c + 1``;
-    that must stay below 2^15 counts.
+    that must stay below 2^(bits-1) counts (2^15 on the paper's 16-bit port).
     """
-    return (PORT_HALF - 2) / (board.period_s * board.counts_per_rad)
+    return (board.port_half - 2) / (board.period_s * board.counts_per_rad)
 
 
 def joint_motions(board: BoardConfig, max_accel: float = 100.0, max_speed: float | None = None,
@@ -169,7 +190,7 @@ def joint_motions(board: BoardConfig, max_accel: float = 100.0, max_speed: float
     the samples are exact to float64 rounding (``theta += omega T + a T^2 / 2``).  Any
     motion of bounded acceleration is such a motion at the sample instants up to the
     acceleration's variation within a period.  The start is within the counts of home the
-    firmware's power-up assumes (|count| < 2^15), starts at home favoured so the port
+    firmware's power-up assumes (|count| < 2^(bits-1)), starts at home favoured so the port
     wraps through 0; ``home`` is drawn within ±π.
 
     Parameters
@@ -179,7 +200,9 @@ def joint_motions(board: BoardConfig, max_accel: float = 100.0, max_speed: float
     max_accel : float
         Largest |acceleration|, rad/s^2, >= 0.
     max_speed : float, optional
-        Largest |speed|, rad/s; default and upper limit :func:`port_speed_limit`.
+        Largest |speed|, rad/s; default and upper limit :func:`port_speed_limit`, or less
+        where ``max_samples`` samples at that speed would travel 2^30 counts (the
+        firmware's 32-bit count holds the start and the travel).
     min_samples, max_samples : int
         Samples per motion, 2 <= min_samples <= max_samples <= 10000.
     joints : int
@@ -200,14 +223,16 @@ def joint_motions(board: BoardConfig, max_accel: float = 100.0, max_speed: float
     >>> test_speed_changes_slowly()
     """
     require(isinstance(board, BoardConfig), "board", "a BoardConfig", type(board).__name__)
-    limit = port_speed_limit(board)
+    integer_within("max_samples", max_samples, 2, 10000)
+    T, c = board.period_s, board.counts_per_rad
+    # the firmware's count is a signed 32-bit number: the start and the whole travel each
+    # stay below 2^30 counts (a limit only for ports wider than 16 bits or long motions)
+    limit = min(port_speed_limit(board), (_TRAVEL - 2) / ((max_samples - 1) * T * c))
     max_speed = limit if max_speed is None else within("max_speed", max_speed, 0.0, limit, "rad/s")
     max_accel = within("max_accel", max_accel, 0.0, 1e12, "rad/s^2")
-    integer_within("max_samples", max_samples, 2, 10000)
     integer_within("min_samples", min_samples, 2, max_samples)
     integer_within("joints", joints, 1, 16)
-    T, c = board.period_s, board.counts_per_rad
-    reach = (PORT_HALF - 2) / c                   # |theta0 - home| the power-up count allows
+    reach = (min(board.port_half, _TRAVEL) - 2) / c   # |theta0 - home| the power-up count allows
     unit = st.floats(-1.0, 1.0)
 
     @st.composite
