@@ -241,6 +241,42 @@ def _bench(args) -> int:
     return bench.main(args)
 
 
+def _sweep_args(p):
+    from tools import sweep
+    p.add_argument("spec", metavar="SPEC.toml", help="the study (README: Sweeps)")
+    p.add_argument("--out", metavar="DIR", required=True, help="folder of the results")
+    sweep.add_args(p)
+
+
+def _sweep(args) -> int:
+    from tools import sweep
+    return sweep.main(args)
+
+
+def _sweep_report_args(p):
+    p.add_argument("dir", metavar="DIR", help="a folder written by smc68k sweep")
+    p.add_argument("--out", metavar="DIR2", help="folder of the plots (default DIR)")
+
+
+def _sweep_report(args) -> int:
+    from tools import sweep_report
+    return sweep_report.main(args)
+
+
+def _quantization_args(p):
+    from tools import sweep, sweep_report
+    p.add_argument("--out", metavar="DIR", default="quantization",
+                   help="folder of the results and plots (default %(default)s)")
+    p.add_argument("--quick", action="store_true",
+                   help=f"{sweep_report.QUICK_DURATION_S:g} s runs instead of the paper's 4 s")
+    sweep.add_args(p)
+
+
+def _quantization(args) -> int:
+    from tools import sweep_report
+    return sweep_report.quantization(args)
+
+
 COMMANDS = {
     "run": ("run the paper's experiment (2-kg load, Table IV, 15 ms) and print a summary",
             _run_args, _run),
@@ -253,4 +289,10 @@ COMMANDS = {
                 _compare_args, _compare),
     "bench": ("real-time factor of the loop per format and the warm `smc68k run` time",
               _bench_args, _bench),
+    "sweep": ("a study over factors of the scenario, board and firmware, each run a task on "
+              "Dask, the results a Parquet table (resumable)", _sweep_args, _sweep),
+    "sweep-report": ("plots of a sweep: tracking error and chattering against each factor, "
+                     "per format", _sweep_report_args, _sweep_report),
+    "quantization": ("the preset study of the paper's choices (encoder, D/A bits, format, "
+                     "period): the sweep, then its report", _quantization_args, _quantization),
 }
