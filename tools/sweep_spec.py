@@ -140,17 +140,27 @@ def run_key(settings: dict) -> str:
 
 
 def _flatten(table: dict, where: str, prefix: str = "") -> dict:
-    """``{"board": {"dac_bits": [...]}}`` -> ``{"board.dac_bits": [...]}``; a distribution
-    (a table with one of DISTRIBUTIONS) is a leaf."""
+    """``{"board": {"dac_bits": [...]}}`` -> ``{"board.dac_bits": [...]}``: a table is
+    descended into where its path names a dataclass of the Config; elsewhere it is a leaf
+    (a distribution)."""
     out = {}
     for k, v in table.items():
         path = f"{prefix}{k}"
-        if isinstance(v, dict) and not (set(v) & set(DISTRIBUTIONS)):
+        if isinstance(v, dict) and _is_section(path):
             out.update(_flatten(v, where, path + "."))
         else:
             _check_path_in(where, path)
             out[path] = v
     return out
+
+
+def _is_section(path: str) -> bool:
+    obj = _DEFAULT
+    for part in path.split("."):
+        if not (is_dataclass(obj) and part in {f.name for f in fields(obj)}):
+            return False
+        obj = getattr(obj, part)
+    return is_dataclass(obj)
 
 
 def _check_path_in(where, path):
