@@ -49,10 +49,15 @@ def add_args(p):
     p.add_argument("--arith", action="append", choices=formats.names(),
                    help="formats to time (default: all available)")
     p.add_argument("--no-cli", action="store_true", help="skip the warm `smc68k run` timing")
+    from tools import bench_sweep
+    bench_sweep.add_args(p)
 
 
 def main(args) -> int:
     from emulator.errors import integer_within, positive
+    if args.sweep:
+        from tools import bench_sweep
+        return bench_sweep.main(args)
     positive("--duration", args.duration)          # the upper bound: the trace's memory (Config)
     integer_within("--repeats", args.repeats, 1, MAX_REPEATS)
     names = args.arith or list(formats.available())

@@ -97,7 +97,8 @@ def run_sweep(spec, out_dir, *, scheduler=None, workers: int = 2, resume: bool =
     -------
     dict
         ``runs``, ``done_before``, ``ran``, ``parts`` (written now), ``statuses`` (of the
-        runs done now), ``wall_s``, ``workers``, ``batch``, ``stopped`` (runs left).
+        runs done now), ``wall_s`` (all of it), ``tasks_s`` (from warm workers to the last
+        part), ``workers``, ``batch``, ``stopped`` (runs left).
     """
     from tools.progress import progress_bar
     study = spec if isinstance(spec, Study) else load_spec(spec)
@@ -110,8 +111,8 @@ def run_sweep(spec, out_dir, *, scheduler=None, workers: int = 2, resume: bool =
     done = _prepare_dir(out_dir, study, resume)
     todo = [(k, s) for k, s in zip(study.keys, study.runs) if k not in done]
     result = {"runs": len(study.runs), "done_before": len(study.runs) - len(todo), "ran": 0,
-              "parts": 0, "statuses": {}, "wall_s": 0.0, "workers": workers, "batch": batch,
-              "stopped": 0}
+              "parts": 0, "statuses": {}, "wall_s": 0.0, "tasks_s": 0.0, "workers": workers,
+              "batch": batch, "stopped": 0}
     if not todo:
         return result
     try:
@@ -128,6 +129,7 @@ def run_sweep(spec, out_dir, *, scheduler=None, workers: int = 2, resume: bool =
                             max(1, math.ceil(len(todo) / (BATCHES_PER_WORKER * n_workers))))
         client.register_plugin(WarmUp(base, _variants(study, todo)), name="smc68k-warm-up")
         shared = client.scatter(base, broadcast=True)
+        t_tasks = time.perf_counter()         # the workers are warm from here on
         chunks = batches(todo, size)
         futures = {client.submit(run_batch, shared, chunk, pure=False): chunk for chunk in chunks}
         number = tables.next_part(out_dir)
@@ -150,7 +152,8 @@ def run_sweep(spec, out_dir, *, scheduler=None, workers: int = 2, resume: bool =
                     client.cancel(list(futures))
                     result["stopped"] = sum(len(c) for c in futures.values())
                     break
-    result.update(wall_s=time.perf_counter() - t0, workers=n_workers, batch=size)
+    t1 = time.perf_counter()
+    result.update(wall_s=t1 - t0, tasks_s=t1 - t_tasks, workers=n_workers, batch=size)
     return result
 
 

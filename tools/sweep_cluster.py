@@ -43,6 +43,7 @@ def client_for(scheduler=None, workers: int = 2):
                            silence_logs=logging.ERROR)
     try:
         with Client(cluster) as client:
+            client.wait_for_workers(workers)   # so that every one is warmed before tasks
             yield client
     finally:
         cluster.close()
