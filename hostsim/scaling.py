@@ -16,6 +16,7 @@ the default scenarios attached, computed once per configuration.
 """
 from __future__ import annotations
 
+from collections import OrderedDict
 from dataclasses import replace
 
 import numpy as np
@@ -30,7 +31,10 @@ __all__ = ["DEFAULT_PAYLOADS", "scenario_configs", "log_ranges", "ranged_program
 #: The paper's experiment with its 2-kg load and without it.
 DEFAULT_PAYLOADS = (2.0, 0.0)
 _REFERENCE = "float64"
-_CACHE: dict = {}
+# ranges per configuration, the most recently used kept: a sweep of fixed-point runs over
+# many boards would otherwise keep every one
+_CACHE: OrderedDict = OrderedDict()
+CACHE_KEPT = 16
 
 
 def scenario_configs(cfg, extra=()) -> list:
@@ -77,6 +81,9 @@ def ranged_program(cfg, unit, program):
     if key not in _CACHE:
         p, max_abs, _ = log_ranges(scenario_configs(cfg))
         _CACHE[key] = (fingerprint(p), max_abs, {})
+        while len(_CACHE) > CACHE_KEPT:
+            _CACHE.popitem(last=False)
+    _CACHE.move_to_end(key)
     fp, max_abs, made = _CACHE[key]
     hit = made.get(id(program))
     if hit is not None and hit[0] is program:   # the same object each run: a format's
