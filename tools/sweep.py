@@ -22,7 +22,7 @@ from tools import sweep_table as tables
 from tools.sweep_run import failed, run_batch
 from tools.sweep_spec import Study, field_default, load_spec
 
-__all__ = ["run_sweep", "batches", "add_args", "main", "MAX_WORKERS", "MAX_BATCH"]
+__all__ = ["run_sweep", "batches", "add_args", "report_line", "main", "MAX_WORKERS", "MAX_BATCH"]
 
 MAX_WORKERS = 256
 MAX_BATCH = 10_000

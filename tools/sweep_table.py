@@ -106,7 +106,8 @@ def write_meta(out_dir, study) -> None:
     path = os.path.join(out_dir, META)
     with open(path + ".tmp", "w") as f:
         json.dump({"name": study.name, "spec": study.doc, "scales": study.scales,
-                   "columns": list(study.columns), "runs": len(study.runs)}, f, indent=1)
+                   "columns": list(study.columns), "runs": len(study.runs)}, f, indent=1,
+                  default=str)          # TOML dates as text
     os.replace(path + ".tmp", path)
 
 
