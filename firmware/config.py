@@ -5,14 +5,15 @@ Everything a user may change is here, validated at the door: a bad value raises
 """
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, fields, replace
 
-from emulator.errors import positive, require
+from emulator.errors import ConfigError, positive, require, within
 from firmware.trajectory import Trajectory434
 from firmware.validate import finite as _finite
 from firmware.validate import pair as _pair
 
-__all__ = ["FirmwareConfig", "Trajectory434", "SWITCHING_LAWS"]
+__all__ = ["FirmwareConfig", "ModelMismatch", "Trajectory434", "SWITCHING_LAWS",
+           "SCALE_RANGE"]
 
 SWITCHING_LAWS = ("smooth", "sign")
 
@@ -79,3 +80,53 @@ class FirmwareConfig:
         """Eq. 37: β̂_i >= (1 + δ_i/ε_i) |α_i| for the given (α, β, η)."""
         return all(b >= (1.0 + d / e) * abs(a) for b, d, e, a in
                    zip(self.beta_hat, self.delta, self.epsilon, alpha_beta_eta))
+
+
+# A model off by more than a factor of ten is no longer a mismatch study.
+SCALE_RANGE = (0.1, 10.0)
+
+
+@dataclass(frozen=True)
+class ModelMismatch:
+    """The controller's model apart from the plant: a factor on each known constant.
+
+    The firmware's ``h2``, ``h3``, ``l1`` and ``g`` are the plant's nominal values (Table III,
+    Table I's L1, 9.81 m/s²: :class:`FirmwareConfig`'s defaults are
+    :class:`hostsim.arm_params.ArmParams`'s); the run's controller computes with each times its
+    scale (``h2_scale = 1.1``: the controller believes the back-EMF term 10 % larger than the
+    plant's; both joints alike).  All 1 (default): the firmware as given, untouched.  Ranges:
+    :data:`SCALE_RANGE`.
+    """
+    h2_scale: float = 1.0
+    h3_scale: float = 1.0
+    l1_scale: float = 1.0
+    g_scale: float = 1.0
+
+    def __post_init__(self):
+        for f in fields(self):
+            object.__setattr__(self, f.name, within(f"model.{f.name}", getattr(self, f.name),
+                                                    *SCALE_RANGE))
+
+    def scales(self) -> dict:
+        """``{constant: scale}`` for every constant (what a run's metadata records)."""
+        return {f.name[:-len("_scale")]: getattr(self, f.name) for f in fields(self)}
+
+    def applied_to(self, firmware):
+        """``firmware`` with its model constants scaled (itself when every scale is 1).
+
+        A constant scaled away from 1 must be one of the firmware's dataclass fields (a
+        :class:`ConfigError` names the scale otherwise); pairs are scaled per joint.
+        """
+        changed = {name: k for name, k in self.scales().items() if k != 1.0}
+        if not changed:
+            return firmware
+        have = {f.name for f in fields(firmware)} if hasattr(firmware, "__dataclass_fields__") else set()
+        values = {}
+        for name, k in changed.items():
+            if name not in have:
+                raise ConfigError(f"model.{name}_scale", f"1 (firmware "
+                                  f"{getattr(firmware, 'name', firmware)!s} has no {name})", k)
+            value = getattr(firmware, name)
+            values[name] = (tuple(k * x for x in value) if isinstance(value, tuple)
+                            else k * value)
+        return replace(firmware, **values)

@@ -14,8 +14,9 @@ from emulator.errors import ConfigError, nonnegative, positive, require
 from emulator import formats
 from emulator.firmware_api import is_firmware
 from emulator.peripherals import PERIOD_S_RANGE, BoardConfig
-from firmware.config import FirmwareConfig
+from firmware.config import FirmwareConfig, ModelMismatch
 from hostsim.arm_params import ArmParams, gravity_coefficients_k
+from hostsim.drive import DriveParams
 
 __all__ = ["Scenario", "Config", "DEFAULT_ARITH", "holding_payload_kg", "PROBE_COLUMNS",
            "TRACE_BYTES_PER_SAMPLE", "TRACE_LIMIT_BYTES", "ADDRESS_SPACE_BYTES",
@@ -122,19 +123,30 @@ class Config:
 
     ``firmware``: any firmware (emulator.firmware_api); the default is the paper's
     sliding-mode law with Table IV (:class:`firmware.config.FirmwareConfig`).
+    ``drive``: the drives' electrics (:class:`hostsim.drive.DriveParams`, off by default);
+    ``model``: the controller's model constants apart from the plant's
+    (:class:`firmware.config.ModelMismatch`, none by default).
     """
     arm: ArmParams = field(default_factory=ArmParams)
     board: BoardConfig = field(default_factory=BoardConfig)
     firmware: FirmwareConfig = field(default_factory=FirmwareConfig)
     scenario: Scenario = field(default_factory=Scenario)
+    drive: DriveParams = field(default_factory=DriveParams)
+    model: ModelMismatch = field(default_factory=ModelMismatch)
 
     def __post_init__(self):
-        for name, kind in (("arm", ArmParams), ("board", BoardConfig), ("scenario", Scenario)):
+        for name, kind in (("arm", ArmParams), ("board", BoardConfig), ("scenario", Scenario),
+                           ("drive", DriveParams), ("model", ModelMismatch)):
             require(isinstance(getattr(self, name), kind), name, f"a {kind.__name__}",
                     type(getattr(self, name)).__name__)
         require(is_firmware(self.firmware), "firmware",
                 "a firmware (emulator.firmware_api: name, home, trace(fw, board))",
                 type(self.firmware).__name__)
+        self.model.applied_to(self.firmware)     # a scaled constant the firmware has
+        if self.drive.electrics:
+            require(min(self.arm.h2) > 0, "arm.h2", "two numbers > 0 with the drive electrics "
+                                                    "on (the amplifier gain is Kb N / h2)",
+                    self.arm.h2)
         sc = self.scenario
         limit = holding_payload_kg(self.arm, self.board)
         for name, kg in [("payload_kg", sc.payload_kg)] + [
@@ -165,6 +177,14 @@ class Config:
                 f"at most {most:,} samples ({_size(TRACE_LIMIT_BYTES)} of trace at "
                 f"{TRACE_BYTES_PER_SAMPLE} B a sample); this run would need "
                 f"{self.n_samples():,} samples, {_size(need)}")
+
+    def controller(self):
+        """The firmware the run executes: ``firmware`` with ``model``'s scales applied."""
+        return self.model.applied_to(self.firmware)
+
+    def world(self) -> dict:
+        """Which world the run is in: the drives' electrics and limits, the model's scales."""
+        return dict(self.drive.world(), model_scales=self.model.scales())
 
     def n_samples(self) -> int:
         """Timer ticks in the run: the most samples its trace can hold (overruns take fewer)."""

@@ -58,8 +58,10 @@ def loop_for(fmt, ranges: bool = False, timer=None):
                       f"{key}-timer-{timer.jit_key}")
 
 
-def new_outputs(n_rows: int, n_real_probes: int, n_int_probes: int, word_dtype) -> Outputs:
-    return Outputs(np.zeros(n_rows), np.zeros(n_rows, np.int64), np.zeros((n_rows, 4)),
+def new_outputs(n_rows: int, n_real_probes: int, n_int_probes: int, word_dtype,
+                n_state: int = 4) -> Outputs:
+    """Empty rows; ``n_state``: the plant state's length (6 with the drive electrics)."""
+    return Outputs(np.zeros(n_rows), np.zeros(n_rows, np.int64), np.zeros((n_rows, n_state)),
                    np.zeros((n_rows, 2), np.int64), np.zeros((n_rows, 2), np.int64),
                    np.zeros(n_rows, np.int64), np.zeros((n_rows, n_real_probes), word_dtype),
                    np.zeros((n_rows, n_int_probes), np.int64))

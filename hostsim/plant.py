@@ -21,6 +21,11 @@ h = 1 ms).
 
 The kernels take ``p = ArmParams.as_array()``, ``dist`` a float64 (2, 3) array with rows
 (offset, amplitude, omega) per joint, and the state ``x = [q1, q2, q1', q2']``.
+
+With the drive electrics on (hostsim.drive) the state carries the two armature currents,
+``x = [q1, q2, q1', q2', i1, i2]``, and ``p`` the drive block (``hostsim.drive.plant_vector``);
+the drive torque is then ``Kt N i`` instead of ``(v - h2 q') / h3``.  The state's length
+selects the model, so the four-entry plant computes exactly what it did before.
 """
 
 import math
@@ -34,6 +39,7 @@ from hostsim.arm_params import (
     P_FC, P_FV, P_H1, P_H2, P_H3, ArmParams, gravity_coefficients_k, rigid_body_k,
     rigid_body_parameters,
 )
+from hostsim.drive import D_GAIN, D_IMAX, D_KE, D_KT, D_L, D_R, D_VMAX, N_STATE_ELECTRIC
 
 __all__ = [
     "ArmParams", "rigid_body_parameters", "TwoLinkArm", "no_disturbance",
@@ -138,15 +144,25 @@ def disturbance_k(dist, t, out):
 
 @njit(cache=True)
 def derivatives(p, dist, t, x, v, dx):
-    """Write x' = [q', q''] for state x, volts v held, at time t (Eqs. 21, 43-44)."""
+    """Write x' = [q', q''] for state x, volts v held, at time t (Eqs. 21, 43-44); with
+    the electrics' six-entry state, x' = [q', q'', i'] (hostsim.drive)."""
     q1, q2, qd1, qd2 = x[0], x[1], x[2], x[3]
     d11, d12, d22 = _mass_entries(p, q2)
     b11, b12, b21, b22 = _coriolis_entries(p, q2, qd1, qd2)
     g1, g2 = _gravity_entries(p, q1, q2)
-    # Right-hand side: drive torque at zero drive acceleration, minus the link's own terms.
-    r1 = ((v[0] - p[P_H2] * qd1) / p[P_H3] - (b11 * qd1 + b12 * qd2) - g1
+    # Drive torque at zero drive acceleration: Eqs. 43-44, or the armature current's.
+    if x.shape[0] == N_STATE_ELECTRIC:
+        tau1 = p[D_KT] * x[4]
+        tau2 = p[D_KT + 1] * x[5]
+        dx[4] = _current_rate(p, 0, x[4], v[0], qd1)
+        dx[5] = _current_rate(p, 1, x[5], v[1], qd2)
+    else:
+        tau1 = (v[0] - p[P_H2] * qd1) / p[P_H3]
+        tau2 = (v[1] - p[P_H2 + 1] * qd2) / p[P_H3 + 1]
+    # Right-hand side: the drive torque minus the link's own terms.
+    r1 = (tau1 - (b11 * qd1 + b12 * qd2) - g1
           - _friction(p, 0, qd1) - _disturbance(dist, 0, t))
-    r2 = ((v[1] - p[P_H2 + 1] * qd2) / p[P_H3 + 1] - (b21 * qd1 + b22 * qd2) - g2
+    r2 = (tau2 - (b21 * qd1 + b22 * qd2) - g2
           - _friction(p, 1, qd2) - _disturbance(dist, 1, t))
     # The drive inertia h1/h3 adds to the diagonal; solve the 2x2 system by Cramer's rule.
     m11 = d11 + p[P_H1] / p[P_H3]
@@ -159,31 +175,51 @@ def derivatives(p, dist, t, x, v, dx):
 
 
 @njit(cache=True)
+def _current_rate(p, i, current, v, qd):
+    """di/dt of joint i's armature: ``(V_a - R i - Ke q') / L`` with the amplifier's output
+    ``V_a = clip(gain v, +-amp_volts)``; zero at the current limit when it would push past it
+    (the amplifier's current loop holds the limit)."""
+    vmax = p[D_VMAX]
+    va = min(max(p[D_GAIN + i] * v, -vmax), vmax)
+    rate = (va - p[D_R + i] * current - p[D_KE + i] * qd) / p[D_L + i]
+    imax = p[D_IMAX]
+    if (current >= imax and rate > 0.0) or (current <= -imax and rate < 0.0):
+        return 0.0
+    return rate
+
+
+@njit(cache=True)
 def rk4_advance(p, dist, x, v, t0, t1, n):
     """Advance x in place from t0 to t1 by n classical RK4 steps of (t1 - t0) / n, v held.
 
     Step k starts at ``t0 + k h`` (computed, not accumulated, so a run's times do not drift).
+    With the electrics' six-entry state the currents are held within the current limit after
+    every step (RK4's stages may overshoot the limit's corner by a little).
     """
     h = (t1 - t0) / n
-    k1 = np.empty(4)
-    k2 = np.empty(4)
-    k3 = np.empty(4)
-    k4 = np.empty(4)
-    xs = np.empty(4)
+    m = x.shape[0]
+    k1 = np.empty(m)
+    k2 = np.empty(m)
+    k3 = np.empty(m)
+    k4 = np.empty(m)
+    xs = np.empty(m)
     for k in range(n):
         t = t0 + k * h
         derivatives(p, dist, t, x, v, k1)
-        for j in range(4):
+        for j in range(m):
             xs[j] = x[j] + 0.5 * h * k1[j]
         derivatives(p, dist, t + 0.5 * h, xs, v, k2)
-        for j in range(4):
+        for j in range(m):
             xs[j] = x[j] + 0.5 * h * k2[j]
         derivatives(p, dist, t + 0.5 * h, xs, v, k3)
-        for j in range(4):
+        for j in range(m):
             xs[j] = x[j] + h * k3[j]
         derivatives(p, dist, t + h, xs, v, k4)
-        for j in range(4):
+        for j in range(m):
             x[j] += (h / 6.0) * (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j])
+        if m == N_STATE_ELECTRIC:
+            for j in range(4, 6):
+                x[j] = min(max(x[j], -p[D_IMAX]), p[D_IMAX])
 
 
 # --- public API ---------------------------------------------------------------------------

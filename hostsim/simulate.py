@@ -12,7 +12,9 @@ from emulator.errors import ConfigError
 from emulator.executor import machine
 from emulator.firmware_api import TRACKING_PROBES, build
 from hostsim import loop, scaling
+from firmware.config import ModelMismatch
 from hostsim.config import Config, Scenario
+from hostsim.drive import N_STATE_ELECTRIC, plant_vector
 from hostsim.stepsize import numerical_instability, stable_substeps
 from hostsim.trace import OpCycles, Trace
 
@@ -33,7 +35,8 @@ def _plant_phases(cfg: Config):
     sc, T = cfg.scenario, cfg.board.period_s
     kgs = [sc.payload_kg] + [kg for _, kg in sc.payload_changes]
     ticks = [0] + [int(np.ceil(t / T - 1e-9)) for t, _ in sc.payload_changes]
-    plants = np.array([cfg.arm.with_payload(kg).as_array() for kg in kgs])
+    plants = np.array([plant_vector(cfg.arm.with_payload(kg), cfg.drive, cfg.board.gear)
+                       for kg in kgs])
     return plants, np.array(ticks, np.int64)
 
 
@@ -84,6 +87,9 @@ def simulate(config: Config | None = None, *, firmware=None, log_ranges: bool = 
         plant diverges, and keeps the samples up to then.
     """
     cfg = _config(config, firmware, scenario)
+    world_meta = cfg.world()
+    if cfg.model != ModelMismatch():          # the controller's model apart from the plant
+        cfg = replace(cfg, firmware=cfg.controller(), model=ModelMismatch())
     sc, board = cfg.scenario, cfg.board
     unit = formats.get(sc.arith)
     timer = _timer(cfg, delay_of, delay_s)
@@ -103,9 +109,11 @@ def simulate(config: Config | None = None, *, firmware=None, log_ranges: bool = 
                             np.int64(board.budget_cycles), float(board.clock_hz),
                             np.int64(substeps))
     n_ticks = cfg.n_samples()
-    out = loop.new_outputs(n_ticks, len(real_names), len(int_names), unit.word_dtype)
-    state = loop.new_state([home[0] + sc.initial_offset[0], home[1] + sc.initial_offset[1],
-                            0.0, 0.0], [0.0, 0.0])             # power-up: 0 V until the first write
+    x0 = [home[0] + sc.initial_offset[0], home[1] + sc.initial_offset[1], 0.0, 0.0]
+    if cfg.drive.electrics:
+        x0 += [0.0, 0.0]                                       # the armature currents
+    out = loop.new_outputs(n_ticks, len(real_names), len(int_names), unit.word_dtype, len(x0))
+    state = loop.new_state(x0, [0.0, 0.0])             # power-up: 0 V until the first write
     rec = loop.MachineRec(m.table, m.code, m.rw, m.iv, m.inline_cost, m.acc)
     kernel = loop.loop_for(unit, log_ranges, timer[0] if timer[1] is not None else None)
     mode = (kernel.DELAY_OF if timer[1] is not None else
@@ -132,6 +140,7 @@ def simulate(config: Config | None = None, *, firmware=None, log_ranges: bool = 
                 substeps)
     tr.meta["delay_of"] = timer[0].name if timer[1] is not None else None
     tr.meta["delay_s"] = None if delay_s is None else float(delay_s)
+    tr.meta["world"] = world_meta
     return tr
 
 
@@ -178,7 +187,13 @@ def _substeps(cfg) -> int:
     """RK4 substeps per period: the user's, raised to what the plant's fastest pole needs
     (hostsim.stepsize), so a stiff plant is never integrated past RK4's stability limit."""
     return max(cfg.scenario.substeps,
-               stable_substeps(cfg.arm, cfg.board.period_s, _payloads(cfg)))
+               stable_substeps(cfg.arm, cfg.board.period_s, _payloads(cfg),
+                               **_electrics(cfg)))
+
+
+def _electrics(cfg) -> dict:
+    """The stepsize keywords for the drives' electrics (none when they are off)."""
+    return {"drive": cfg.drive, "gear": cfg.board.gear} if cfg.drive.electrics else {}
 
 
 def _trace(cfg, unit, prog, m, out, state, n, status, real_names, int_names, log_ranges,
@@ -199,7 +214,8 @@ def _trace(cfg, unit, prog, m, out, state, n, status, real_names, int_names, log
         text = (f"plant diverged at t = {t_next:.3f} s (after sample {n - 1} at t = "
                 f"{t_last:.3f} s); last finite state, at that sample: q = ({x[0]:.4g}, "
                 f"{x[1]:.4g}) rad, q' = ({x[2]:.4g}, {x[3]:.4g}) rad/s")
-        numerical = numerical_instability(cfg.arm, board.period_s, substeps, _payloads(cfg))
+        numerical = numerical_instability(cfg.arm, board.period_s, substeps, _payloads(cfg),
+                                          **_electrics(cfg))
         if numerical:
             text += f"; {numerical}"
     codes = out.codes[:n]
@@ -208,7 +224,8 @@ def _trace(cfg, unit, prog, m, out, state, n, status, real_names, int_names, log
         prog = prog.with_ranges(m.acc.real_lo, m.acc.real_hi, m.acc.int_lo, m.acc.int_hi)
     acc = m.acc
     return Trace(
-        t=out.t[:n], ticks=out.ticks[:n], q=q, qdot=out.x[:n, 2:], qd=qd, error=q - qd,
+        t=out.t[:n], ticks=out.ticks[:n], q=q, qdot=out.x[:n, 2:4], qd=qd, error=q - qd,
+        current=out.x[:n, 4:] if out.x.shape[1] == N_STATE_ELECTRIC else None,
         counts=out.counts[:n], codes=codes, volts=volts, cycles=out.cycles[:n], probes=probes,
         program=prog, op_cycles=OpCycles(acc.op_sum, acc.op_min, acc.op_max, n),
         op_flags=acc.op_flags, final_state=state.x.copy(), overruns=int(state.counters[2]),

@@ -21,6 +21,12 @@ of ``h2/h3`` at 10 rad/s for Table I/III) and the configuration-dependent inerti
 held voltage; tests/test_stepsize.py holds the full numerical linearisation inside it.
 Coulomb friction (``sgn q'``) has no linearisation; fixed-step RK4 over it chatters by a
 bounded amount (hostsim/plant.py), it does not diverge.
+
+With the drive electrics on (hostsim.drive) the block is ``(q', i)``: ``M q'' = Kt_j i -
+viscous q'``, ``L i' = -Ke q' - R i``.  Its poles are computed (numpy) on a grid of cos q2
+from -1 to 1, and their largest modulus, near 1 / tau_e, takes the place of ``lambda``: the
+poles may be complex, and RK4's stability region holds the left half-disc of radius
+``RK4_REAL_LIMIT / SAFETY`` (tests/test_drive.py checks it on the disc's boundary).
 """
 from __future__ import annotations
 
@@ -54,7 +60,28 @@ def _payloads(params: ArmParams, payloads_kg) -> list:
     return [params.with_payload(kg) for kg in kgs]
 
 
-def fastest_pole(params: ArmParams, payloads_kg=None) -> float:
+def _electric_fastest(params: ArmParams, payloads_kg, drive, gear) -> float:
+    """The largest pole modulus of the (q', i) block with the drive electrics (module doc)."""
+    from hostsim.drive import derived
+    fastest = 0.0
+    for pr in _payloads(params, payloads_kg):
+        alpha, beta, eta = rigid_body_parameters(pr)
+        d = derived(pr, drive, gear)
+        for cos_q2 in np.linspace(-1.0, 1.0, 9):
+            m = np.array([[alpha + beta + 2.0 * eta * cos_q2 + pr.h1[0] / pr.h3[0],
+                           beta + eta * cos_q2],
+                          [beta + eta * cos_q2, beta + pr.h1[1] / pr.h3[1]]])
+            m_inv = np.linalg.inv(m)
+            a = np.zeros((4, 4))
+            a[:2, :2] = -m_inv @ np.diag(pr.viscous)
+            a[:2, 2:] = m_inv @ np.diag(d["kt_joint"])
+            a[2:, :2] = -np.diag(d["ke_joint"] / d["L"])
+            a[2:, 2:] = -np.diag(d["R"] / d["L"])
+            fastest = max(fastest, float(np.max(np.abs(np.linalg.eigvals(a)))))
+    return fastest
+
+
+def fastest_pole(params: ArmParams, payloads_kg=None, drive=None, gear=None) -> float:
     """The largest ``lambda`` (1/s) of the drives' pole pair, over all arm configurations.
 
     Parameters
@@ -64,6 +91,10 @@ def fastest_pole(params: ArmParams, payloads_kg=None) -> float:
     payloads_kg : sequence of float, optional
         Tip masses to take the maximum over (the payloads a run goes through);
         default ``params.payload_kg``.
+    drive : hostsim.drive.DriveParams, optional
+        With the electrics on: the poles of the (q', i) block instead (module docstring).
+    gear : float, optional
+        The harmonic drive's ratio (``BoardConfig.gear``), with ``drive``.
 
     Returns
     -------
@@ -72,6 +103,8 @@ def fastest_pole(params: ArmParams, payloads_kg=None) -> float:
         (module docstring); 0 when the drives have no damping at all.
     """
     _check_params(params)
+    if drive is not None and drive.electrics:
+        return _electric_fastest(params, payloads_kg, drive, gear)
     fastest = 0.0
     for pr in _payloads(params, payloads_kg):
         alpha, beta, eta = rigid_body_parameters(pr)
@@ -88,7 +121,8 @@ def fastest_pole(params: ArmParams, payloads_kg=None) -> float:
     return fastest
 
 
-def stable_substeps(params: ArmParams, period_s: float, payloads_kg=None) -> int:
+def stable_substeps(params: ArmParams, period_s: float, payloads_kg=None, drive=None,
+                    gear=None) -> int:
     """RK4 steps per sample period that keep the plant's fastest pole stable with margin.
 
     Parameters
@@ -100,6 +134,8 @@ def stable_substeps(params: ArmParams, period_s: float, payloads_kg=None) -> int
         ``period_s / substeps`` (it splits the period at the D/A write).
     payloads_kg : sequence of float, optional
         Every payload the run carries (initial and changes); default ``params.payload_kg``.
+    drive, gear : optional
+        The drives' electrics and the gear, as for :func:`fastest_pole`.
 
     Returns
     -------
@@ -108,16 +144,17 @@ def stable_substeps(params: ArmParams, period_s: float, payloads_kg=None) -> int
         Table I/III with 15 ms: 1 (so ``max(8, n)`` leaves the default runs unchanged).
     """
     period_s = positive("period_s", period_s)
-    lam = fastest_pole(params, payloads_kg)
+    lam = fastest_pole(params, payloads_kg, drive, gear)
     return max(1, math.ceil(lam * period_s * SAFETY / RK4_REAL_LIMIT - 1e-12))
 
 
-def step_margin(params: ArmParams, period_s: float, substeps: int, payloads_kg=None) -> float:
+def step_margin(params: ArmParams, period_s: float, substeps: int, payloads_kg=None,
+                drive=None, gear=None) -> float:
     """``lambda h / RK4_REAL_LIMIT`` for ``h = period_s / substeps``: above 1, RK4 diverges.
 
     Parameters
     ----------
-    params, period_s, payloads_kg
+    params, period_s, payloads_kg, drive, gear
         As for :func:`stable_substeps`.
     substeps : int
         RK4 steps per period.
@@ -130,11 +167,12 @@ def step_margin(params: ArmParams, period_s: float, substeps: int, payloads_kg=N
     period_s = positive("period_s", period_s)
     require(isinstance(substeps, (int, np.integer)) and not isinstance(substeps, bool)
             and substeps >= 1, "substeps", "an integer >= 1", substeps)
-    return fastest_pole(params, payloads_kg) * period_s / int(substeps) / RK4_REAL_LIMIT
+    return (fastest_pole(params, payloads_kg, drive, gear) * period_s / int(substeps)
+            / RK4_REAL_LIMIT)
 
 
 def numerical_instability(params: ArmParams, period_s: float, substeps: int,
-                          payloads_kg=None) -> str | None:
+                          payloads_kg=None, drive=None, gear=None) -> str | None:
     """Why a diverged run is the integrator's fault, or None if the step was stable.
 
     A cheap verdict from the model, no re-run: with ``lambda h`` beyond RK4's limit the
@@ -142,7 +180,7 @@ def numerical_instability(params: ArmParams, period_s: float, substeps: int,
 
     Parameters
     ----------
-    params, period_s, substeps, payloads_kg
+    params, period_s, substeps, payloads_kg, drive, gear
         As for :func:`step_margin`.
 
     Returns
@@ -151,11 +189,11 @@ def numerical_instability(params: ArmParams, period_s: float, substeps: int,
         One line naming the step, the limit and the substeps to set; None when the step
         is within RK4's limit (a divergence then comes from the loop, not from RK4).
     """
-    margin = step_margin(params, period_s, substeps, payloads_kg)
+    margin = step_margin(params, period_s, substeps, payloads_kg, drive, gear)
     if margin <= 1.0:
         return None
-    need = stable_substeps(params, period_s, payloads_kg)
-    lam = fastest_pole(params, payloads_kg)
+    need = stable_substeps(params, period_s, payloads_kg, drive, gear)
+    lam = fastest_pole(params, payloads_kg, drive, gear)
     return (f"numerical: RK4 step {period_s / substeps * 1e3:.3g} ms against the plant's "
             f"fastest pole {lam:.4g}/s is {margin:.2f}x its stability limit "
             f"({RK4_REAL_LIMIT:.3f}); set substeps to at least {need}")

@@ -48,7 +48,8 @@ class Trace:
     operation; ``op_flags``: its exception events per (operation, flag of
     :data:`emulator.formats.unit.FLAGS`); ``status`` is "ok" or says why the run
     stopped; ``final_state``: the plant state after the last sample (the last
-    finite one when the plant diverged).
+    finite one when the plant diverged); ``current``: the armature currents (A) at each
+    sample when the drive electrics were on (hostsim.drive), else None.
     """
     t: np.ndarray
     ticks: np.ndarray
@@ -68,6 +69,7 @@ class Trace:
     overruns: int = 0
     status: str = "ok"
     meta: dict = field(default_factory=dict)
+    current: np.ndarray | None = None
 
     @property
     def steps(self) -> int:
@@ -139,6 +141,8 @@ class Trace:
             arrays["op_flags"] = self.op_flags
         if self.final_state is not None:
             arrays["final_state"] = self.final_state
+        if self.current is not None:
+            arrays["current"] = self.current
         np.savez(path, meta=np.array(json.dumps(meta, sort_keys=True)), **arrays)
 
     @classmethod
@@ -155,7 +159,7 @@ class Trace:
         return cls(**{k: arrays[k] for k in ARRAYS}, probes=probes, program=program,
                    op_cycles=op_cycles, op_flags=arrays.get("op_flags"),
                    final_state=arrays.get("final_state"), overruns=meta.pop("overruns"),
-                   status=meta.pop("status"), meta=meta)
+                   status=meta.pop("status"), meta=meta, current=arrays.get("current"))
 
     # -- figures -----------------------------------------------------------------
     def summary(self, transient_s: float | None = None) -> dict:
@@ -197,4 +201,5 @@ class Trace:
             "exceptions": self.exceptions(),
             "overflows": self.exceptions()["overflow"],
             "overflows_by_value": self.events_by_value("overflow"),
+            "world": self.meta.get("world"),
         }

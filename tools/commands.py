@@ -44,7 +44,23 @@ def _summary_report(summary) -> Report:
               Table("exception events of the number format (counted per operation)",
                     list(summary["exceptions"]), [list(summary["exceptions"].values())])]
     notes = [] if summary["status"] == "ok" else [f"STOPPED: {summary['status']}"]
+    notes += _world_notes(summary.get("world"))
     return Report(title, summary, tables, notes)
+
+
+def _world_notes(world) -> list:
+    """One line for a world that is not the default one (drive electrics, model mismatch)."""
+    if not world:
+        return []
+    parts = []
+    if world["electrics"]:
+        parts.append(f"drive electrics on (L/R {world['tau_e_s'] * 1e3:g} ms, amplifier "
+                     f"±{world['amp_volts']:g} V, ±{world['current_limit_a']:.3g} A)")
+    scaled = {k: v for k, v in world["model_scales"].items() if v != 1.0}
+    if scaled:
+        parts.append("the controller's model: " + ", ".join(f"{k} × {v:g}" for k, v in
+                                                           scaled.items()))
+    return ["world: " + "; ".join(parts)] if parts else []
 
 
 def _write_outputs(trace, out_dir) -> list:

@@ -17,12 +17,13 @@ from dataclasses import replace
 from emulator import formats
 from emulator.errors import ConfigError, within
 from emulator.peripherals import BoardConfig
-from firmware.config import SWITCHING_LAWS, FirmwareConfig, Trajectory434
+from firmware.config import SWITCHING_LAWS, FirmwareConfig, ModelMismatch, Trajectory434
 from hostsim.arm_params import ArmParams
 from hostsim.config import DEFAULT_ARITH, Config, Scenario
+from hostsim.drive import DriveParams
 
 __all__ = ["OneLineParser", "add_arith_arg", "add_payload_args", "add_scenario_args", "add_board_args",
-           "add_firmware_args", "add_config_args", "add_delay_args", "delay_from_args", "refuse",
+           "add_firmware_args", "add_world_args", "world_from_args", "add_config_args", "add_delay_args", "delay_from_args", "refuse",
            "config_from_args",
            "join_negative_values", "option_name", "for_the_command_line", "FIRMWARE_RANGES"]
 
@@ -192,6 +193,48 @@ def add_firmware_args(p):
                    help="4-3-4 segment durations (s)")
 
 
+_WORLD_OPTIONS = {"current_limit_a": "--current-limit", "amp_volts": "--amp-volts",
+                  "tau_e_s": "--tau-e", "electrics": "--electrics"}
+_WORLD_OPTIONS.update({f"model.{f}_scale": f"--model-{f}-scale" for f in ("h2", "h3", "l1", "g")})
+_OPTIONS.update(_WORLD_OPTIONS)
+
+
+def add_world_args(p):
+    """The world the controller meets: the drives' electrics, and its model apart from the plant."""
+    w = p.add_argument_group("world (drive electrics, Table II; the controller's model)")
+    w.add_argument("--electrics", action="store_true",
+                   help="armature current as a first-order lag (L/R of Table II) with the "
+                        "amplifier's voltage and current limits (hostsim.drive)")
+    w.add_argument("--tau-e", type=float, metavar="S",
+                   help=f"armature L/R with --electrics (default {DriveParams.tau_e_s:g} s)")
+    w.add_argument("--amp-volts", type=float, metavar="V",
+                   help=f"amplifier output limit with --electrics (default the rated "
+                        f"{DriveParams.amp_volts:g} V)")
+    w.add_argument("--current-limit", type=float, metavar="A",
+                   help=f"amplifier current limit with --electrics (default "
+                        f"{DriveParams.current_limit_a:.3g} A, Table II's stall current at "
+                        f"rated voltage)")
+    for name in ("h2", "h3", "l1", "g"):
+        w.add_argument(f"--model-{name}-scale", type=float, default=1.0, metavar="S",
+                       help=f"the controller's {name} is S times the plant's (default 1)")
+
+
+def world_from_args(args) -> dict:
+    """``{"drive": DriveParams, "model": ModelMismatch}`` of :func:`add_world_args` (empty
+    when the command does not offer the group)."""
+    if not hasattr(args, "electrics"):
+        return {}
+    limits = {"tau_e_s": args.tau_e, "amp_volts": args.amp_volts,
+              "current_limit_a": args.current_limit}
+    given = {k: v for k, v in limits.items() if v is not None}
+    if given and not args.electrics:
+        raise ConfigError(_WORLD_OPTIONS[next(iter(given))], "given with --electrics (it sets "
+                          "the drive electrics, off without it)", next(iter(given.values())))
+    model = ModelMismatch(**{f"{n}_scale": getattr(args, f"model_{n}_scale")
+                             for n in ("h2", "h3", "l1", "g")})
+    return {"drive": DriveParams(electrics=args.electrics, **given), "model": model}
+
+
 def add_delay_args(p):
     """``--delay-of FORMAT`` / ``--delay-s S``: the computation delay apart from the arithmetic."""
     g = p.add_argument_group("computation delay (arithmetic apart from time)")
@@ -224,6 +267,7 @@ def add_config_args(p, arith_default=DEFAULT_ARITH, duration=True, *, arith=True
     add_scenario_args(p, duration)
     add_board_args(p)
     add_firmware_args(p)
+    add_world_args(p)
 
 
 def _firmware_in_range(args) -> None:
@@ -292,8 +336,9 @@ def config_from_args(args) -> Config:
         firmware = _chosen_firmware(opt("firmware", "smc"), firmware)
         if opt("costs", None):
             _use_costs(args.costs)
+        world = world_from_args(args)
     except (TypeError, ValueError) as exc:
         if isinstance(exc, ConfigError):
             raise
         raise ConfigError("option", "well-formed numbers", str(exc)) from None
-    return Config(arm=ArmParams(), board=board, firmware=firmware, scenario=scenario)
+    return Config(arm=ArmParams(), board=board, firmware=firmware, scenario=scenario, **world)
