@@ -44,7 +44,7 @@ from hostsim.drive import D_GAIN, D_IMAX, D_KE, D_KT, D_L, D_R, D_VMAX, N_STATE_
 __all__ = [
     "ArmParams", "rigid_body_parameters", "TwoLinkArm", "no_disturbance",
     "mass_matrix_k", "coriolis_k", "gravity_k", "friction_k", "disturbance_k",
-    "derivatives", "rk4_advance",
+    "derivatives", "derivatives_electric", "rk4_advance",
 ]
 
 
@@ -143,22 +143,12 @@ def disturbance_k(dist, t, out):
 # --- the plant ----------------------------------------------------------------------------
 
 @njit(cache=True)
-def derivatives(p, dist, t, x, v, dx):
-    """Write x' = [q', q''] for state x, volts v held, at time t (Eqs. 21, 43-44); with
-    the electrics' six-entry state, x' = [q', q'', i'] (hostsim.drive)."""
+def _link_accelerations(p, dist, t, x, tau1, tau2, dx):
+    """Write [q', q''] into dx[:4] for the drive torques tau at zero drive acceleration."""
     q1, q2, qd1, qd2 = x[0], x[1], x[2], x[3]
     d11, d12, d22 = _mass_entries(p, q2)
     b11, b12, b21, b22 = _coriolis_entries(p, q2, qd1, qd2)
     g1, g2 = _gravity_entries(p, q1, q2)
-    # Drive torque at zero drive acceleration: Eqs. 43-44, or the armature current's.
-    if x.shape[0] == N_STATE_ELECTRIC:
-        tau1 = p[D_KT] * x[4]
-        tau2 = p[D_KT + 1] * x[5]
-        dx[4] = _current_rate(p, 0, x[4], v[0], qd1)
-        dx[5] = _current_rate(p, 1, x[5], v[1], qd2)
-    else:
-        tau1 = (v[0] - p[P_H2] * qd1) / p[P_H3]
-        tau2 = (v[1] - p[P_H2 + 1] * qd2) / p[P_H3 + 1]
     # Right-hand side: the drive torque minus the link's own terms.
     r1 = (tau1 - (b11 * qd1 + b12 * qd2) - g1
           - _friction(p, 0, qd1) - _disturbance(dist, 0, t))
@@ -172,6 +162,13 @@ def derivatives(p, dist, t, x, v, dx):
     dx[1] = qd2
     dx[2] = (m22 * r1 - d12 * r2) / det
     dx[3] = (m11 * r2 - d12 * r1) / det
+
+
+@njit(cache=True)
+def derivatives(p, dist, t, x, v, dx):
+    """Write x' = [q', q''] for state x, volts v held, at time t (Eqs. 21, 43-44)."""
+    _link_accelerations(p, dist, t, x, (v[0] - p[P_H2] * x[2]) / p[P_H3],
+                        (v[1] - p[P_H2 + 1] * x[3]) / p[P_H3 + 1], dx)
 
 
 @njit(cache=True)
@@ -189,37 +186,77 @@ def _current_rate(p, i, current, v, qd):
 
 
 @njit(cache=True)
+def derivatives_electric(p, dist, t, x, v, dx):
+    """Write x' = [q', q'', i'] for the six-entry state of the drive electrics
+    (hostsim.drive): the drive torque is ``Kt N i``."""
+    dx[4] = _current_rate(p, 0, x[4], v[0], x[2])
+    dx[5] = _current_rate(p, 1, x[5], v[1], x[3])
+    _link_accelerations(p, dist, t, x, p[D_KT] * x[4], p[D_KT + 1] * x[5], dx)
+
+
+@njit(cache=True)
+def _rk4_electric(p, dist, x, v, t0, t1, n):
+    """:func:`rk4_advance` for the six-entry state of the drive electrics; the currents are
+    held within the current limit after every step (RK4's stages may overshoot its corner).
+
+    Its own loop, not a shared one: with the state's length a run-time loop bound, the
+    four-entry plant's loop ran measurably slower (7 % on a 400-s float64 run).
+    """
+    h = (t1 - t0) / n
+    k1 = np.empty(N_STATE_ELECTRIC)
+    k2 = np.empty(N_STATE_ELECTRIC)
+    k3 = np.empty(N_STATE_ELECTRIC)
+    k4 = np.empty(N_STATE_ELECTRIC)
+    xs = np.empty(N_STATE_ELECTRIC)
+    for k in range(n):
+        t = t0 + k * h
+        derivatives_electric(p, dist, t, x, v, k1)
+        for j in range(N_STATE_ELECTRIC):
+            xs[j] = x[j] + 0.5 * h * k1[j]
+        derivatives_electric(p, dist, t + 0.5 * h, xs, v, k2)
+        for j in range(N_STATE_ELECTRIC):
+            xs[j] = x[j] + 0.5 * h * k2[j]
+        derivatives_electric(p, dist, t + 0.5 * h, xs, v, k3)
+        for j in range(N_STATE_ELECTRIC):
+            xs[j] = x[j] + h * k3[j]
+        derivatives_electric(p, dist, t + h, xs, v, k4)
+        for j in range(N_STATE_ELECTRIC):
+            x[j] += (h / 6.0) * (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j])
+        for j in range(4, N_STATE_ELECTRIC):
+            x[j] = min(max(x[j], -p[D_IMAX]), p[D_IMAX])
+
+
+@njit(cache=True)
 def rk4_advance(p, dist, x, v, t0, t1, n):
     """Advance x in place from t0 to t1 by n classical RK4 steps of (t1 - t0) / n, v held.
 
     Step k starts at ``t0 + k h`` (computed, not accumulated, so a run's times do not drift).
-    With the electrics' six-entry state the currents are held within the current limit after
-    every step (RK4's stages may overshoot the limit's corner by a little).
+    The state's length selects the model, once per call: four entries, Eqs. 43-44
+    (:func:`derivatives`); six, the drive electrics (:func:`_rk4_electric`).
     """
+    if x.shape[0] == N_STATE_ELECTRIC:
+        _rk4_electric(p, dist, x, v, t0, t1, n)
+        return
     h = (t1 - t0) / n
-    m = x.shape[0]
-    k1 = np.empty(m)
-    k2 = np.empty(m)
-    k3 = np.empty(m)
-    k4 = np.empty(m)
-    xs = np.empty(m)
+    k1 = np.empty(4)
+    k2 = np.empty(4)
+    k3 = np.empty(4)
+    k4 = np.empty(4)
+    xs = np.empty(4)
     for k in range(n):
         t = t0 + k * h
         derivatives(p, dist, t, x, v, k1)
-        for j in range(m):
+        for j in range(4):
             xs[j] = x[j] + 0.5 * h * k1[j]
         derivatives(p, dist, t + 0.5 * h, xs, v, k2)
-        for j in range(m):
+        for j in range(4):
             xs[j] = x[j] + 0.5 * h * k2[j]
         derivatives(p, dist, t + 0.5 * h, xs, v, k3)
-        for j in range(m):
+        for j in range(4):
             xs[j] = x[j] + h * k3[j]
         derivatives(p, dist, t + h, xs, v, k4)
-        for j in range(m):
+        for j in range(4):
             x[j] += (h / 6.0) * (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j])
-        if m == N_STATE_ELECTRIC:
-            for j in range(4, 6):
-                x[j] = min(max(x[j], -p[D_IMAX]), p[D_IMAX])
 
 
 # --- public API ---------------------------------------------------------------------------

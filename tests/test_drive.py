@@ -11,7 +11,7 @@ from hostsim import drive, stepsize
 from hostsim.arm_params import ArmParams
 from hostsim.config import Config
 from hostsim.drive import DriveParams, derived, plant_vector, table_agreement
-from hostsim.plant import derivatives, rk4_advance
+from hostsim.plant import derivatives, derivatives_electric, rk4_advance
 from hostsim.simulate import simulate
 from hostsim.trace import Trace
 from tools.cli import main
@@ -73,7 +73,7 @@ def test_quasi_steady_current_gives_eqs_43_44():
         i = (d["gain"] * v - d["ke_joint"] * x4[2:]) / d["R"]
         dx4, dx6 = np.empty(4), np.empty(6)
         derivatives(p4, dist, 0.0, x4, v, dx4)
-        derivatives(p6, dist, 0.0, np.concatenate([x4, i]), v, dx6)
+        derivatives_electric(p6, dist, 0.0, np.concatenate([x4, i]), v, dx6)
         np.testing.assert_allclose(dx6[:4], dx4, rtol=1e-10, atol=1e-10)
         np.testing.assert_allclose(dx6[4:], 0.0, atol=1e-9)
 
