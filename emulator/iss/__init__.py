@@ -26,7 +26,7 @@ Harness API
   operand syntax), linked ``.text, .rodata, .data, .bss`` from ``base``.  Returns an
   ``Image`` (``base``, ``data``, ``symbols``, ``sizes``, ``address(name)``,
   ``disassembly``).  Errors: ``ToolchainError`` carrying the assembler/linker message.
-- ``target.Board(image, ram_kib=256, strict=False)``; ``call(target, d=(), a=(),
+- ``target.Board(image, ram_kib=256, strict=False, wait_states=0)``; ``call(target, d=(), a=(),
   stack=(), memory=None, trace=False, max_cycles=2_000_000)`` -> ``CallResult``.
   Each call reloads the image (fresh ``.data``/``.bss``), then stores ``memory``
   ({symbol or address: long}); D/A registers not given are 0, SR = 0x2700.
@@ -35,7 +35,10 @@ Harness API
   model does not know raises ``timing.UnknownInstruction``.  Musashi here has no
   address errors: ``strict=True`` traces data accesses and faults on odd word/long
   addresses (slower).
-- ``timing.decode(read16, pc) -> Timed`` is the timing model on its own;
+- ``wait_states=n``: every bus cycle takes ``n`` clocks more; ``r.reads``/``r.writes``
+  are the call's bus cycles, so ``r.cycles`` = the 0-wait-state clocks + ``n * (reads + writes)``.
+- ``timing.decode(read16, pc) -> Timed`` is the timing model on its own (clocks and the
+  manual's bus cycles ``n(r/w)``: ``t.cost``, ``t.bus(state)``, ``t.clocks(state, wait_states)``);
   ``timing.divu_cycles/divs_cycles/mulu_cycles/muls_cycles`` the data-dependent rules.
 - ``lb1sf68.image()`` builds GCC's soft-float routines rewritten for the 68000 plus
   our conversions and the call wrappers (see that module); ``lb1sf68.Runtime`` calls them.

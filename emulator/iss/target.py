@@ -19,12 +19,20 @@ first instruction.  ``cycles`` is the sum, under :mod:`emulator.iss.timing`, of
 every instruction from that first instruction through the routine's final
 ``RTS`` inclusive; the caller's ``JSR`` is not executed and not counted.
 ``musashi_cycles`` is Musashi's own count of the same instructions.
+
+``Board(image, wait_states=n)`` is a board whose memory answers every bus cycle
+``n`` clocks late (DTACK* delayed): each instruction costs its clocks plus ``n``
+per bus read and write cycle, the manual's ``n(r/w)`` (:mod:`emulator.iss.timing`).
+``CallResult.reads``/``writes`` count the call's bus cycles; Musashi's count
+knows no wait states.
 """
 
 from __future__ import annotations
 
 import dataclasses
 from typing import Mapping, Sequence
+
+from emulator.errors import integer_within
 
 from . import timing
 from .toolchain import INSTALL_MACHINE68K, Image
@@ -35,6 +43,7 @@ FAULT_STUBS = 0x400
 RETURN_STUB = 0x600
 LOW_END = 0x800          # first address an image may use
 _SR_START = 0x2700        # supervisor, interrupts masked, CCR clear
+MAX_WAIT_STATES = 15      # a DTACK* delay of more than 15 clocks is no memory a board would use
 
 _VECTOR_NAMES = {2: "bus error", 3: "address error", 4: "illegal instruction",
                  5: "zero divide", 6: "CHK", 7: "TRAPV", 8: "privilege violation", 9: "trace",
@@ -50,9 +59,11 @@ class CallResult:
     """Registers after the routine returned, and what it cost.
 
     ``d`` and ``a``: D0-D7 and A0-A7 (unsigned 32-bit); ``sr``: the status register
-    (``ccr`` its low byte); ``cycles``: exact clocks by the project's timing model;
-    ``musashi_cycles``: Musashi's count of the same span; ``instructions``: how many
-    ran; ``trace``: (pc, clocks) per instruction when asked for.
+    (``ccr`` its low byte); ``cycles``: exact clocks by the project's timing model,
+    the board's wait states included; ``musashi_cycles``: Musashi's count of the same
+    span (no wait states); ``instructions``: how many ran; ``trace``: (pc, clocks) per
+    instruction when asked for; ``reads``/``writes``: the span's bus read and write
+    cycles (so ``cycles`` = clocks at 0 wait states + ``wait_states * bus_cycles``).
     """
 
     d: tuple[int, ...]
@@ -62,6 +73,14 @@ class CallResult:
     musashi_cycles: int
     instructions: int
     trace: tuple[tuple[int, int], ...] | None = None
+    reads: int = 0
+    writes: int = 0
+    wait_states: int = 0
+
+    @property
+    def bus_cycles(self) -> int:
+        """Bus read plus write cycles of the span."""
+        return self.reads + self.writes
 
     @property
     def ccr(self) -> int:
@@ -135,7 +154,8 @@ class Board:
 
     ``strict``: also fault on word/long accesses at odd addresses (Musashi as built
     by machine68k does not raise 68000 address errors); it traces every data
-    access, so it is slower.  Any number of boards may exist; they take turns on
+    access, so it is slower.  ``wait_states``: clocks the memory adds to every bus
+    cycle (0..15; 0, the default, is the zero-wait-state board of the manual's tables).  Any number of boards may exist; they take turns on
     the process's one machine68k machine (see :meth:`_activate`).
 
     >>> board = Board(image)                      # doctest: +SKIP
@@ -143,7 +163,8 @@ class Board:
     >>> r.d0, r.cycles, r.musashi_cycles          # doctest: +SKIP
     """
 
-    def __init__(self, image: Image, ram_kib: int = 256, strict: bool = False):
+    def __init__(self, image: Image, ram_kib: int = 256, strict: bool = False,
+                 wait_states: int = 0):
         if image.base < LOW_END or image.base % 2:
             raise ValueError(f"image.base: must be an even address >= {LOW_END:#x} "
                              f"(got {image.base:#x})")
@@ -154,6 +175,7 @@ class Board:
         self.image = image
         self.ram_kib = ram_kib
         self.strict = strict
+        self.wait_states = integer_within("wait_states", wait_states, 0, MAX_WAIT_STATES)
         self.stack_top = self.ram_bytes
         self._faulted: list[tuple[int, int]] = []
         self._decoded: dict[int, timing.Timed] = {}
@@ -293,7 +315,8 @@ class Board:
         decoded = self._decoded
         state = self._state
         read16 = mem.r16
-        counts = [0, 0]   # clocks, instructions
+        counts = [0, 0, 0, 0]   # clocks, instructions, bus reads, bus writes
+        ws = self.wait_states
         steps: list[tuple[int, int]] | None = [] if trace else None
         stop = RETURN_STUB
 
@@ -304,8 +327,12 @@ class Board:
             if t is None:
                 t = decoded[pc] = timing.decode(read16, pc)
             c = t.cycles if t.dynamic is None else t.dynamic(state)
+            r, w = (t.reads, t.writes) if t.bus_dynamic is None else t.bus_dynamic(state)
+            c += ws * (r + w)
             counts[0] += c
             counts[1] += 1
+            counts[2] += r
+            counts[3] += w
             if steps is not None:
                 steps.append((pc, c))
 
@@ -337,4 +364,5 @@ class Board:
                           a=tuple(cpu.r_reg(8 + i) & 0xFFFFFFFF for i in range(8)),
                           sr=cpu.r_sr(), cycles=counts[0],
                           musashi_cycles=musashi - self._stub_cycles,
-                          instructions=counts[1], trace=tuple(steps) if trace else None)
+                          instructions=counts[1], trace=tuple(steps) if trace else None,
+                          reads=counts[2], writes=counts[3], wait_states=ws)
