@@ -35,8 +35,8 @@ from emulator.formats.ffp import kernels as K
 from tools import ffp_paths
 from tools.report import FORMATS, Report, Table
 
-__all__ = ["main", "verify", "sources", "case_count", "routine_coverage", "ROUTINES", "TYPICAL",
-           "MAX_SAMPLES"]
+__all__ = ["main", "verify", "sources", "case_count", "routine_coverage", "typical_operands",
+           "ROUTINES", "SYMBOLS", "TYPICAL", "MAX_SAMPLES"]
 
 RUNTIME = Path(__file__).resolve().parents[1] / "firmware" / "runtime" / "ffp"
 ROUTINES = ("add", "sub", "mul", "div", "cmp", "neg", "abs", "i2f", "f2i", "sincos")
@@ -101,6 +101,11 @@ def _typical(routine, rng):
     if routine == "f2i":
         return _word(rng, rng.randint(65, 95)), 0
     return ffp.encode(rng.uniform(-8.0, 8.0)), 0
+
+
+def typical_operands(routine: str, rng: random.Random) -> tuple[int, int]:
+    """One typical operand pair (a, b) of ``routine`` (the distributions of ``TYPICAL``)."""
+    return _typical(routine, rng)
 
 
 def _uniform(routine, rng):

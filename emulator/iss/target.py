@@ -155,8 +155,9 @@ class Board:
     ``strict``: also fault on word/long accesses at odd addresses (Musashi as built
     by machine68k does not raise 68000 address errors); it traces every data
     access, so it is slower.  ``wait_states``: clocks the memory adds to every bus
-    cycle (0..15; 0, the default, is the zero-wait-state board of the manual's tables).  Any number of boards may exist; they take turns on
-    the process's one machine68k machine (see :meth:`_activate`).
+    cycle (0..15; 0, the default, is the zero-wait-state board of the manual's tables).
+    Any number of boards may exist; they take turns on the process's one machine68k
+    machine (see :meth:`_activate`).
 
     >>> board = Board(image)                      # doctest: +SKIP
     >>> r = board.call("__addsf3", stack=[a, b])  # doctest: +SKIP

@@ -194,9 +194,11 @@ def _row(text: str) -> tuple[Cost, ...]:
     return tuple(_c(t) for t in text.split())
 
 
-#                  Dn     An     (An)   (An)+  -(An)  d16(An)  d8(An,Xn) abs.W  abs.L  d16(PC) d8(PC,Xn) #imm
-_EA_BW = _row("0(0/0) 0(0/0) 4(1/0) 4(1/0) 6(1/0)  8(2/0) 10(2/0)   8(2/0) 12(3/0)  8(2/0) 10(2/0)  4(1/0)")
-_EA_L = _row("0(0/0) 0(0/0) 8(2/0) 8(2/0) 10(2/0) 12(3/0) 14(3/0)  12(3/0) 16(4/0) 12(3/0) 14(3/0)  8(2/0)")
+# Dn, An, (An), (An)+, -(An), d16(An), d8(An,Xn), abs.W, abs.L, d16(PC), d8(PC,Xn), #imm
+_EA_BW = _row("0(0/0) 0(0/0) 4(1/0) 4(1/0)  6(1/0)  8(2/0) 10(2/0)  8(2/0) 12(3/0)  8(2/0) 10(2/0) "
+              "4(1/0)")
+_EA_L = _row("0(0/0) 0(0/0) 8(2/0) 8(2/0) 10(2/0) 12(3/0) 14(3/0) 12(3/0) 16(4/0) 12(3/0) 14(3/0) "
+             "8(2/0)")
 _EXT = (0, 0, 0, 0, 0, 1, 1, 1, 2, 1, 1, -1)   # extension words (imm: by size)
 MEMORY_ALTERABLE = frozenset((IND, POSTINC, PREDEC, D16, D8X, ABSW, ABSL))
 DATA_ALTERABLE = MEMORY_ALTERABLE | {DN}
@@ -212,8 +214,10 @@ def _by_ea(modes, text: str) -> dict[int, Cost]:
 # words; -(An) as a destination costs no more than (An)).
 _MOVE_DSTS = (DN, AN, IND, POSTINC, PREDEC, D16, D8X, ABSW, ABSL)
 _MOVE_BASE = _c("4(1/0)")
-_MOVE_DST_BW = _by_ea(_MOVE_DSTS, "0(0/0) 0(0/0) 4(0/1) 4(0/1) 4(0/1) 8(1/1) 10(1/1) 8(1/1) 12(2/1)")
-_MOVE_DST_L = _by_ea(_MOVE_DSTS, "0(0/0) 0(0/0) 8(0/2) 8(0/2) 8(0/2) 12(1/2) 14(1/2) 12(1/2) 16(2/2)")
+_MOVE_DST_BW = _by_ea(_MOVE_DSTS,
+                     "0(0/0) 0(0/0) 4(0/1) 4(0/1) 4(0/1)  8(1/1) 10(1/1)  8(1/1) 12(2/1)")
+_MOVE_DST_L = _by_ea(_MOVE_DSTS,
+                    "0(0/0) 0(0/0) 8(0/2) 8(0/2) 8(0/2) 12(1/2) 14(1/2) 12(1/2) 16(2/2)")
 
 # Table 8-10 by EA; MOVEM is a base entry plus one per register (word 4(1/0) or 4(0/1),
 # long 8(2/0) or 8(0/2)).
