@@ -198,7 +198,8 @@ def reference_codes(fw: FirmwareConfig, board, counts, ticks):
 
 @njit(cache=True)
 def _loop_kernel(c, k, dk, ddk, p, dist, counts_per_rad, dac_mid, dac_volts, period_s,
-                 budget_cycles, clock_hz, substeps, delay, x, n_ticks, o_t, o_x, o_counts, o_codes):
+                 budget_cycles, clock_hz, substeps, delay, x, n_ticks, o_t, o_ticks, o_x, o_counts,
+                 o_codes):
     mem = np.zeros(MEMORY, np.int64)
     v = np.zeros(2)
     v_new = np.zeros(2)
@@ -217,6 +218,7 @@ def _loop_kernel(c, k, dk, ddk, p, dist, counts_per_rad, dac_mid, dac_volts, per
         for j in range(2):
             v_new[j] = dac12_volts(o_codes[n, j], dac_mid, dac_volts)
         o_t[n] = t_k
+        o_ticks[n] = tick
         o_x[n, :] = x
         t_write = t_k + delay / clock_hz
         t_next = (tick + step) * period_s
@@ -232,9 +234,9 @@ def _loop_kernel(c, k, dk, ddk, p, dist, counts_per_rad, dac_mid, dac_volts, per
     return n, OK
 
 
-ReferenceRun = namedtuple("ReferenceRun", ["t", "x", "counts", "codes", "status"])
-ReferenceRun.__doc__ = ("The hand-written loop's samples: times, plant states (at the sample), "
-                        "port readings, D/A codes, and loop_kernel's OK or DIVERGED.")
+ReferenceRun = namedtuple("ReferenceRun", ["t", "ticks", "x", "counts", "codes", "status"])
+ReferenceRun.__doc__ = ("The hand-written loop's samples: times, tick numbers, plant states (at "
+                        "the sample), port readings, D/A codes, and loop_kernel's OK or DIVERGED.")
 
 
 def reference_run(cfg=None, delay_cycles: int = 0, substeps: int | None = None) -> ReferenceRun:
@@ -258,7 +260,7 @@ def reference_run(cfg=None, delay_cycles: int = 0, substeps: int | None = None) 
     n_ticks = cfg.n_samples()
     home = np.array(cfg.firmware.home)
     x = np.array([home[0] + sc.initial_offset[0], home[1] + sc.initial_offset[1], 0.0, 0.0])
-    o_t, o_x = np.zeros(n_ticks), np.zeros((n_ticks, 4))
+    o_t, o_ticks, o_x = np.zeros(n_ticks), np.zeros(n_ticks, np.int64), np.zeros((n_ticks, 4))
     o_counts, o_codes = np.zeros((n_ticks, 2), np.int64), np.zeros((n_ticks, 2), np.int64)
     n, status = _loop_kernel(
         lc.c, lc.k, lc.dk, lc.ddk, cfg.arm.with_payload(sc.payload_kg).as_array(),
@@ -266,5 +268,5 @@ def reference_run(cfg=None, delay_cycles: int = 0, substeps: int | None = None) 
         np.int64(board.dac_mid), float(board.dac_volts), float(board.period_s),
         np.int64(board.budget_cycles), float(board.clock_hz),
         np.int64(_substeps(cfg) if substeps is None else substeps), np.int64(delay_cycles), x,
-        np.int64(n_ticks), o_t, o_x, o_counts, o_codes)
-    return ReferenceRun(o_t[:n], o_x[:n], o_counts[:n], o_codes[:n], int(status))
+        np.int64(n_ticks), o_t, o_ticks, o_x, o_counts, o_codes)
+    return ReferenceRun(o_t[:n], o_ticks[:n], o_x[:n], o_counts[:n], o_codes[:n], int(status))

@@ -52,17 +52,19 @@ def test_closed_loop_is_the_float64_trace(payload_kg):
     tr = simulate(cfg)
     ref = reference_run(cfg, delay_cycles=0, substeps=tr.meta["substeps"])
     assert ref.status == 0 and len(ref.t) == len(tr.t)
-    assert np.array_equal(ref.t, tr.t)
+    assert np.array_equal(ref.t, tr.t) and np.array_equal(ref.ticks, tr.ticks)
     assert np.array_equal(ref.x, np.concatenate([tr.q, tr.qdot], axis=1))
     assert np.array_equal(ref.counts, tr.counts)
     assert np.array_equal(ref.codes, tr.codes)
 
 
-def test_closed_loop_with_a_delay_is_float64_with_that_delay():
+@pytest.mark.parametrize("delay_s", [0.0085, 0.02], ids=["within", "overrun"])
+def test_closed_loop_with_a_delay_is_float64_with_that_delay(delay_s):
     cfg = _config(2.0)
-    tr = simulate(cfg, delay_s=0.0085)
-    delay = int(round(0.0085 * cfg.board.clock_hz))
+    tr = simulate(cfg, delay_s=delay_s)
+    delay = int(round(delay_s * cfg.board.clock_hz))
     ref = reference_run(cfg, delay_cycles=delay, substeps=tr.meta["substeps"])
+    assert np.array_equal(ref.ticks, tr.ticks)
     assert np.array_equal(ref.x, np.concatenate([tr.q, tr.qdot], axis=1))
     assert np.array_equal(ref.codes, tr.codes)
 

@@ -15,11 +15,46 @@ import time
 
 from emulator import formats
 
-__all__ = ["MAX_REPEATS", "realtime_factor", "reference_seconds", "warm_cli_seconds", "add_args",
-           "main"]
+__all__ = ["MAX_REPEATS", "realtime_factor", "best_times", "warm_cli_seconds", "add_args", "main"]
 
 # best of N: past a hundred or so the best time no longer improves on a shared machine
 MAX_REPEATS = 1000
+
+
+def _simulate_job(arith: str, duration_s: float):
+    """A callable running the closed loop of ``arith`` once and returning its samples."""
+    from hostsim.simulate import simulate
+    simulate(duration_s=0.1, arith=arith)                       # compile / load the cache
+    return lambda: simulate(duration_s=duration_s, arith=arith).steps
+
+
+def _reference_jobs(duration_s: float):
+    """Callables running the hand-written loop, and its law alone on that loop's port
+    readings (so the difference is the plant, the ports and the loop), returning samples."""
+    from dataclasses import replace
+
+    from hostsim.config import Config
+    from hostsim.reference_loop import reference_codes, reference_run
+    cfg = Config()
+    cfg = replace(cfg, scenario=replace(cfg.scenario, duration_s=duration_s))
+    run = reference_run(cfg)                                    # compile / load the cache
+    reference_codes(cfg.firmware, cfg.board, run.counts, run.ticks)
+    return (lambda: len(reference_run(cfg).t),
+            lambda: len(reference_codes(cfg.firmware, cfg.board, run.counts, run.ticks)[0]))
+
+
+def best_times(jobs: dict, repeats: int) -> dict:
+    """name -> (best wall time, samples) of each callable in ``jobs``, run in turn ``repeats``
+    times (interleaved, so a change of the machine's load hits every job alike)."""
+    best = {name: (float("inf"), 0) for name in jobs}
+    for _ in range(repeats):
+        for name, job in jobs.items():
+            t0 = time.perf_counter()
+            steps = job()
+            wall = time.perf_counter() - t0
+            if wall < best[name][0]:
+                best[name] = (wall, steps)
+    return best
 
 
 def realtime_factor(arith: str, duration_s: float, repeats: int) -> tuple[float, float, int]:
@@ -28,32 +63,8 @@ def realtime_factor(arith: str, duration_s: float, repeats: int) -> tuple[float,
     A format whose step overruns the period computes fewer samples per simulated
     second; the samples are returned so that the cost per sample can be compared too.
     """
-    from hostsim.simulate import simulate
-    simulate(duration_s=0.1, arith=arith)                       # compile / load the cache
-    best, steps = float("inf"), 0
-    for _ in range(repeats):
-        t0 = time.perf_counter()
-        steps = simulate(duration_s=duration_s, arith=arith).steps
-        best = min(best, time.perf_counter() - t0)
-    return duration_s / best, best, steps
-
-
-def reference_seconds(duration_s: float, repeats: int) -> tuple[float, int]:
-    """(best wall time of one run, samples) of the hand-written loop (hostsim.reference_loop:
-    the paper's law and plant in plain numba float64, no executor), JIT excluded."""
-    from dataclasses import replace
-
-    from hostsim.config import Config
-    from hostsim.reference_loop import reference_run
-    cfg = Config()
-    reference_run(replace(cfg, scenario=replace(cfg.scenario, duration_s=0.1)))
-    cfg = replace(cfg, scenario=replace(cfg.scenario, duration_s=duration_s))
-    best, steps = float("inf"), 0
-    for _ in range(repeats):
-        t0 = time.perf_counter()
-        steps = len(reference_run(cfg).t)
-        best = min(best, time.perf_counter() - t0)
-    return best, steps
+    wall, steps = best_times({arith: _simulate_job(arith, duration_s)}, repeats)[arith]
+    return duration_s / wall, wall, steps
 
 
 def warm_cli_seconds() -> float:
@@ -79,24 +90,31 @@ def main(args) -> int:
     positive("--duration", args.duration)          # the upper bound: the trace's memory (Config)
     integer_within("--repeats", args.repeats, 1, MAX_REPEATS)
     names = args.arith or list(formats.available())
-    rows = {}
-    for name in names:
-        rows[name] = realtime_factor(name, args.duration, args.repeats)
-    ref_wall, ref_steps = reference_seconds(args.duration, args.repeats)
-    ref_per = ref_wall / ref_steps * 1e6
-    base = rows.get("float64")
-    print(f"closed loop, {args.duration:g} s simulated, best of {args.repeats} (one process, one core)")
+    jobs = {name: _simulate_job(name, args.duration) for name in names}
+    jobs["hand-written"], jobs["hand-written law"] = _reference_jobs(args.duration)
+    times = best_times(jobs, args.repeats)
+    ref_wall, ref_steps = times.pop("hand-written")
+    law_wall, _ = times.pop("hand-written law")
+    ref_per, law_per = ref_wall / ref_steps * 1e6, law_wall / ref_steps * 1e6
+    world_per = ref_per - law_per                  # plant, ports and loop: the same in every run
+    base = times.get("float64")
+    print(f"closed loop, {args.duration:g} s simulated, best of {args.repeats} interleaved "
+          f"(one process, one core)")
     print(f"hand-written loop (hostsim.reference_loop, the speed limit): {ref_per:.2f} µs/sample "
-          f"({ref_steps} samples, {ref_wall:.4f} s)")
+          f"= law {law_per:.2f} + plant, ports and loop {world_per:.2f} ({ref_steps} samples)")
     print(f"{'arith':8s} {'real-time factor':>17s} {'wall s':>9s} {'wall / float64':>15s} "
           f"{'samples':>8s} {'µs/sample':>10s} {'per sample / float64':>21s} "
-          f"{'per sample / hand-written':>26s}")
-    for name, (rtf, wall, steps) in rows.items():
-        ratio = f"{wall / base[1]:.2f}" if base else "-"
+          f"{'per sample / hand-written':>26s} {'step / hand-written law':>24s}")
+    for name, (wall, steps) in times.items():
+        ratio = f"{wall / base[0]:.2f}" if base else "-"
         per = wall / steps * 1e6
-        per_ratio = f"{per / (base[1] / base[2] * 1e6):.2f}" if base else "-"
-        print(f"{name:8s} {rtf:17,.0f} {wall:9.4f} {ratio:>15s} {steps:8d} {per:10.2f} "
-              f"{per_ratio:>21s} {per / ref_per:26.2f}")
+        per_ratio = f"{per / (base[0] / base[1] * 1e6):.2f}" if base else "-"
+        print(f"{name:8s} {args.duration / wall:17,.0f} {wall:9.4f} {ratio:>15s} {steps:8d} "
+              f"{per:10.2f} {per_ratio:>21s} {per / ref_per:26.2f} "
+              f"{(per - world_per) / law_per:24.1f}")
+    print("step / hand-written law: (µs/sample - the hand-written loop's plant, ports and loop) "
+          "/ its law (an estimate: a sample that overruns integrates the plant over several "
+          "periods)")
     if not args.no_cli:
         print(f"warm `smc68k run` (second run, fresh process): {warm_cli_seconds():.2f} s")
     return 0
