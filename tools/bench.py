@@ -30,7 +30,8 @@ def _simulate_job(arith: str, duration_s: float):
 
 def _reference_jobs(duration_s: float):
     """Callables running the hand-written loop, and its law alone on that loop's port
-    readings (so the difference is the plant, the ports and the loop), returning samples."""
+    readings (so the difference is the plant, the ports and the loop), returning samples;
+    and those readings (counts, ticks)."""
     from dataclasses import replace
 
     from hostsim.config import Config
@@ -40,7 +41,8 @@ def _reference_jobs(duration_s: float):
     run = reference_run(cfg)                                    # compile / load the cache
     reference_codes(cfg.firmware, cfg.board, run.counts, run.ticks)
     return (lambda: len(reference_run(cfg).t),
-            lambda: len(reference_codes(cfg.firmware, cfg.board, run.counts, run.ticks)[0]))
+            lambda: len(reference_codes(cfg.firmware, cfg.board, run.counts, run.ticks)[0]),
+            (run.counts, run.ticks))
 
 
 def best_times(jobs: dict, repeats: int) -> dict:
@@ -89,32 +91,33 @@ def main(args) -> int:
     from emulator.errors import integer_within, positive
     positive("--duration", args.duration)          # the upper bound: the trace's memory (Config)
     integer_within("--repeats", args.repeats, 1, MAX_REPEATS)
+    from tools.bench_steps import step_job
     names = args.arith or list(formats.available())
     jobs = {name: _simulate_job(name, args.duration) for name in names}
-    jobs["hand-written"], jobs["hand-written law"] = _reference_jobs(args.duration)
+    jobs["hand-written"], jobs["hand-written law"], readings = _reference_jobs(args.duration)
+    jobs.update({f"step {name}": step_job(name, *readings) for name in names})
     times = best_times(jobs, args.repeats)
     ref_wall, ref_steps = times.pop("hand-written")
     law_wall, _ = times.pop("hand-written law")
     ref_per, law_per = ref_wall / ref_steps * 1e6, law_wall / ref_steps * 1e6
-    world_per = ref_per - law_per                  # plant, ports and loop: the same in every run
+    step_per = {name: times.pop(f"step {name}")[0] / ref_steps * 1e6 for name in names}
     base = times.get("float64")
     print(f"closed loop, {args.duration:g} s simulated, best of {args.repeats} interleaved "
           f"(one process, one core)")
-    print(f"hand-written loop (hostsim.reference_loop, the speed limit): {ref_per:.2f} µs/sample "
-          f"= law {law_per:.2f} + plant, ports and loop {world_per:.2f} ({ref_steps} samples)")
+    print(f"hand-written loop (hostsim.reference_loop, the speed limit): {ref_per:.2f} µs/sample; "
+          f"its law alone {law_per:.2f} µs/sample ({ref_steps} samples)")
     print(f"{'arith':8s} {'real-time factor':>17s} {'wall s':>9s} {'wall / float64':>15s} "
           f"{'samples':>8s} {'µs/sample':>10s} {'per sample / float64':>21s} "
-          f"{'per sample / hand-written':>26s} {'step / hand-written law':>24s}")
+          f"{'per sample / hand-written':>26s} {'step µs':>8s} {'step / hand-written law':>24s}")
     for name, (wall, steps) in times.items():
         ratio = f"{wall / base[0]:.2f}" if base else "-"
         per = wall / steps * 1e6
         per_ratio = f"{per / (base[0] / base[1] * 1e6):.2f}" if base else "-"
         print(f"{name:8s} {args.duration / wall:17,.0f} {wall:9.4f} {ratio:>15s} {steps:8d} "
-              f"{per:10.2f} {per_ratio:>21s} {per / ref_per:26.2f} "
-              f"{(per - world_per) / law_per:24.1f}")
-    print("step / hand-written law: (µs/sample - the hand-written loop's plant, ports and loop) "
-          "/ its law (an estimate: a sample that overruns integrates the plant over several "
-          "periods)")
+              f"{per:10.2f} {per_ratio:>21s} {per / ref_per:26.2f} {step_per[name]:8.2f} "
+              f"{step_per[name] / law_per:24.1f}")
+    print("step: the firmware step alone (tools.bench_steps) on the hand-written loop's port "
+          "readings, against the hand-written law on the same readings")
     if not args.no_cli:
         print(f"warm `smc68k run` (second run, fresh process): {warm_cli_seconds():.2f} s")
     return 0
