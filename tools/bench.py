@@ -2,7 +2,8 @@
 
 Each format's cost per sample is also printed as a ratio to the hand-written loop of
 :mod:`hostsim.reference_loop` (the same law and plant in plain numba float64): the
-speed limit of the executor.
+speed limit of the executor, and the firmware step alone (:mod:`tools.bench_steps`, no plant)
+as a ratio to the hand-written law on the same port readings.
 
 Figures, not tests: the machine is shared and noisy, so compare the ratios
 printed by one run rather than bare times across runs.
