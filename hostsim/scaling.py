@@ -9,93 +9,22 @@ real slot's largest magnitude.  :func:`propose_scaling` turns that into a
 format with it, closed loop (overflows per value) and open loop on the float64
 run's port readings (each value's error against float64 on the same readings,
 and the D/A codes), and gives the JSON document ``smc68k scale`` writes.
-
-:func:`ranged_program` is the hook ``simulate`` calls: a format that asks for
-ranges (``unit.wants_ranges(program)``) gets the program with the ranges of
-the default scenarios attached, computed once per configuration.
+(:func:`hostsim.simulate.log_ranges` and :mod:`hostsim.ranges` give the range logs,
+which ``simulate`` itself attaches for a format that asks for them.)
 """
 from __future__ import annotations
 
-from collections import OrderedDict
 from dataclasses import replace
 
 import numpy as np
 
-from emulator.errors import ConfigError
 from emulator.executor import machine
-from emulator.formats.fixed.scaling import Scaling, fingerprint, propose
+from emulator.formats.fixed.scaling import Scaling, propose
+from hostsim.ranges import DEFAULT_PAYLOADS, REFERENCE, scenario_configs
+from hostsim.simulate import log_ranges, simulate
 
-__all__ = ["DEFAULT_PAYLOADS", "scenario_configs", "log_ranges", "ranged_program",
-           "propose_scaling", "open_loop_errors", "report", "overflows_by_value"]
-
-#: The paper's experiment with its 2-kg load and without it.
-DEFAULT_PAYLOADS = (2.0, 0.0)
-_REFERENCE = "float64"
-# ranges per configuration, the most recently used kept: a sweep of fixed-point runs over
-# many boards would otherwise keep every one
-_CACHE: OrderedDict = OrderedDict()
-CACHE_KEPT = 16
-
-
-def scenario_configs(cfg, extra=()) -> list:
-    """The float64 configurations to log: ``cfg`` with each default payload, then ``extra``
-    (dicts of Scenario fields applied to ``cfg``)."""
-    base = replace(cfg.scenario, arith=_REFERENCE)
-    out = [replace(cfg, scenario=replace(base, payload_kg=kg, payload_changes=()))
-           for kg in DEFAULT_PAYLOADS]
-    for i, fields in enumerate(extra):
-        if not isinstance(fields, dict):
-            raise ConfigError(f"scenarios[{i}]", "a dict of Scenario fields", fields)
-        out.append(replace(cfg, scenario=replace(base, **fields)))
-    return out
-
-
-def log_ranges(configs):
-    """``(program, max_abs, traces)``: the largest magnitude of every real slot over the runs."""
-    from hostsim.simulate import simulate
-    program, max_abs, traces = None, None, []
-    for c in configs:
-        tr = simulate(c, log_ranges=True)
-        p = tr.program
-        m = np.abs(p.real_range).max(axis=1)
-        if program is None:
-            program, max_abs = p, m
-        elif fingerprint(p) != fingerprint(program):
-            raise ConfigError("scenarios", "scenarios of one program (the same firmware and "
-                                           "board)", c.scenario)
-        else:
-            max_abs = np.maximum(max_abs, m)
-        traces.append(tr)
-    return program, max_abs, traces
-
-
-def _key(cfg):
-    return repr(replace(cfg, scenario=replace(cfg.scenario, arith=_REFERENCE)))
-
-
-def ranged_program(cfg, unit, program):
-    """``program`` with the default scenarios' ranges, if ``unit`` asks for them; else as is."""
-    if not unit.wants_ranges(program):
-        return program
-    key = _key(cfg)
-    if key not in _CACHE:
-        p, max_abs, _ = log_ranges(scenario_configs(cfg))
-        _CACHE[key] = (fingerprint(p), max_abs, {})
-        while len(_CACHE) > CACHE_KEPT:
-            _CACHE.popitem(last=False)
-    _CACHE.move_to_end(key)
-    fp, max_abs, made = _CACHE[key]
-    hit = made.get(id(program))
-    if hit is not None and hit[0] is program:   # the same object each run: a format's
-        return hit[1]                           # prepared table is kept for it
-    if fp != fingerprint(program):
-        raise ConfigError("scaling", "a scaling file (smc68k scale): the float64 program "
-                                     "differs from this format's", unit.name)
-    ranged = program.with_ranges(-max_abs, max_abs, np.zeros(len(program.int_init), np.int64),
-                                 np.zeros(len(program.int_init), np.int64))
-    made[id(program)] = (program, ranged)
-    return ranged
-
+__all__ = ["DEFAULT_PAYLOADS", "scenario_configs", "log_ranges", "propose_scaling",
+           "open_loop_errors", "report", "overflows_by_value"]
 
 def propose_scaling(cfg, word_bits=32, margin_bits=2, extra=()):
     """``(scaling, program, max_abs, traces)`` from the float64 runs of :func:`scenario_configs`."""
@@ -108,7 +37,7 @@ def open_loop_errors(program, unit, inputs: dict):
 
     ``inputs``: ``{input name: one reading per step}`` (a float64 trace's ports).
     """
-    ms = [machine(program, u) for u in (_REFERENCE, unit)]
+    ms = [machine(program, u) for u in (REFERENCE, unit)]
     n = len(next(iter(inputs.values())))
     slots = np.arange(len(program.real_init))
     err = np.zeros(len(slots))
@@ -136,7 +65,6 @@ def _inputs(trace, program):
 def report(cfg, unit, scaling: Scaling, program, max_abs, traces) -> dict:
     """The proposal as JSON: per value its name, range, format; after fixed runs its overflows
     (closed loop, per scenario, summed) and its error against float64 on the same readings."""
-    from hostsim.simulate import simulate
     overflows = np.zeros(len(program.real_init), np.int64)
     runs = []
     for c, ref in zip(scenario_configs(cfg), traces):

@@ -11,14 +11,14 @@ from emulator import formats
 from emulator.errors import ConfigError
 from emulator.executor import machine
 from emulator.firmware_api import TRACKING_PROBES, build
-from hostsim import loop, scaling
+from hostsim import loop, ranges
 from firmware.config import ModelMismatch
 from hostsim.config import Config, Scenario
 from hostsim.drive import N_STATE_ELECTRIC, plant_vector
 from hostsim.stepsize import numerical_instability, stable_substeps
 from hostsim.trace import OpCycles, Trace
 
-__all__ = ["simulate", "program_for", "CHUNK_SAMPLES"]
+__all__ = ["simulate", "program_for", "log_ranges", "ranged_program", "CHUNK_SAMPLES"]
 
 CHUNK_SAMPLES = 2000    # samples per call of the loop kernel (progress is reported between)
 MAX_DELAY_PERIODS = 100  # the largest --delay-s, in sample periods
@@ -28,6 +28,32 @@ MAX_DELAY_PERIODS = 100  # the largest --delay-s, in sample periods
 def program_for(firmware, board, capabilities=frozenset()):
     """The traced firmware step (traced once per firmware, board and format capabilities)."""
     return build(firmware, board, frozenset(capabilities))
+
+
+def log_ranges(configs):
+    """``(program, max_abs, traces)``: the largest magnitude of every real slot over the
+    float64 runs of ``configs`` (one firmware and board, :func:`hostsim.ranges.scenario_configs`)."""
+    from emulator.formats.fixed.scaling import fingerprint
+    program, max_abs, traces = None, None, []
+    for c in configs:
+        tr = simulate(c, log_ranges=True)
+        p = tr.program
+        m = np.abs(p.real_range).max(axis=1)
+        if program is None:
+            program, max_abs = p, m
+        elif fingerprint(p) != fingerprint(program):
+            raise ConfigError("scenarios", "scenarios of one program (the same firmware and "
+                                           "board)", c.scenario)
+        else:
+            max_abs = np.maximum(max_abs, m)
+        traces.append(tr)
+    return program, max_abs, traces
+
+
+def ranged_program(cfg, unit, program):
+    """``program`` with the float64 ranges of the default scenarios, if ``unit`` asks for
+    them (a fixed-point format), computed once per configuration (:mod:`hostsim.ranges`)."""
+    return ranges.attach(cfg, unit, program, log_ranges)
 
 
 def _plant_phases(cfg: Config):
@@ -93,7 +119,7 @@ def simulate(config: Config | None = None, *, firmware=None, log_ranges: bool = 
     sc, board = cfg.scenario, cfg.board
     unit = formats.get(sc.arith)
     timer = _timer(cfg, delay_of, delay_s)
-    prog = scaling.ranged_program(cfg, unit, program_for(cfg.firmware, board, unit.capabilities))
+    prog = ranged_program(cfg, unit, program_for(cfg.firmware, board, unit.capabilities))
     cfg.check_trace_memory(len(prog.probes))
     m = machine(prog, unit, ranges=log_ranges)
 
@@ -175,7 +201,7 @@ def _timer(cfg, delay_of, delay_s):
     if delay_of is None:
         return None, None
     unit = formats.get(delay_of)
-    prog = scaling.ranged_program(cfg, unit,
+    prog = ranged_program(cfg, unit,
                                   program_for(cfg.firmware, cfg.board, unit.capabilities))
     return unit, machine(prog, unit)
 

@@ -45,11 +45,10 @@ def test_a_wrong_shift_is_caught_at_its_operation():
 
 
 def test_the_68000_form_refuses_what_it_cannot_compute():
-    from hostsim.simulate import program_for
-    from hostsim import scaling as hs
+    from hostsim.simulate import program_for, ranged_program
     cfg = Config()
     unit = FixedFormat(overflow="wrap")
-    prog = hs.ranged_program(cfg, unit, program_for(cfg.firmware, cfg.board, unit.capabilities))
+    prog = ranged_program(cfg, unit, program_for(cfg.firmware, cfg.board, unit.capabilities))
     text_of = unit.call_statements()[O.DIV]
     k = int(np.flatnonzero(prog.code[:, 0] == O.DIV)[0])
     with pytest.raises(ConfigError, match="quotient under wrap"):

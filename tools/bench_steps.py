@@ -28,13 +28,11 @@ def step_job(arith: str, counts, ticks):
     from emulator import formats
     from emulator.executor import executor_for, machine
     from emulator.jitcache import specialize
-    from hostsim import scaling
     from hostsim.config import Config
-    from hostsim.simulate import program_for
+    from hostsim.simulate import program_for, ranged_program
 
     cfg, unit = Config(), formats.get(arith)
-    prog = scaling.ranged_program(cfg, unit, program_for(cfg.firmware, cfg.board,
-                                                         unit.capabilities))
+    prog = ranged_program(cfg, unit, program_for(cfg.firmware, cfg.board, unit.capabilities))
     m = machine(prog, unit)
     iv0 = np.concatenate([m.iv, np.zeros(1, np.int64)])       # a scratch slot for a missing input
     slot = lambda name: prog.inputs.get(name, len(iv0) - 1)  # noqa: E731

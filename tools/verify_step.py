@@ -302,7 +302,7 @@ def _ok(r: dict) -> bool:
 def _long_enough(config, samples: int):
     """``config`` with a duration that gives ``samples`` steps even when steps overrun."""
     from emulator import formats
-    from hostsim.scaling import ranged_program
+    from hostsim.simulate import ranged_program
     from hostsim.simulate import program_for
 
     unit = formats.get(config.scenario.arith)
