@@ -49,6 +49,10 @@ DAC_OFFSET_SHARE = 0.1
 DAC_GAIN_ERROR_RANGE = (-0.1, 0.1)
 
 
+MAX_WAIT_STATES = 15     # as emulator.iss.target.Board
+MAX_LOGGED = 64          # values logged per sample
+
+
 @dataclass(frozen=True)
 class BoardConfig:
     """The MC68000 single-board computer of Fig. 3.
@@ -75,6 +79,9 @@ class BoardConfig:
     encoder_bits: int = 16
     dac_offset_lsb: float = 0.0
     dac_gain_error: float = 0.0
+    wait_states: int = 0            # bus wait states, 0..15 (emulator.overheads)
+    interrupt: bool = False         # the step runs in the timer's interrupt handler
+    logging: int = 0                # 32-bit values logged to RAM per sample (0: off)
 
     def __post_init__(self):
         within("clock_hz", self.clock_hz, *CLOCK_HZ_RANGE, "Hz")
@@ -90,6 +97,8 @@ class BoardConfig:
                f"codes (a tenth of half scale at {self.dac_bits} bits)")
         within("dac_gain_error", self.dac_gain_error, *DAC_GAIN_ERROR_RANGE,
                "(relative: -0.1 is 10 % low)")
+        integer_within("wait_states", self.wait_states, 0, MAX_WAIT_STATES)
+        integer_within("logging", self.logging, 0, MAX_LOGGED)
         # implied by the two lower bounds; kept so that a change of range cannot divide by 0
         require(self.budget_cycles >= 1, "clock_hz * period_s", "at least one clock cycle per period",
                 self.clock_hz * self.period_s)

@@ -7,7 +7,7 @@ from functools import lru_cache
 import numpy as np
 
 import firmware as firmware_pkg
-from emulator import formats
+from emulator import formats, overheads
 from emulator.errors import ConfigError
 from emulator.executor import machine
 from emulator.firmware_api import TRACKING_PROBES, build
@@ -96,6 +96,7 @@ def simulate(config: Config | None = None, *, firmware=None, log_ranges: bool = 
     prog = scaling.ranged_program(cfg, unit, program_for(cfg.firmware, board, unit.capabilities))
     cfg.check_trace_memory(len(prog.probes))
     m = machine(prog, unit, ranges=log_ranges)
+    overheads.apply_wait_states(m, board.wait_states)          # board overheads (emulator.overheads)
 
     real_names = [n for n, (kind, _) in prog.probes.items() if kind == "real"]
     int_names = [n for n, (kind, _) in prog.probes.items() if kind != "real"]
@@ -142,6 +143,7 @@ def simulate(config: Config | None = None, *, firmware=None, log_ranges: bool = 
     tr.meta["delay_of"] = timer[0].name if timer[1] is not None else None
     tr.meta["delay_s"] = None if delay_s is None else float(delay_s)
     tr.meta["world"] = world_meta
+    tr.meta["overheads"] = {**overheads.step_overhead(board, n), "assumed": overheads.describe(board)}
     return tr
 
 

@@ -9,7 +9,7 @@ from __future__ import annotations
 import linecache
 import os
 
-from emulator import formats
+from emulator import formats, overheads
 from emulator import ops as O
 from emulator.program import C_BLOCK, C_LINE, C_OP
 from hostsim.simulate import simulate
@@ -31,7 +31,8 @@ def profile(cfg=None, trace=None, log_ranges=False):
         raise ValueError("trace: it holds no program or per-operation clocks (saved by an older "
                          "smc68k?); run it again")
     prog = trace.program
-    wcet = formats.get(trace.meta["arith"]).op_wcet(prog)
+    ws = int((trace.meta.get("board") or {}).get("wait_states", 0))
+    wcet = overheads.op_wcet(formats.get(trace.meta["arith"]), prog, ws)
     return trace, prog, trace.op_cycles.mean, trace.op_cycles.max, wcet
 
 
@@ -52,8 +53,11 @@ def budget_report(cfg=None, profiled=None, trace=None) -> Report:
     arith = trace.meta["arith"]
     budget = board.budget_cycles
     total_wcet = int(wcet.sum())
-    cyc = trace.cycles
-    observed = {"min": int(cyc.min()), "mean": float(cyc.mean()), "max": int(cyc.max())}
+    extra = trace.meta.get("overheads") or {"worst": 0, "mean": 0.0, "assumed": "board overheads: none"}
+    total_wcet += int(extra["worst"])           # board overheads (emulator.overheads), their own row
+    cyc = trace.cycles + int(extra["worst"])
+    observed = {"min": int(cyc.min()), "mean": float(trace.cycles.mean() + extra["mean"]),
+                "max": int(cyc.max())}
     blocks = []
     for b, name in enumerate(prog.blocks):
         sel = prog.code[:, C_BLOCK] == b
@@ -80,7 +84,9 @@ def budget_report(cfg=None, profiled=None, trace=None) -> Report:
         ["observed min", observed["min"], observed["min"] / board.clock_hz * 1e6, observed["min"] / budget],
         ["observed mean", observed["mean"], observed["mean"] / board.clock_hz * 1e6, observed["mean"] / budget],
         ["observed max", observed["max"], observed["max"] / board.clock_hz * 1e6, observed["max"] / budget],
+        ["of which board overheads (worst / mean)", extra["worst"], extra["mean"], extra["worst"] / budget],
     ])
+    data["overheads"] = extra
     per_block = Table("per firmware block", ["block", "ops", "runtime calls", "worst case", "mean",
                                              "share of worst case"],
                       [[b["name"], b["ops"], b["calls"], b["wcet_cycles"], b["mean_cycles"],
@@ -92,7 +98,7 @@ def budget_report(cfg=None, profiled=None, trace=None) -> Report:
     title = (f"smc68k budget: firmware {trace.meta.get('firmware')}, arith {arith}, "
              f"{board.clock_hz / 1e6:g} MHz, period {board.period_s * 1e3:g} ms, code profile "
              f"{trace.meta.get('profile', 'gcc')}")
-    return Report(title, data, [summary, per_block], [verdict])
+    return Report(title, data, [summary, per_block], [verdict, extra["assumed"]])
 
 
 def _source(path, line):

@@ -41,6 +41,7 @@ _OPTIONS = {"arith": "--arith", "payload_kg": "--payload", "payload_changes": "-
             "period_s": "--period", "clock_hz": "--clock-hz", "counts_per_turn": "--counts-per-turn",
             "encoder_bits": "--encoder-bits", "dac_bits": "--dac-bits", "dac_volts": "--dac-volts",
             "dac_offset_lsb": "--dac-offset-lsb", "dac_gain_error": "--dac-gain-error",
+            "wait_states": "--wait-states", "logging": "--logging",
             "speed_estimate": "--speed-estimate", "speed_filter_s": "--speed-filter-s",
             "speed_from_ticks": "--speed-from-ticks",
             "sigma_s": "--sigma-s", "sigma_d": "--sigma-d", "delta": "--delta",
@@ -185,6 +186,12 @@ def add_board_args(p):
     b.add_argument("--dac-gain-error", type=float, default=BoardConfig.dac_gain_error,
                    metavar="G", help="the converter's relative gain error (0.01: 1 %% high; "
                                      "default 0)")
+    b.add_argument("--wait-states", type=int, default=0, metavar="N",
+                   help="bus wait states, 0-15 (default 0; emulator.overheads)")
+    b.add_argument("--interrupt", choices=("on", "off"), default="off",
+                   help="the step runs in the timer interrupt handler (default off)")
+    b.add_argument("--logging", type=int, default=0, metavar="N",
+                   help="values logged to RAM per sample, 0-64 (default 0: off)")
 
 
 def add_firmware_args(p):
@@ -374,7 +381,10 @@ def config_from_args(args) -> Config:
                             dac_bits=opt("dac_bits", BoardConfig.dac_bits),
                             dac_volts=opt("dac_volts", BoardConfig.dac_volts),
                             dac_offset_lsb=opt("dac_offset_lsb", BoardConfig.dac_offset_lsb),
-                            dac_gain_error=opt("dac_gain_error", BoardConfig.dac_gain_error))
+                            dac_gain_error=opt("dac_gain_error", BoardConfig.dac_gain_error),
+                            wait_states=opt("wait_states", 0),
+                            interrupt=opt("interrupt", "off") == "on",
+                            logging=opt("logging", 0))
         _firmware_in_range(args)
         firmware = FirmwareConfig(sigma_s=args.sigma_s, sigma_d=args.sigma_d, delta=args.delta,
                                   beta_hat=args.beta, switching=args.switching,

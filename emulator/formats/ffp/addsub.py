@@ -10,6 +10,10 @@ below; each lists its instructions.  ``wcet_add`` combines the same constants.
 """
 from numba import njit
 
+from .bus import CLOCK_MASK, pack as _pack_bus
+
+from .m68k import BCC_S_NOT, DB_EXPIRED, DB_LOOP, DB_TRUE
+
 __all__ = ["M32", "MANT", "SUB_ENTRY", "ENTRY", "EXIT", "GT", "LT", "EQ", "EQ_LIKE",
            "EQ_UNLIKE", "EQ_ORDER_KEEP", "EQ_ORDER_SWAP", "EQ_SUB", "ORDERED", "LIKE",
            "FAR_AWAY", "LIKE_ADD", "NO_CARRY", "CARRY", "CARRY_OK", "OVERFLOW", "UNLIKE",
@@ -91,13 +95,13 @@ def _norm(r, low, c):
         r = (r << 1) & M32
         c += NORM_STEP
         if r & 0x80000000:
-            c += 12
+            c += DB_TRUE
             break
         if cnt == 0:
-            c += 14
+            c += DB_EXPIRED
             cnt = -1
             break
-        c += 10
+        c += DB_LOOP
         cnt -= 1
     c += NORM_TEST
     if cnt < 0:
@@ -125,7 +129,7 @@ def _ordered(a, b, d, c):
         bm = b & MANT
         r = (a & MANT) - ((bm + (1 << d) - 1) >> d)     # a - ceil(b / 2^d)
         if r & 0x80000000:
-            return _round(r, low, c + 8)                  # bpl.s not taken
+            return _round(r, low, c + BCC_S_NOT)                # bpl.s not taken
         c += FAR1
         r2 = 2 * r + 0x80
         if r2 > M32:
@@ -200,12 +204,12 @@ def sub_v(a, b):
 @njit(cache=True)
 def cycles_add(a, b):
     """Clocks of ffp_add(a, b), first instruction through RTS."""
-    return add_core(a, b, 0)[2]
+    return (add_core(a, b, 0)[2]) & CLOCK_MASK
 
 
 @njit(cache=True)
 def cycles_sub(a, b):
-    return add_core(a, b ^ 0x80, SUB_ENTRY)[2]
+    return (add_core(a, b ^ 0x80, SUB_ENTRY)[2]) & CLOCK_MASK
 
 
 def _wcet_add():
@@ -240,3 +244,6 @@ def wcet_add():
 @njit(cache=True)
 def wcet_sub():
     return WCET_SUB
+
+
+_pack_bus(globals(), 'addsub')   # block constants carry their bus cycles (ffp/bus.py)

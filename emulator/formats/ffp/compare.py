@@ -5,9 +5,11 @@ the CCR from it: N for a < b, Z for a = b).
 """
 from numba import njit
 
+from .bus import CLOCK_MASK, pack as _pack_bus
+
 __all__ = ["RET", "BYTE_BELOW", "BYTE_ABOVE", "MANT_BELOW", "MANT_EQUAL", "MANT_ABOVE",
            "ABOVE_GT", "ABOVE_LT", "BELOW_GT", "BELOW_LT", "cmp_core", "cmp", "cycles_cmp",
-           "WCET_CMP", "wcet_cmp", "NEG_ZERO", "NEG_NONZERO", "ABS", "neg", "abs_",
+           "WCET_CMP", "wcet_cmp", "NEG_ZERO", "NEG_NONZERO", "ABS", "neg", "abs_", "cost_neg", "cost_abs",
            "cycles_neg", "cycles_abs", "wcet_neg", "wcet_abs"]
 
 RET = 4 + 16                    # moveq, rts
@@ -63,7 +65,7 @@ def cmp(a, b):
 
 @njit(cache=True)
 def cycles_cmp(a, b):
-    return cmp_core(a, b)[1]
+    return (cmp_core(a, b)[1]) & CLOCK_MASK
 
 
 WCET_CMP = max(BYTE_BELOW + max(BELOW_GT, BELOW_LT), BYTE_ABOVE + max(ABOVE_GT, ABOVE_LT),
@@ -94,20 +96,34 @@ def abs_(a):
 
 
 @njit(cache=True)
-def cycles_neg(a):
+def cost_neg(a):
+    """ffp_neg's clocks and bus cycles, packed (emulator.formats.ffp.bus)."""
     return NEG_NONZERO if a != 0 else NEG_ZERO
 
 
 @njit(cache=True)
-def cycles_abs(a):
+def cost_abs(a):
     return ABS
+
+
+@njit(cache=True)
+def cycles_neg(a):
+    return cost_neg(a) & CLOCK_MASK
+
+
+@njit(cache=True)
+def cycles_abs(a):
+    return cost_abs(a) & CLOCK_MASK
 
 
 @njit(cache=True)
 def wcet_neg():
-    return NEG_NONZERO
+    return NEG_NONZERO & CLOCK_MASK
 
 
 @njit(cache=True)
 def wcet_abs():
-    return ABS
+    return ABS & CLOCK_MASK
+
+
+_pack_bus(globals(), 'compare')   # block constants carry their bus cycles (ffp/bus.py)

@@ -4,6 +4,10 @@
 """
 from numba import njit
 
+from .bus import CLOCK_MASK, pack as _pack_bus
+
+from .m68k import BCC_S_NOT, BCC_S_TAKEN
+
 __all__ = ["M32", "FI_HEAD", "FI_ZERO", "FI_POS", "FI_NEG", "FI_16_SKIP", "FI_16", "FI_8_SKIP",
            "FI_8", "FI_TEST_DONE", "FI_TEST_GO", "FI_BIT", "FI_ROUND", "FI_NO_CARRY",
            "FI_CARRY", "FI_PACK", "from_int_core", "from_int", "cycles_from_int",
@@ -87,7 +91,7 @@ def from_int(i):
 
 @njit(cache=True)
 def cycles_from_int(i):
-    return from_int_core(i)[1]
+    return (from_int_core(i)[1]) & CLOCK_MASK
 
 
 # 16- and 8-bit steps and seven single bits (i = 1) and no rounding carry, or the
@@ -127,8 +131,8 @@ def to_int_core(a):
         if e > 96:
             c += TI_OVF_ENTRY
             if neg:
-                return -0x80000000, 1, c + 10 + TI_SAT
-            return 0x7FFFFFFF, 1, c + 8 + TI_SAT
+                return -0x80000000, 1, c + BCC_S_TAKEN + TI_SAT
+            return 0x7FFFFFFF, 1, c + BCC_S_NOT + TI_SAT
         c += TI_E96
         if not neg:
             return 0x7FFFFFFF, 1, c + TI_E96_POS + TI_SAT
@@ -159,7 +163,7 @@ def to_int_v(a):
 
 @njit(cache=True)
 def cycles_to_int(a):
-    return to_int_core(a)[2]
+    return (to_int_core(a)[2]) & CLOCK_MASK
 
 
 WCET_TO_INT = TI_HEAD + max(TI_SMALL + max(TI_ZERO, TI_NEG + 2 * 31, TI_POS + 2 * 31),
@@ -170,3 +174,6 @@ WCET_TO_INT = TI_HEAD + max(TI_SMALL + max(TI_ZERO, TI_NEG + 2 * 31, TI_POS + 2 
 @njit(cache=True)
 def wcet_to_int():
     return WCET_TO_INT
+
+
+_pack_bus(globals(), 'convert')   # block constants carry their bus cycles (ffp/bus.py)

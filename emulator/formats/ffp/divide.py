@@ -6,7 +6,9 @@ and the correction loops (at most two turns each, Knuth's theorem B) by their co
 """
 from numba import njit
 
-from .m68k import DIVU_MAX, divu, mulu
+from .bus import CLOCK_MASK, pack as _pack_bus
+
+from .m68k import BCC_S_NOT, BCC_S_TAKEN, DIVU_MAX, MOVEQ, divu, mulu
 
 __all__ = ["M32", "HEAD", "TEST_B", "TEST_A", "SETUP", "SMALLER", "LARGER", "HALVE", "STEP1",
            "NO_FIX", "FIX_TURN", "FIX_LAST", "FIX_ENTER", "STEP2", "OVF2", "QUOT", "PACK",
@@ -97,9 +99,9 @@ def div_core(a, b):
         c += OVF2
         q0 = 0xFFFF
         if v >= ((v - r1) << 16):
-            c += 10
+            c += BCC_S_TAKEN
         else:
-            c += 8 + 4 + 10
+            c += BCC_S_NOT + MOVEQ + BCC_S_TAKEN
             q0 = 0xFFFE
     else:
         c += STEP2 + divu(r1, vh) + mulu(vl)
@@ -128,7 +130,7 @@ def div_v(a, b):
 
 @njit(cache=True)
 def cycles_div(a, b):
-    return div_core(a, b)[2]
+    return (div_core(a, b)[2]) & CLOCK_MASK
 
 
 def _wcet_div():
@@ -147,3 +149,6 @@ WCET_DIV = _wcet_div()
 @njit(cache=True)
 def wcet_div():
     return WCET_DIV
+
+
+_pack_bus(globals(), 'divide')   # block constants carry their bus cycles (ffp/bus.py)

@@ -9,9 +9,16 @@ routines use has a fixed time, written next to its block in each model.
 """
 from numba import njit
 
-__all__ = ["M32", "ones16", "mulu", "divu", "MULU_MAX", "DIVU_MAX"]
+__all__ = ["M32", "ones16", "mulu", "divu", "MULU_MAX", "DIVU_MAX", "DB_TRUE", "DB_LOOP",
+           "DB_EXPIRED", "BCC_S_TAKEN", "BCC_S_NOT", "MOVEQ"]
 
 M32 = 0xFFFFFFFF
+
+# fixed times the models use between their blocks (Table 8-9: DBcc cc true / loop /
+# expired; Bcc.S taken / not taken; Table 8-4 MOVEQ)
+DB_TRUE, DB_LOOP, DB_EXPIRED = 12, 10, 14
+BCC_S_TAKEN, BCC_S_NOT = 10, 8
+MOVEQ = 4
 
 
 @njit(cache=True)

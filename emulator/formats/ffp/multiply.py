@@ -5,6 +5,8 @@ their source words (38 + 2 * ones): mlb' (twice), mla' and mhb.
 """
 from numba import njit
 
+from .bus import CLOCK_MASK, pack as _pack_bus
+
 from .m68k import MULU_MAX, mulu
 
 __all__ = ["M32", "HEAD", "PRODUCTS", "NORMALISED", "SHIFTED", "ZERO", "ROUND", "NO_RCARRY",
@@ -80,7 +82,7 @@ def mul_v(a, b):
 
 @njit(cache=True)
 def cycles_mul(a, b):
-    return mul_core(a, b)[2]
+    return (mul_core(a, b)[2]) & CLOCK_MASK
 
 
 # Longest path: every MULU at its bound for its source (mlb', mla' have at most 8
@@ -92,3 +94,6 @@ WCET_MUL = HEAD + PRODUCTS + 3 * (38 + 2 * 8) + MULU_MAX + SHIFTED + ROUND + RCA
 @njit(cache=True)
 def wcet_mul():
     return WCET_MUL
+
+
+_pack_bus(globals(), 'multiply')   # block constants carry their bus cycles (ffp/bus.py)

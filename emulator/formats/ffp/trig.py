@@ -8,7 +8,9 @@ a test checks that the assembly source carries the same numbers.
 import numpy as np
 from numba import njit
 
-from .m68k import MULU_MAX, mulu
+from .bus import CLOCK_MASK, pack as _pack_bus
+
+from .m68k import BCC_S_NOT, BCC_S_TAKEN, MOVEQ, MULU_MAX, mulu
 
 __all__ = ["M32", "M64", "two_over_pi_bits", "W0", "reduction_windows", "WORDS",
            "COEFFICIENTS", "TINY", "GEN", "W0_SELECT", "TABLE_SELECT", "PRODUCT", "OCT_HEAD",
@@ -166,9 +168,9 @@ def _norm_steps(f1, f0, n, c):
         f1, f0 = f0, 0
         if f1 == 0:
             f1 = 1
-            c += 8 + 4
+            c += BCC_S_NOT + MOVEQ
         else:
-            c += 10
+            c += BCC_S_TAKEN
         n += 32
         c += N32
         if f1 & 0x80000000:
@@ -229,10 +231,10 @@ def sincos_core(x):
         s = e - 64
         c += SHIFT_HEAD
         if s <= 8:
-            c += 10
+            c += BCC_S_TAKEN
         else:
             s = 26
-            c += 8 + 4
+            c += BCC_S_NOT + MOVEQ
         c += SHIFT + 10 * s
         whole = (q1 >> (32 - s)) if s else 0    # floor(t) mod 2^s
         f1 = ((q1 << s) | (q0 >> (32 - s))) & M32
@@ -320,7 +322,7 @@ def sincos(x):
 
 @njit(cache=True)
 def cycles_sincos(x):
-    return sincos_core(x)[2]
+    return (sincos_core(x)[2]) & CLOCK_MASK
 
 
 def _mulu_const(src):
@@ -351,3 +353,6 @@ WCET_SINCOS = _wcet_sincos()
 @njit(cache=True)
 def wcet_sincos():
     return WCET_SINCOS
+
+
+_pack_bus(globals(), 'trig')   # block constants carry their bus cycles (ffp/bus.py)

@@ -18,7 +18,8 @@ from emulator.formats.unit import DIVZERO, OVERFLOW, UNDERFLOW, WordFormat
 
 from . import codec, costs
 from .addsub import SUB_ENTRY, add_core
-from .compare import abs_, cmp_core, cycles_abs, cycles_neg, neg
+from .bus import BUS_SHIFT, CLOCK_MASK
+from .compare import abs_, cmp_core, cost_abs, cost_neg, neg
 from .convert import from_int_core, to_int_core
 from .divide import div_core
 from .multiply import mul_core
@@ -26,6 +27,7 @@ from .trig import sincos_core
 
 __all__ = ["FFP", "UNIT", "real_op", "value", "RUNTIME_DIR"]
 
+WAIT_STATES = O.N_OPCODES      # the table's last entry: the board's wait states
 RUNTIME_DIR = Path(__file__).resolve().parents[3] / "firmware" / "runtime" / "ffp"
 _SIGN = 0x80
 
@@ -45,6 +47,12 @@ def _underflow(op, x, y, r):
 
 
 @njit(cache=True, inline="always")
+def _price(c, ws):
+    """A packed path total (ffp/bus.py) -> clocks with ``ws`` wait states per bus cycle."""
+    return (c & CLOCK_MASK) + ws * (c >> BUS_SHIFT)
+
+
+@njit(cache=True, inline="always")
 def real_op(table, k, op, x, y, n):
     """One REAL operation: the routine's result and V, the call statement plus routine clocks.
 
@@ -52,7 +60,8 @@ def real_op(table, k, op, x, y, n):
     executor; a dispatching layer between them doubled the cost of a step).
     """
     z = np.int64(0)
-    t = np.int64(table[op])
+    t = np.int64(table[op])                     # the call statement (wait states included)
+    ws = np.int64(table[WAIT_STATES])
     if op == O.ADD:
         r, v, c = add_core(x, y, 0)
     elif op == O.SUB:
@@ -63,28 +72,28 @@ def real_op(table, k, op, x, y, n):
         r, v, c = div_core(x, y)
     elif op == O.CMP:
         r, c = cmp_core(x, y)
-        return z, np.int64(r), z, t + c, z
+        return z, np.int64(r), z, t + _price(c, ws), z
     elif op == O.I2F:
         r, c = from_int_core(n)
-        return np.int64(r), z, z, t + c, z
+        return np.int64(r), z, z, t + _price(c, ws), z
     elif op == O.F2I:
         r, v, c = to_int_core(x)
-        return z, np.int64(r), z, t + c, np.int64(OVERFLOW if v else 0)
+        return z, np.int64(r), z, t + _price(c, ws), np.int64(OVERFLOW if v else 0)
     elif op == O.SINCOS:
         s, co, c = sincos_core(x)
-        return np.int64(s), z, np.int64(co), t + c, z
+        return np.int64(s), z, np.int64(co), t + _price(c, ws), z
     elif op == O.NEG:
-        return np.int64(neg(x)), z, z, t + cycles_neg(x), z
+        return np.int64(neg(x)), z, z, t + _price(cost_neg(x), ws), z
     else:
-        return np.int64(abs_(x)), z, z, t + cycles_abs(x), z
+        return np.int64(abs_(x)), z, z, t + _price(cost_abs(x), ws), z
     if v == 0 and r != 0:                       # the common case: one test
-        return np.int64(r), z, z, t + c, z
+        return np.int64(r), z, z, t + _price(c, ws), z
     flags = 0
     if v:
         flags = DIVZERO if (op == O.DIV and y == 0) else OVERFLOW
     elif _underflow(op, x, y, r):
         flags = UNDERFLOW
-    return np.int64(r), z, z, t + c, np.int64(flags)
+    return np.int64(r), z, z, t + _price(c, ws), np.int64(flags)
 
 
 @njit(cache=True)
@@ -106,6 +115,26 @@ class FFP(WordFormat):
     value = value
     codec = codec
     costs = costs
+
+    def prepare(self, program=None):
+        """The call statements' clocks per opcode, then the board's wait states (0)."""
+        return np.append(costs.load_table(), 0.0)
+
+    def with_wait_states(self, table, wait_states):
+        """``table`` for a board whose memory adds ``wait_states`` clocks to each bus cycle:
+        each statement's clocks plus its bus cycles times ``wait_states``
+        (emulator/costs/bus_counts.json), and the routines priced the same way (ffp/bus.py)."""
+        from emulator.costs import bus_counts
+        out = np.array(table, dtype=float)
+        out[:WAIT_STATES] += wait_states * bus_counts.ffp_call_bus()
+        out[WAIT_STATES] = wait_states
+        return out
+
+    def wcet(self, table, op):
+        """The statement's and the routine's worst case; with wait states the routine's bus
+        cycles are bounded by its worst-case clocks / 4 (every bus cycle takes 4 clocks)."""
+        from . import kernels
+        return int(costs.wcet(table, op)) + int(table[WAIT_STATES]) * (int(kernels.wcet_op(op)) // 4)
 
     def call_statements(self):
         return {op: seq for op, (_, seq) in costs.CALLS.items()}

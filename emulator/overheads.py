@@ -1,0 +1,123 @@
+"""Board overheads around the control step: bus wait states, the timer interrupt, data logging.
+
+Each is a :class:`~emulator.peripherals.BoardConfig` field, priced by the project's
+68000 timing model (emulator.iss.timing) from a 68000 text and measured on the
+instruction-level 68000 (``python3 -m tools.bus_counts`` stores the counts in
+``emulator/costs/bus_counts.json``; tests/test_board_overheads.py runs the texts):
+
+- ``wait_states`` (0..15): every bus cycle ``k`` clocks late; each operation costs its
+  clocks plus ``k`` times its bus cycles (:func:`apply_wait_states`: the inline table and
+  the format's table; FFP's routines by ffp/bus.py).
+- ``interrupt``: the step runs in the timer's interrupt handler.  Exception processing
+  is Table 8-14's interrupt entry, 44(5/3), taking the acknowledge as one 4-clock bus
+  cycle that returns the vector (a vectored interrupt; an autovector through VPA* would
+  add the E-clock synchronisation, 10 to 18 clocks more, not modelled); then
+  :data:`ISR_ENTRY` (save the registers the step changes, clear the timer's flag) and,
+  after the step, :data:`ISR_EXIT` (restore, ``RTE``).  The registers: D0, D1 (the
+  statements' operands) and A0, A1 (scratch of both runtimes, which keep every other
+  register); the interrupted background loop may hold anything in them.
+- ``logging`` (values per sample, 0 = off): after the D/A write the step stores that many
+  32-bit values (default: the paper's plotted probes) to a RAM ring buffer of
+  :data:`LOG_BYTES` (:func:`logging_text`); the wrap branch is taken once per buffer.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from emulator.errors import ConfigError
+
+__all__ = ["ISR_ENTRY", "ISR_EXIT", "ISR_REGISTERS", "LOG_BYTES", "LOG_PROBES", "logging_text",
+           "apply_wait_states", "op_wcet", "interrupt_cycles", "logging_cycles", "step_overhead",
+           "describe"]
+
+ISR_REGISTERS = "d0-d1/a0-a1"
+ISR_ENTRY = f"movem.l {ISR_REGISTERS},-(sp); move.b #1,timer_tsr"
+ISR_EXIT = f"movem.l (sp)+,{ISR_REGISTERS}; rte"
+LOG_BYTES = 32768
+LOG_PROBES = ("e1", "e2", "u1", "u2", "s1", "s2")   # the paper's plotted responses
+
+
+def logging_text(n: int) -> str:
+    """The logging statement for ``n`` values (``log_v0`` ... are their variables)."""
+    body = ["movea.l log_ptr,a0"] + [f"move.l log_v{i},(a0)+" for i in range(n)]
+    return "; ".join(body + ["cmpa.l #log_end,a0", "bcs.s 1f", "lea log_buf,a0",
+                             "1: move.l a0,log_ptr"])
+
+
+def _table() -> dict:
+    from emulator.costs import bus_counts
+    return bus_counts.load()["overheads"]
+
+
+def _price(entry, ws):
+    return entry["clocks"] + ws * entry["bus"]
+
+
+def interrupt_cycles(ws: int = 0) -> int:
+    """Clocks of interrupt entry, handler entry and exit around one step at ``ws``."""
+    t = _table()
+    return sum(_price(t[k], ws) for k in ("exception", "isr_entry", "isr_exit"))
+
+
+def logging_cycles(n: int, ws: int = 0, wrap: bool = False) -> int:
+    """Clocks of logging ``n`` values at ``ws`` wait states (``wrap``: the buffer wraps)."""
+    if n == 0:
+        return 0
+    t = _table()
+    return (_price(t["log_head"], ws) + n * _price(t["log_value"], ws)
+            + _price(t["log_wrap" if wrap else "log_nowrap"], ws))
+
+
+def step_overhead(board, steps: int | None = None) -> dict:
+    """The board's overhead per step: ``worst`` and ``mean`` over ``steps`` samples
+    (the ring buffer wraps every ``LOG_BYTES // (4 n)`` samples) and its parts."""
+    ws, n = board.wait_states, board.logging
+    irq = interrupt_cycles(ws) if board.interrupt else 0
+    log_worst = logging_cycles(n, ws, wrap=True)
+    log_mean = float(log_worst)
+    if n:
+        depth = LOG_BYTES // (4 * n)
+        k = steps or depth
+        wraps = k // depth
+        log_mean = (wraps * log_worst + (k - wraps) * logging_cycles(n, ws)) / k
+    return {"interrupt": irq, "logging_worst": log_worst, "logging_mean": log_mean,
+            "worst": irq + log_worst, "mean": irq + log_mean}
+
+
+def describe(board) -> str:
+    """One line: the board overheads assumed."""
+    return (f"board overheads: {board.wait_states} wait state(s); timer interrupt "
+            f"{'on (entry 44(5/3), MOVEM.L ' + ISR_REGISTERS + ', RTE)' if board.interrupt else 'off'}; "
+            f"logging {board.logging} value(s) per sample" if board.logging else
+            f"board overheads: {board.wait_states} wait state(s); timer interrupt "
+            f"{'on (entry 44(5/3), MOVEM.L ' + ISR_REGISTERS + ', RTE)' if board.interrupt else 'off'}; "
+            "logging off")
+
+
+def op_wcet(unit, program, wait_states: int = 0) -> np.ndarray:
+    """Static worst case per operation of ``program`` in ``unit`` at ``wait_states``."""
+    if not wait_states or not unit.timed:
+        return unit.op_wcet(program)
+    from emulator.costs import bus_counts, inline
+    table = unit.with_wait_states(unit.prepare(program), wait_states)
+    out = unit.op_wcet(program, table)
+    rows = ~np.asarray([bool(x) for x in __import__("emulator.ops", fromlist=["IS_RUNTIME"])
+                        .IS_RUNTIME[program.code[:, 0]]])
+    paths = unit.inline_cost()
+    priced = np.where(paths >= 0, paths + wait_states * bus_counts.inline_bus(), paths)
+    out[rows] = inline.worst_paths(program.code, priced)[rows]
+    return out
+
+
+def apply_wait_states(m, wait_states: int) -> None:
+    """Price machine ``m`` (emulator.executor.Machine) for a board with ``wait_states``."""
+    if not wait_states or not m.unit.timed:
+        return
+    with_ws = getattr(m.unit, "with_wait_states", None)
+    if with_ws is None:
+        raise ConfigError("wait_states", f"0 with --arith {m.unit.name} (its runtime has no "
+                                         "bus-cycle model; ffp has one)", wait_states)
+    from emulator.costs import bus_counts
+    m.table = with_ws(m.table, wait_states)
+    inline = m.inline_cost
+    m.inline_cost = np.where(inline >= 0, inline + wait_states * bus_counts.inline_bus(), inline)

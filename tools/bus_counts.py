@@ -1,0 +1,120 @@
+"""Measure the bus cycles of the inline statements and the FFP call statements on the ISS.
+
+``python3 -m tools.bus_counts`` assembles the same texts ``smc68k calibrate`` measures
+the clocks of (inline statements per branch path, the statement around each FFP
+routine), runs each on the instruction-level 68000 and writes their bus read + write
+cycles (the stub's final ``RTS``, 16(4/0), and for a call the routine's own cycles
+taken off) to ``emulator/costs/bus_counts.json``.
+"""
+from __future__ import annotations
+
+import datetime
+import json
+import sys
+
+__all__ = ["measure", "main"]
+
+_RTS_BUS = 4
+
+
+def measure() -> dict:
+    from emulator import ops
+    from emulator.costs.statements import INLINE
+    from emulator.formats.ffp import costs as ffp_costs
+    from emulator.iss import target, toolchain
+    from tools import calibrate, verify_ffp
+
+    board = target.Board(toolchain.assemble([("inline.s", calibrate._inline_source())]))
+    inline = {}
+    for op, (_, paths) in INLINE.items():
+        inline[ops.NAMES[op]] = {
+            label: board.call(calibrate.inline_routine(op, c),
+                              memory={"in_a": a, "in_b": b, "in_c": c}).bus_cycles - _RTS_BUS
+            for label, a, b, c in paths}
+    lines = ["\t.data", "\t.balign 4", "\t.globl in_a, in_b, in_r, in_s",
+             "in_a:\t.long 0", "in_b:\t.long 0", "in_r:\t.long 0", "in_s:\t.long 0", "\t.text"]
+    for op, (name, seq) in ffp_costs.CALLS.items():
+        lines += [f"\t.globl call_{name}", f"call_{name}:"]
+        lines += ["\t" + part.strip() for part in seq.split(";")] + ["\trts"]
+    board = target.Board(toolchain.assemble(list(verify_ffp.sources())
+                                            + [("ffpcalls.s", "\n".join(lines) + "\n")]))
+    one, two = 0x80000041, 0xC0000042
+    calls = {}
+    for op, (name, _seq) in ffp_costs.CALLS.items():
+        a = 3 if op == ops.I2F else one
+        whole = board.call(f"call_{name}", memory={"in_a": a, "in_b": two}).bus_cycles
+        routine = board.call(verify_ffp.SYMBOLS[name], d=[a, two]).bus_cycles
+        calls[name] = whole - _RTS_BUS - routine
+    return {"inline": inline, "ffp_calls": calls, "overheads": overheads()}
+
+
+def _static(text: str) -> dict:
+    """Clocks and bus cycles of straight-line ``text`` by the timing model's decoder."""
+    from emulator.iss import timing, toolchain
+    src = "\t.text\n\t.globl t\nt:\n" + "".join(f"\t{p.strip()}\n" for p in text.split(";"))
+    src += "\t.globl t_end\nt_end:\n\tnop\n\t.data\ntimer_tsr:\t.long 0\n"
+    img = toolchain.assemble([("t.s", src)])
+    pc, end, clocks, bus = img.address("t"), img.address("t_end"), 0, 0
+    read16 = lambda a: int.from_bytes(img.data[a - img.base:a - img.base + 2], "big")  # noqa: E731
+    while pc < end:
+        t = timing.decode(read16, pc)
+        clocks, bus, pc = clocks + t.cycles, bus + t.reads + t.writes, pc + t.length
+    return {"text": text, "clocks": clocks, "bus": bus}
+
+
+def log_image(n: int):
+    """The logging statement for ``n`` values as a routine ``log`` with its RAM."""
+    from emulator import overheads
+    from emulator.iss import toolchain
+    body = "".join(f"\t{p.strip()}\n" for p in overheads.logging_text(n).split(";"))
+    data = "".join(f"log_v{i}:\t.long {i + 1}\n" for i in range(n))
+    src = (f"\t.text\n\t.globl log\nlog:\n{body}\trts\n\t.data\n\t.balign 4\n"
+           f"log_ptr:\t.long 0\n{data}log_buf:\t.space {overheads.LOG_BYTES}\nlog_end:\n")
+    return toolchain.assemble([("log.s", src)])
+
+
+def log_run(n: int, wrap: bool, wait_states: int = 0):
+    """One run of the logging statement on the ISS (CallResult, its final RTS included)."""
+    from emulator.iss import target
+    img = log_image(n)
+    ptr = img.address("log_end") - 4 * n if wrap else img.address("log_buf")
+    board = target.Board(img, ram_kib=256, wait_states=wait_states)
+    return board.call("log", memory={"log_ptr": ptr})
+
+
+def overheads() -> dict:
+    """Interrupt entry and exit (Table 8-14 and the handler's texts) and the logging pieces."""
+    from emulator import overheads as O
+    from emulator.iss import timing
+    out = {"exception": {"text": "interrupt exception processing (Table 8-14)",
+                         "clocks": timing.INTERRUPT.clocks,
+                         "bus": timing.INTERRUPT.reads + timing.INTERRUPT.writes},
+           "isr_entry": _static(O.ISR_ENTRY), "isr_exit": _static(O.ISR_EXIT)}
+    runs = {(n, w): log_run(n, w) for n in (0, 1) for w in (False, True)}
+    piece = lambda x, y: {"clocks": x.cycles - y.cycles, "bus": x.bus_cycles - y.bus_cycles}  # noqa: E731
+    head = runs[0, False]
+    out["log_head"] = {"text": O.logging_text(0), "clocks": head.cycles - 16,
+                       "bus": head.bus_cycles - _RTS_BUS}
+    out["log_value"] = piece(runs[1, False], head)
+    out["log_nowrap"] = {"clocks": 0, "bus": 0}
+    out["log_wrap"] = piece(runs[0, True], head)
+    return out
+
+
+def main(argv=None) -> int:
+    from emulator.costs import bus_counts
+    from emulator.iss import toolchain
+    reason = toolchain.missing(libgcc=False)
+    if reason:
+        sys.stderr.write(f"tools.bus_counts: cannot run: {reason}\n")
+        return 2
+    doc = measure()
+    doc["provenance"] = {"command": "python3 -m tools.bus_counts",
+                         "date": datetime.date.today().isoformat()}
+    bus_counts.TABLE_PATH.write_text(json.dumps(doc, indent=1, sort_keys=True) + "\n")
+    print(f"wrote {bus_counts.TABLE_PATH}")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
