@@ -308,6 +308,30 @@ def _quantization(args) -> int:
     return sweep_report.quantization(args)
 
 
+def _reproduces_args(p):
+    from tools import sweep, sweep_report
+    p.add_argument("--out", metavar="DIR", default="reproduces",
+                   help="folder of the results and plots (default %(default)s)")
+    p.add_argument("--quick", action="store_true",
+                   help=f"{sweep_report.QUICK_DURATION_S:g} s runs of a smaller grid")
+    sweep.add_args(p)
+
+
+def _reproduces(args) -> int:
+    from tools import reproduces_report
+    return reproduces_report.reproduces(args)
+
+
+def _reproduces_report_args(p):
+    p.add_argument("dir", metavar="DIR", help="a folder written by smc68k reproduces")
+    p.add_argument("--out", metavar="DIR2", help="where the plots go (default DIR)")
+
+
+def _reproduces_report(args) -> int:
+    from tools import reproduces_report
+    return reproduces_report.main(args)
+
+
 COMMANDS = {
     "run": ("run the paper's experiment (2-kg load, Table IV, 15 ms) and print a summary",
             _run_args, _run),
@@ -326,4 +350,10 @@ COMMANDS = {
                      "per format", _sweep_report_args, _sweep_report),
     "quantization": ("the preset study of the paper's choices (encoder, D/A bits, format, "
                      "period): the sweep, then its report", _quantization_args, _quantization),
+    "reproduces": ("the paper's claims against the emulator: δ x period x electrics x format, "
+                   "payload and model mismatch; the sweep, then its report", _reproduces_args,
+                   _reproduces),
+    "reproduces-report": ("the chatter-free map, ‖s‖ against Theorem 4.3's bound and the "
+                          "robustness plot of a reproduces sweep", _reproduces_report_args,
+                          _reproduces_report),
 }

@@ -24,7 +24,8 @@ from emulator.errors import ConfigError
 from tools import sweep_table as tables
 from tools.sweep_spec import field_default, parse_spec
 
-__all__ = ["main", "quantization", "factor_rows", "report", "QUICK_DURATION_S", "PRESET"]
+__all__ = ["main", "quantization", "factor_rows", "report", "read_rows", "QUICK_DURATION_S",
+           "PRESET"]
 
 QUICK_DURATION_S = 1.0
 PRESET = "quantization.toml"
@@ -44,6 +45,12 @@ def _decoded(table) -> list:
                 v = v[0]
             r[c] = v
     return rows
+
+
+def read_rows(in_dir) -> list:
+    """The rows of the sweep in ``in_dir`` as dicts (JSON columns decoded, a broadcast
+    tuple as its one value)."""
+    return _decoded(tables.read_table(in_dir))
 
 
 def _reference(rows, factor):
@@ -240,12 +247,16 @@ def main(args) -> int:
     return 0
 
 
-def _preset(quick: bool):
+def _preset(quick: bool, preset: str = PRESET, shrink=None):
+    """The packaged study ``tools/<preset>``; ``quick``: 1-s runs, and ``shrink(doc)`` (if
+    given) makes the TOML document smaller."""
     import tomllib
-    doc = tomllib.loads(resources.files("tools").joinpath(PRESET).read_text())
+    doc = tomllib.loads(resources.files("tools").joinpath(preset).read_text())
     if quick:
         doc.setdefault("base", {}).setdefault("scenario", {})["duration_s"] = QUICK_DURATION_S
         doc["sweep"]["name"] = doc["sweep"]["name"] + " (quick)"
+        if shrink is not None:
+            doc = shrink(doc)
     return parse_spec(doc)
 
 

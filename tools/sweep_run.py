@@ -10,6 +10,7 @@ import math
 import traceback
 
 from emulator.errors import ConfigError
+from hostsim.ultimate_bound import run_s_bound, s_max
 from tools.sweep_spec import apply_settings
 
 __all__ = ["METRICS", "STATUSES", "failed", "run_one", "run_batch", "warm_up"]
@@ -20,7 +21,7 @@ _PER_JOINT = ("max_error_rad", "rms_error_rad", "max_abs_volts", "chattering_cod
 METRICS = tuple((f"{m}_j{j}", "int" if m == "dac_saturations" else "float")
                 for m in _PER_JOINT for j in (1, 2)) + (
     ("steps", "int"), ("cycles_max", "int"), ("cycles_mean", "float"), ("overruns", "int"),
-    ("overflows", "int"), ("exceptions", "int"))
+    ("overflows", "int"), ("exceptions", "int"), ("s_max", "float"), ("s_bound", "float"))
 # "ok"; "diverged" (the plant left its bounds: the row has the figures up to then);
 # "config-error" (the configuration refused the settings); "error" (anything else)
 STATUSES = ("ok", "diverged", "config-error", "error")
@@ -59,6 +60,7 @@ def run_one(base, settings: dict) -> dict:
         cfg, kw = apply_settings(base, settings)
         trace = simulate(cfg, **kw)
         row = _metrics(trace.summary(), cfg)
+        row.update(s_max=s_max(trace), s_bound=run_s_bound(cfg))   # Theorem 4.3's, beside
         ok = trace.status == "ok"
         row.update(status="ok" if ok else "diverged", message="" if ok else trace.status)
     except ConfigError as exc:
