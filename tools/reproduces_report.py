@@ -190,10 +190,13 @@ def _robustness_figure(rows, path: str) -> list:
         ax.grid(True, which="both", alpha=0.3)
         ok = [r for r in rs if _tracks(r)]
         h2_ok = [r[_H2] for r in ok]
-        lines.append(f"  δ {d:g}: {len(ok)} of {len(rs)} runs track (max |e| <= {lost:g} rad); "
-                     f"h2 scale of those {min(h2_ok, default=math.nan):.3f}-"
-                     f"{max(h2_ok, default=math.nan):.3f}; the lost runs' h2 scales "
-                     f"{', '.join(f'{r[_H2]:.3f}' for r in rs if not _tracks(r)) or 'none'}")
+        lost_h2 = [r[_H2] for r in rs if not _tracks(r)]
+        lines.append(f"  δ {d:g}: {len(ok)} of {len(rs)} runs track (max |e| <= {lost:g} rad, no "
+                     f"overrun), their h2 scales {min(h2_ok, default=math.nan):.3f}-"
+                     f"{max(h2_ok, default=math.nan):.3f}; lost: {sum(h < 1 for h in lost_h2)} "
+                     f"below 1 (the highest {max([h for h in lost_h2 if h < 1], default=math.nan):.3f}),"
+                     f" {sum(h > 1 for h in lost_h2)} above (the lowest "
+                     f"{min([h for h in lost_h2 if h > 1], default=math.nan):.3f})")
         lines += [f"    h2 {r[_H2]:.3f} h3 {r['model.h3_scale']:.3f} {r[_KG]:.2f} kg: max |e| "
                   f"{r['max_error_rad_j1']:.3g}, {r['max_error_rad_j2']:.3g} rad, chattering "
                   f"{r['chattering_volts_j1']:.3g} V" for r in rs]
