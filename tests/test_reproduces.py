@@ -101,3 +101,4 @@ def test_quick_preset_end_to_end(tmp_path, scheduler, capsys):
     assert all(r["s_max"] > 0 and r["s_bound"] > 0 for r in rows)
     printed = capsys.readouterr().out
     assert "chatter-free" in printed and "max ‖s‖" in printed and "robustness" in printed
+    assert "payload: max |e| moves with the load" in printed

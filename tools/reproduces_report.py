@@ -209,6 +209,22 @@ def _robustness_figure(rows, path: str) -> list:
     return ["robustness (model.h2_scale, model.h3_scale, payload drawn):"] + lines
 
 
+def _payload_lines(rows) -> list:
+    """How much max |e| moves with the load: per grid point where every payload's run
+    tracks, the larger joint's spread of max |e| over the payloads."""
+    points: dict = {}
+    for r in _grid_rows(rows):
+        points.setdefault((r[_DELTA], r[_PERIOD], bool(r[_ELEC]), r[_ARITH]), []).append(r)
+    spread = sorted(max(max(r[f"max_error_rad_j{j}"] for r in rs) - min(r[f"max_error_rad_j{j}"]
+                                                                       for r in rs) for j in (1, 2))
+                    for rs in points.values() if len(rs) > 1 and all(map(_tracks, rs)))
+    if not spread:
+        return []
+    return [f"payload: max |e| moves with the load by {spread[len(spread) // 2]:.3g} rad at the "
+            f"median of the {len(spread)} grid points where every load's run tracks, "
+            f"{spread[-1]:.3g} at most"]
+
+
 def _map_lines(maps, electrics: bool) -> list:
     out = [f"chattering, larger joint (V/sample), electrics {'on' if electrics else 'off'}; "
            f"* chatter-free (<= {CHATTER_FREE_V:g} V, tracking, no overrun), - lost:"]
@@ -243,6 +259,7 @@ def report(in_dir, out_dir=None) -> tuple[list, list]:
             _map_figure(maps, electrics, path)
             paths.append(path)
             lines += _map_lines(maps, electrics)
+    lines += _payload_lines(rows)
     for name, figure in (("s_bound.png", _bound_figure), ("robustness.png", _robustness_figure)):
         path = os.path.join(out_dir, name)
         more = figure(rows, path)
