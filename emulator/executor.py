@@ -95,8 +95,10 @@ def machine(program, fmt, ranges: bool = False) -> Machine:
     unit.check(program)
     acc = new_accumulators(program.n_ops, len(program.real_init), len(program.int_init))
     table = unit.prepare(program)
-    return Machine(unit, program, table, np.ascontiguousarray(program.code),
-                   initial_words(unit, program, table), program.int_init.copy(), unit.inline_cost(),
+    from emulator.costs import profiles      # the code profile: its tables and frame clocks
+    return Machine(unit, program, table, profiles.machine_code(program),
+                   initial_words(unit, program, table), program.int_init.copy(),
+                   unit.inline_cost(program),
                    acc, executor_for(unit, ranges))
 
 

@@ -170,6 +170,7 @@ class Program:
     names: dict = field(default_factory=dict)   # ("real"|"int", slot) -> name
     real_range: np.ndarray = None  # (n_real, 2) float64
     int_range: np.ndarray = None   # (n_int, 2) int64
+    code_profile: str = "gcc"      # the code it is priced as (emulator.costs.profiles key)
 
     def __post_init__(self):
         self.capabilities = frozenset(self.capabilities)
@@ -234,7 +235,8 @@ class Program:
                 "blocks": self.blocks, "lines": [list(x) for x in self.lines],
                 "capabilities": sorted(self.capabilities),
                 "real_kind": self.real_kind, "int_kind": self.int_kind,
-                "names": [[k, int(sl), n] for (k, sl), n in self.names.items()]}
+                "names": [[k, int(sl), n] for (k, sl), n in self.names.items()],
+                "code_profile": self.code_profile}
         out = {"code": self.code, "real_init": self.real_init, "int_init": self.int_init,
                "real_is_const": self.real_is_const, "real_line": self.real_line,
                "int_line": self.int_line, "meta": np.array(json.dumps(meta, sort_keys=True))}
@@ -259,7 +261,8 @@ class Program:
                    int_line=np.asarray(get("int_line"), np.int32),
                    names={(k, sl): n for k, sl, n in meta["names"]},
                    real_range=np.asarray(get("real_range")) if has_range else None,
-                   int_range=np.asarray(get("int_range"), np.int64) if has_range else None)
+                   int_range=np.asarray(get("int_range"), np.int64) if has_range else None,
+                   code_profile=meta.get("code_profile", "gcc"))
 
 
 @dataclass

@@ -131,6 +131,8 @@ def _execute(table, code, k0, k1, rw, iv, inline_cost, acc):
                 path = inline_path(op, iv[a], iv[b], iv[c])
                 iv[d] = _integer_op(op, iv[a], iv[b], iv[c])
             cy = inline_cost[op, path]          # the branch path this operation takes
+        if code.shape[1] > 7:                   # a code profile's procedure entry / exit clocks
+            cy += code[k, 7]
         if LOG_RANGES:  # noqa: F821  (bound per copy)
             if _WRITES_INT >> op & 1:
                 _log_int(acc, d, iv[d])

@@ -85,6 +85,8 @@ class Scenario:
     substeps: int = 8
     transient_s: float = 0.5
     arith: str = DEFAULT_ARITH
+    code: str = "gcc"             # the code profile the step is priced as (emulator.costs.profiles)
+    range_checks: object = None   # pascal's {$R+}/{$R-}: True/False, "on"/"off", None its default
 
     def __post_init__(self):
         positive("duration_s", self.duration_s)
@@ -115,6 +117,13 @@ class Scenario:
                 self.disturbance)
         nonnegative("transient_s", self.transient_s)
         formats.get(self.arith)          # a registered format (ConfigError naming them if not)
+        self.code_profile                # a known code profile (ConfigError naming them if not)
+
+    @property
+    def code_profile(self):
+        """The code profile (emulator.costs.profiles.CodeProfile) of ``code``/``range_checks``."""
+        from emulator.costs import profiles
+        return profiles.get(self.code, self.range_checks)
 
 
 @dataclass(frozen=True)

@@ -8,6 +8,7 @@ import numpy as np
 
 import firmware as firmware_pkg
 from emulator import formats
+from emulator.costs import profiles
 from emulator.errors import ConfigError
 from emulator.executor import machine
 from emulator.firmware_api import TRACKING_PROBES, build
@@ -94,6 +95,7 @@ def simulate(config: Config | None = None, *, firmware=None, log_ranges: bool = 
     unit = formats.get(sc.arith)
     timer = _timer(cfg, delay_of, delay_s)
     prog = scaling.ranged_program(cfg, unit, program_for(cfg.firmware, board, unit.capabilities))
+    prog = profiles.attach(prog, sc.code_profile)        # priced as the code profile's texts
     cfg.check_trace_memory(len(prog.probes))
     m = machine(prog, unit, ranges=log_ranges)
 
@@ -177,7 +179,7 @@ def _timer(cfg, delay_of, delay_s):
     unit = formats.get(delay_of)
     prog = scaling.ranged_program(cfg, unit,
                                   program_for(cfg.firmware, cfg.board, unit.capabilities))
-    return unit, machine(prog, unit)
+    return unit, machine(profiles.attach(prog, cfg.scenario.code_profile), unit)
 
 
 def _payloads(cfg):
@@ -236,7 +238,8 @@ def _trace(cfg, unit, prog, m, out, state, n, status, real_names, int_names, log
               "budget_cycles": board.budget_cycles, "transient_s": sc.transient_s,
               "dac_max": board.dac_max, "dac_volts": board.dac_volts,
               "switching": getattr(cfg.firmware, "switching", None),
-              "factored": getattr(cfg.firmware, "factored", None), "profile": "gcc",
+              "factored": getattr(cfg.firmware, "factored", None),
+              "profile": prog.code_profile, "range_checks": sc.code_profile.range_checks,
               "substeps": substeps, "board": asdict(board),
               "speed_estimate": getattr(cfg.firmware, "speed_estimate", None),
               "speed_filter_s": (cfg.firmware.speed_filter_s if getattr(

@@ -1,6 +1,6 @@
 """``smc68k calibrate``: measure the 68000 cost tables on the instruction-level 68000.
 
-Writes four tables into a directory: by default the user's
+Writes the cost tables into a directory: by default the user's
 (``~/.local/share/smc68k/costs``, emulator.costs.tables.user_dir), or ``--out DIR``,
 or with ``--package`` into the package itself (its read-only defaults: for the
 project's maintainers).  A run reads a user's tables only when told to
@@ -27,6 +27,15 @@ cross-toolchain and machine68k versions, the date).
   of ``MULU.W``, ``MULS.W`` and register-count shifts
   (emulator/formats/fixed/forms.py).
 
+Code profiles (emulator/costs/profiles.py, ``--code PROFILE``; default: every
+profile): the ``pascal`` profile's texts are measured into tables of their own beside
+the gcc ones: ``m68000_inline.pascal.json`` and ``m68000_inline.pascal-unchecked.json``
+(the inline texts with and without the range check, operands at ``d16(A5)``, and the
+step's ``frame``: the step's and a procedure's entry and exit), ``ffp_calls.pascal.json``
+(the statements and the runtime's Pascal entries around each FFP routine) and
+``lb1sf68.pascal.json`` (the same for lb1sf68: the statement's clocks, the routine
+apart; the routine's fitted model is the gcc table's).
+
 It also checks that emulator.formats.ieee32 equals the runtime bit for bit on
 every sample (NaN results: NaN-ness only; CMP: lb1sf68's __cmpsf2 gives 1 where
 ieee32.cmp gives 2, unordered) and prints the mismatches.
@@ -43,17 +52,26 @@ import numpy as np
 
 from emulator import ops
 from emulator.costs import inline as inline_costs
+from emulator.costs import profiles
 from emulator.costs.statements import INLINE, sequence
 from emulator.formats.ffp import costs as ffp_costs
 from emulator.formats.fixed import costs as fixed_costs
 from emulator.formats.ieee32 import costs as ieee32_costs
 
 __all__ = ["main", "INLINE", "inline_routine", "calibrate_ieee32", "calibrate_inline", "calibrate_ffp_calls", "calibrate_fixed",
+           "calibrate_ieee32_calls",
            "compare_results", "PACKAGE_TABLES"]
 
-# file name -> its read-only default in the package
-PACKAGE_TABLES = {p.name: p for p in (ieee32_costs.TABLE_PATH, inline_costs.INLINE_PATH,
-                                      ffp_costs.TABLE_PATH, fixed_costs.TABLE_PATH)}
+_PASCAL = profiles.get("pascal", True)
+_PASCAL_UNCHECKED = profiles.get("pascal", False)
+# file name -> (its read-only default in the package, the code profile it belongs to)
+_TABLES = {p.name: (p, prof) for p, prof in (
+    (ieee32_costs.TABLE_PATH, "gcc"), (inline_costs.INLINE_PATH, "gcc"),
+    (ffp_costs.TABLE_PATH, "gcc"), (fixed_costs.TABLE_PATH, "gcc"),
+    (inline_costs.table_path(_PASCAL), "pascal"),
+    (inline_costs.table_path(_PASCAL_UNCHECKED), "pascal"),
+    (ffp_costs.table_path(_PASCAL), "pascal"), (ieee32_costs.table_path(_PASCAL), "pascal"))}
+PACKAGE_TABLES = {name: path for name, (path, _) in _TABLES.items()}
 MEASURED_OPS = (ops.ADD, ops.SUB, ops.MUL, ops.DIV, ops.NEG, ops.ABS, ops.CMP, ops.I2F, ops.F2I)
 
 def _made_by(command: str) -> dict:
@@ -208,66 +226,129 @@ def inline_routine(op: int, c: int = 0) -> str:
     return f"inl_{ops.NAMES[op]}" + (str(int(c)) if op == ops.IDIFF else "")
 
 
-def _inline_routines() -> dict:
-    """``{label: text}`` of every inline routine calibrate measures."""
+def _inline_routines(profile) -> dict:
+    """``{label: text}`` of every inline routine calibrate measures in ``profile``."""
     out = {}
-    for op, (_, paths) in INLINE.items():
+    for op, (_, paths) in profile.inline().items():
         for _label, _a, _b, c in paths:
-            out[inline_routine(op, c)] = sequence(op, c)
+            out[inline_routine(op, c)] = profile.sequence(op, c).replace("{bound}", "3")
     return out
 
 
-def _inline_source() -> str:
-    lines = ["\t.data", "\t.balign 4", "\t.globl in_a, in_b, in_c, in_r",
-             "in_a:\t.long 0", "in_b:\t.long 0", "in_c:\t.long 0", "in_r:\t.long 0",
-             "in_tab:\t.space 16", "\t.text"]
-    for name, seq in _inline_routines().items():
-        lines += [f"\t.globl {name}", f"{name}:"]
-        lines += ["\t" + part.strip() for part in seq.split(";")]
-        lines += ["\trts"]
+# the harness's variables: (label, bytes), then ``pframe``, the globals' base (A5) in pascal
+_VARIABLES = (("in_a", 4), ("in_b", 4), ("in_c", 4), ("in_r", 4), ("in_s", 4), ("in_tab", 16))
+
+
+def _operands(profile) -> dict:
+    """``{placeholder: (label, offset from pframe)}`` of the harness's variables."""
+    out, off = {}, -sum(n for _, n in _VARIABLES)
+    for label, n in _VARIABLES:
+        out[label[3:]] = (label, off if profile.structured else None)
+        off += n
+    return out
+
+
+def _harness_data() -> list:
+    lines = ["\t.data", "\t.balign 4", "\t.globl in_a, in_b, in_c, in_r, in_s, in_tab, pframe"]
+    lines += [f"{label}:\t.space {n}" for label, n in _VARIABLES]
+    return lines + ["pframe:", "\t.text"]
+
+
+def _routine(name: str, text: str, profile) -> list:
+    from emulator.codegen import fill_operands
+    body = [fill_operands(part.strip(), _operands(profile), profile)
+            for part in text.split(";") if part.strip()]
+    return [f"\t.globl {name}", f"{name}:"] + ["\t" + b for b in body] + ["\trts"]
+
+
+def _inline_source(profile=None) -> str:
+    profile = profile or profiles.get()
+    lines = _harness_data()
+    for name, seq in _inline_routines(profile).items():
+        lines += _routine(name, seq, profile)
+    if profile.structured:      # the step's structure: one procedure called by the step
+        lines += ["\t.globl frm_step", "frm_step:", f"\t{profiles.STEP_ENTRY}", "frm_call:",
+                  "\t" + profiles.PROC_ENTRY.split("; ", 1)[0].format(proc="frm_proc"),
+                  "frm_after:", f"\t{profiles.STEP_EXIT}", "frm_end:", "\trts", "frm_proc:"]
+        lines += ["\t" + t for t in profiles.PROC_ENTRY.split("; ")[1:]]
+        lines += ["frm_body:"] + ["\t" + t for t in profiles.PROC_EXIT.split("; ")]
+        lines += ["frm_done:"]
     return "\n".join(lines) + "\n"
 
 
-def calibrate_inline(log=print) -> dict:
-    """Clocks of each inline integer opcode's sequence, per branch path."""
+def _frame(board, img) -> dict:
+    """Clocks of the step's entry and exit and of a procedure's call + entry and exit."""
+    sym = img.symbols
+    r = board.call("frm_step", trace=True)
+    parts = {"step_entry": [(sym["frm_step"], sym["frm_call"])],
+             "proc_entry": [(sym["frm_call"], sym["frm_after"]), (sym["frm_proc"], sym["frm_body"])],
+             "proc_exit": [(sym["frm_body"], sym["frm_done"])],
+             "step_exit": [(sym["frm_after"], sym["frm_end"])]}
+    texts = {"step_entry": profiles.STEP_ENTRY, "proc_entry": profiles.PROC_ENTRY,
+             "proc_exit": profiles.PROC_EXIT, "step_exit": profiles.STEP_EXIT}
+    return {name: {"text": texts[name],
+                   "cycles": int(sum(c for pc, c in r.trace if any(a <= pc < b for a, b in spans)))}
+            for name, spans in parts.items()}
+
+
+def calibrate_inline(log=print, profile=None) -> dict:
+    """Clocks of each inline integer opcode's sequence, per branch path, in code ``profile``
+    (pascal: and the step's frame)."""
     from emulator.iss import target, toolchain
 
-    img = toolchain.assemble([("inline.s", _inline_source())])
+    profile = profile or profiles.get()
+    img = toolchain.assemble([("inline.s", _inline_source(profile))])
     board = target.Board(img)
-    doc = {"cpu": "MC68000, no wait states",
-           "source": "m68k-linux-gnu-gcc -m68000 -O2 output for 32-bit variables in memory "
-                     "(absolute long addresses); clocks by emulator.iss.timing",
+    regs = (0, 0, 0, 0, 0, img.symbols["pframe"]) if profile.structured else ()
+    where = ("the globals at d16(A5) (A5 = pframe)" if profile.structured else
+             "32-bit variables in memory (absolute long addresses)")
+    doc = {"cpu": "MC68000, no wait states", "profile": profile.key,
+           "source": f"code profile {profile.label} (emulator/costs/profiles.py) for {where}; "
+                     f"clocks by emulator.iss.timing",
            "provenance": {**_made_by("smc68k calibrate"),
                           "paths_per_op": {ops.NAMES[o]: len(p) for o, (_, p) in INLINE.items()}},
            "ops": {}}
-    for op, (seq, paths) in INLINE.items():
+    if profile.name == "gcc":
+        doc["source"] = ("m68k-linux-gnu-gcc -m68000 -O2 output for 32-bit variables in memory "
+                         "(absolute long addresses); clocks by emulator.iss.timing")
+        del doc["profile"]
+    for op, (seq, paths) in profile.inline().items():
         measured = []
         for label, a, b, c in paths:
-            r = board.call(inline_routine(op, c), memory={"in_a": a, "in_b": b, "in_c": c})
+            r = board.call(inline_routine(op, c), a=regs,
+                           memory={"in_a": a, "in_b": b, "in_c": c})
             measured.append({"path": label, "cycles": r.cycles - 16,
                              "musashi": r.musashi_cycles - 16})
-            if sequence(op, c) != seq:                 # a text per path (IDIFF: the width)
-                measured[-1]["sequence"] = sequence(op, c)
+            text = profile.sequence(op, c).replace("{bound}", "3")
+            if text != seq:                 # a text per path (IDIFF: the width)
+                measured[-1]["sequence"] = text
         cyc = [p["cycles"] for p in measured]
         doc["ops"][ops.NAMES[op]] = {"opcode": op, "sequence": seq, "paths": measured,
                                      "cycles": max(cyc), "min": min(cyc)}
-        log(f"{ops.NAMES[op]:8s} {min(cyc):3d}..{max(cyc):3d}  {seq}")
+        log(f"{profile.key:8s} {ops.NAMES[op]:8s} {min(cyc):3d}..{max(cyc):3d}  {seq}")
+    if profile.structured:
+        doc["frame"] = _frame(board, img)
+        log(f"{profile.key:8s} frame " + ", ".join(f"{k} {v['cycles']}"
+                                                    for k, v in doc["frame"].items()))
     return doc
 
 
-def calibrate_ffp_calls(log=print) -> dict:
-    """Clocks of the statement around each FFP routine: the call minus the routine itself."""
+def calibrate_ffp_calls(log=print, profile=None) -> dict:
+    """Clocks of the statement around each FFP routine in code ``profile``: the call minus
+    the routine itself (pascal: the runtime's Pascal entry is part of the statement)."""
     from emulator.formats.ffp import kernels
     from emulator.iss import target, toolchain
     from tools import verify_ffp
 
-    lines = ["\t.data", "\t.balign 4", "\t.globl in_a, in_b, in_r, in_s",
-             "in_a:\t.long 0", "in_b:\t.long 0", "in_r:\t.long 0", "in_s:\t.long 0", "\t.text"]
-    for op, (name, seq) in ffp_costs.CALLS.items():
-        lines += [f"\t.globl call_{name}", f"call_{name}:"]
-        lines += ["\t" + part.strip() for part in seq.split(";")] + ["\trts"]
-    img = toolchain.assemble(list(verify_ffp.sources()) + [("ffpcalls.s", "\n".join(lines) + "\n")])
+    profile = profile or profiles.get()
+    calls = ffp_costs.calls(profile)
+    lines = _harness_data()
+    for op, (name, seq) in calls.items():
+        lines += _routine(f"call_{name}", seq, profile)
+    img = toolchain.assemble(list(verify_ffp.sources()) + profile.runtime_sources(_unit("ffp"))
+                             + [("ffpcalls.s", "\n".join(lines) + "\n")])
     board = target.Board(img)
+    regs = (0, 0, 0, 0, 0, img.symbols["pframe"]) if profile.structured else ()
     one, two = 0x80000041, 0xC0000042          # FFP 1.0 and 3.0 (any valid words will do)
     doc = {"cpu": "MC68000, no wait states",
            "source": "statements as compiled code would call firmware/runtime/ffp on 32-bit "
@@ -276,13 +357,67 @@ def calibrate_ffp_calls(log=print) -> dict:
            "provenance": {**_made_by("smc68k calibrate"),
                           "operands": {"a": f"{one:#010x}", "b": f"{two:#010x}", "i2f": 3}},
            "ops": {}}
-    for op, (name, seq) in ffp_costs.CALLS.items():
+    if profile.structured:
+        doc["profile"] = profile.name
+        doc["source"] = ("code profile pascal (emulator/costs/profiles.py): operands pushed from "
+                         "d16(A5), the routine's Pascal entry (emulator/costs/pascal/"
+                         "ffp_entries.s), the caller's clean-up; clocks by emulator.iss.timing; "
+                         "wrapper = statement with the entry - routine (entry through RTS) - "
+                         "the stub's own RTS")
+    for op, (name, seq) in calls.items():
         a = 3 if op == ops.I2F else one
-        r = board.call(f"call_{name}", memory={"in_a": a, "in_b": two})
+        r = board.call(f"call_{name}", a=regs, memory={"in_a": a, "in_b": two})
         routine = int(kernels.cycles_op(op, a, two))
         wrapper = r.cycles - 16 - routine
         doc["ops"][name] = {"opcode": op, "sequence": seq, "wrapper_cycles": wrapper}
-        log(f"ffp {name:7s} statement {wrapper:3d} + routine {routine}  {seq}")
+        log(f"ffp {profile.name:6s} {name:7s} statement {wrapper:3d} + routine {routine}  {seq}")
+    return doc
+
+
+def _unit(name):
+    from emulator import formats
+    return formats.get(name)
+
+
+def calibrate_ieee32_calls(log=print, profile=None) -> dict:
+    """Clocks of the statement around each lb1sf68 routine in a non-gcc code ``profile``:
+    its total on the ISS minus the routine's own clocks (measured on the same operands
+    through the gcc statement of emulator/iss/sfcalls.s), checked constant over the
+    directed operands."""
+    from emulator.calibration import measure, sampling
+    from emulator.iss import lb1sf68, target, toolchain
+
+    profile = profile or _PASCAL
+    bench = measure.Bench()
+    rewritten, _ = lb1sf68.sources()
+    lines = _harness_data()
+    stmts = ieee32_costs.call_statements(profile=profile)
+    for op, seq in stmts.items():
+        lines += _routine(f"pcall_{ops.NAMES[op]}", seq, profile)
+    img = toolchain.assemble([*rewritten, *lb1sf68.our_sources(),
+                              *profile.runtime_sources(_unit("ieee32")),
+                              ("sfpcalls.s", "\n".join(lines) + "\n")])
+    board = target.Board(img)
+    regs = (0, 0, 0, 0, 0, img.symbols["pframe"])
+    doc = {"cpu": "MC68000, no wait states", "profile": profile.name,
+           "source": "code profile pascal (emulator/costs/profiles.py): operands pushed from "
+                     "d16(A5), the routine's Pascal entry (emulator/costs/pascal/"
+                     "ieee32_entries.s), the caller's clean-up; wrapper = the statement's total "
+                     "- the routine's clocks on the same operands (emulator/iss/sfcalls.s "
+                     "harness); clocks by emulator.iss.timing",
+           "provenance": _made_by("smc68k calibrate"), "ops": {}}
+    for op in MEASURED_OPS:
+        da, db = sampling.directed(op)
+        wrappers = set()
+        for a, b in list(zip(da.tolist(), db.tolist()))[:16]:
+            _, routine, _, _ = bench.one(op, a, b)
+            r = board.call(f"pcall_{ops.NAMES[op]}", a=regs, memory={"in_a": a, "in_b": b})
+            wrappers.add(r.cycles - 16 - routine)
+        if len(wrappers) != 1:
+            raise RuntimeError(f"{ops.NAMES[op]}: pascal statement clocks vary: {wrappers}")
+        w = wrappers.pop()
+        doc["ops"][ops.NAMES[op]] = {"opcode": op, "wrapper": {"text": stmts[op], "cycles": w}}
+        log(f"ieee32 {profile.name} {ops.NAMES[op]:4s} statement {w:3d}  {stmts[op]}")
     return doc
 
 
@@ -341,14 +476,21 @@ def main(argv=None) -> int:
     p.add_argument("--search", type=int, default=2000, help="worst-case search steps per op")
     where = p.add_mutually_exclusive_group()
     where.add_argument("--out", metavar="DIR",
-                       help="directory for the four tables (default: the user's, "
+                       help="directory for the tables (default: the user's, "
                             "~/.local/share/smc68k/costs; runs read it with --costs DIR)")
     where.add_argument("--package", action="store_true",
                        help="overwrite the package's default tables (maintainers)")
     p.add_argument("--only", choices=sorted(PACKAGE_TABLES), action="append", metavar="TABLE",
                    help="measure only this table (repeatable; one of "
-                        f"{', '.join(sorted(PACKAGE_TABLES))}; default: all four)")
+                        f"{', '.join(sorted(PACKAGE_TABLES))}; default: all)")
+    p.add_argument("--code", metavar="PROFILE", default=None,
+                   help=f"measure only the tables of this code profile ({', '.join(profiles.PROFILES)}; "
+                        f"default: every profile's)")
     args = p.parse_args(argv)
+    if args.code is not None and args.code not in profiles.PROFILES:
+        sys.stderr.write(f"smc68k calibrate: error: --code: must be one of "
+                         f"{', '.join(profiles.PROFILES)} (got {args.code!r})\n")
+        return 2
     if args.samples < 10 or args.search < 0:
         sys.stderr.write("smc68k calibrate: error: --samples must be >= 10, --search >= 0\n")
         return 2
@@ -365,8 +507,15 @@ def main(argv=None) -> int:
              for name, default in PACKAGE_TABLES.items()}
     makers = {"lb1sf68.json": lambda: calibrate_ieee32(args.samples, args.seed, args.search),
               "m68000_inline.json": calibrate_inline, "ffp_calls.json": calibrate_ffp_calls,
-              "fixed_costs.json": calibrate_fixed}
-    chosen = [name for name in makers if not args.only or name in args.only]
+              "fixed_costs.json": calibrate_fixed,
+              inline_costs.table_path(_PASCAL).name: lambda: calibrate_inline(profile=_PASCAL),
+              inline_costs.table_path(_PASCAL_UNCHECKED).name:
+                  lambda: calibrate_inline(profile=_PASCAL_UNCHECKED),
+              ffp_costs.table_path(_PASCAL).name: lambda: calibrate_ffp_calls(profile=_PASCAL),
+              ieee32_costs.table_path(_PASCAL).name: lambda: calibrate_ieee32_calls(
+                  profile=_PASCAL)}
+    chosen = [name for name in makers if (not args.only or name in args.only)
+              and (args.code is None or _TABLES[name][1] == args.code)]
     t0 = time.perf_counter()
     for name in chosen:
         _write(makers[name](), paths[name])

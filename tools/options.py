@@ -23,7 +23,7 @@ from hostsim.arm_params import ArmParams
 from hostsim.config import DEFAULT_ARITH, Config, Scenario
 from hostsim.drive import DriveParams
 
-__all__ = ["OneLineParser", "add_arith_arg", "add_payload_args", "add_scenario_args", "add_board_args",
+__all__ = ["OneLineParser", "add_arith_arg", "add_code_args", "add_payload_args", "add_scenario_args", "add_board_args",
            "add_firmware_args", "add_world_args", "world_from_args", "add_config_args", "add_delay_args", "delay_from_args", "refuse",
            "config_from_args",
            "join_negative_values", "option_name", "for_the_command_line", "FIRMWARE_RANGES"]
@@ -36,7 +36,7 @@ FIRMWARE_RANGES = {"sigma_s": (1e-3, 1e4), "sigma_d": (1e-3, 1e4), "delta": (1e-
                    "beta_hat": (1e-6, 1e6), "segment_times": (1e-3, 1e4)}
 
 # config field (before any [i] or .sub) -> the option that sets it
-_OPTIONS = {"arith": "--arith", "payload_kg": "--payload", "payload_changes": "--payload-change",
+_OPTIONS = {"arith": "--arith", "code": "--code", "range_checks": "--range-checks", "payload_kg": "--payload", "payload_changes": "--payload-change",
             "disturbance": "--disturbance", "duration_s": "--duration", "substeps": "--substeps",
             "period_s": "--period", "clock_hz": "--clock-hz", "counts_per_turn": "--counts-per-turn",
             "encoder_bits": "--encoder-bits", "dac_bits": "--dac-bits", "dac_volts": "--dac-volts",
@@ -140,6 +140,19 @@ def add_arith_arg(p, default=DEFAULT_ARITH):
     p.add_argument("--costs", metavar="DIR",
                    help="read the cost tables from DIR (written by `smc68k calibrate`) "
                         "instead of the package's")
+    add_code_args(p)
+
+
+def add_code_args(p):
+    """``--code PROFILE`` and ``--range-checks on|off`` (emulator.costs.profiles)."""
+    from emulator.costs import profiles
+    p.add_argument("--code", default=profiles.DEFAULT, metavar="PROFILE",
+                   help=f"the code profile the step is priced and compiled as: "
+                        f"{' or '.join(profiles.PROFILES)} (default %(default)s; pascal: a "
+                        f"one-pass Pascal compiler's code shape)")
+    p.add_argument("--range-checks", default=None, metavar="on|off",
+                   help="pascal's {$R+}/{$R-}: CHK on every ROM table index (default: on "
+                        "with --code pascal, off with gcc)")
 
 
 def add_payload_args(p):
@@ -367,7 +380,8 @@ def config_from_args(args) -> Config:
                             payload_changes=tuple(opt("payload_change", ())),
                             substeps=opt("substeps", Scenario.substeps),
                             disturbance=opt("disturbance", Scenario.disturbance),
-                            arith=_arith(args))
+                            arith=_arith(args), code=opt("code", Scenario.code),
+                            range_checks=opt("range_checks", Scenario.range_checks))
         board = BoardConfig(clock_hz=args.clock_hz, period_s=args.period,
                             counts_per_turn=args.counts_per_turn,
                             encoder_bits=opt("encoder_bits", BoardConfig.encoder_bits),

@@ -28,6 +28,7 @@ from dataclasses import replace
 import numpy as np
 
 from emulator import ops as O
+from emulator.codegen import FRAME
 from emulator.firmware_api import INPUTS
 from emulator.program import latched, C_C, C_DST, C_LINE, C_OP, Program
 from tools.report import FORMATS, Report, Table
@@ -42,24 +43,23 @@ _EXAMPLES = 12
 
 
 # --- what the 68000 runs ----------------------------------------------------------------
-def statements(arith) -> dict[int, str]:
-    """``{opcode: statement}``: the texts the cost tables were measured with.
+def statements(arith, profile=None) -> dict[int, str]:
+    """``{opcode: statement}``: the texts the cost tables were measured with, in code
+    ``profile`` (emulator.costs.profiles; default gcc).
 
-    Inline opcodes: emulator.costs.statements.INLINE (IDIFF: a function of the operation
-    giving the text of its port width); RUNTIME opcodes: the format unit's
-    ``call_statements()`` (refused for a format without a 68000 runtime).
+    Inline opcodes: the profile's texts (emulator.costs.statements.INLINE for gcc; IDIFF:
+    a function of the operation giving the text of its port width); RUNTIME opcodes: the
+    format unit's call statements in that profile (refused for a format without a 68000
+    runtime).
     """
     from emulator import formats
-    from emulator.costs.statements import INLINE, sequence
+    from emulator.costs import profiles
 
     unit = formats.get(arith)
     if not unit.has_68000_form:
         raise ValueError(f"arith: {unit.name} is the host's format, not a 68000 one; verify-step "
                          f"runs a format with a 68000 runtime")
-    out = {op: seq for op, (seq, _) in INLINE.items()}
-    out[O.IDIFF] = lambda program, k: sequence(O.IDIFF, int(program.code[k, C_C]))
-    out.update(unit.call_statements())
-    return out
+    return (profile or profiles.get()).statements(unit)
 
 
 def inputs_from_trace(program: Program, trace) -> np.ndarray:
@@ -79,7 +79,7 @@ def run_executor(program: Program, fmt, inputs: np.ndarray) -> dict:
     """
     from emulator.executor import machine
 
-    m = machine(program, fmt)
+    m = machine(program, fmt)       # in the program's code profile (its frame clocks too)
     slots = [program.inputs.get(name) for name in INPUTS]
     n, n_ops = len(inputs), program.n_ops
     out = {"real": np.zeros((n, len(m.rw)), np.int64), "int": np.zeros((n, len(m.iv)), np.int64),
@@ -129,7 +129,6 @@ def run_iss(compiled, inputs: np.ndarray, board=None, advance=None) -> dict:
     latches = [(compiled.int_address(d), compiled.int_address(s), bits)
                for d, (s, bits) in prog.latches.items()]
     n, n_ops = len(inputs), prog.n_ops
-    starts = compiled.op_address
     out = {"real": np.zeros((n, compiled.n_real), np.int64),
            "int": np.zeros((n, compiled.n_int), np.int64),
            "op_cycles": np.zeros((n, n_ops), np.int64), "body": np.zeros(n, np.int64),
@@ -143,19 +142,20 @@ def run_iss(compiled, inputs: np.ndarray, board=None, advance=None) -> dict:
         if s == 0:
             for d, src, bits in latches:
                 memory[d] = latched(memory[src], bits) & M32
-        r = board.call("step", memory=memory, trace=True, max_cycles=50_000_000)
+        r = board.call("step", a=compiled.registers_a, memory=memory, trace=True,
+                       max_cycles=50_000_000)
         ram = _longs(board.read(lo, hi - lo))
         out["real"][s], out["int"][s] = compiled.split_words(ram[s0:s1])
         pcs = np.fromiter((p for p, _ in r.trace), np.int64, len(r.trace))
         clk = np.fromiter((c for _, c in r.trace), np.int64, len(r.trace))
-        inside = (pcs >= starts[0]) & (pcs < compiled.end)
-        if not inside[0]:
-            raise RuntimeError("verify-step: the step did not start at op_0")
+        op = compiled.region_of(pcs)
+        inside = op != -1
+        if not inside[0] or pcs[0] != compiled.code_start:
+            raise RuntimeError("verify-step: the step did not start at its first instruction")
         # instructions of a runtime routine belong to the operation that called it
-        op = np.where(inside, np.searchsorted(starts, pcs, side="right") - 1, -1)
         last = np.maximum.accumulate(np.where(inside, np.arange(len(op)), 0))
         op = op[last]
-        frame = pcs == compiled.end
+        frame = op == FRAME
         out["op_cycles"][s] = np.bincount(op[~frame], weights=clk[~frame], minlength=n_ops)
         out["body"][s] = int(clk[~frame].sum())
         out["step"][s] = r.cycles
@@ -325,13 +325,14 @@ def verify(config, samples: int | None = None, strict: bool = False, log=None,
     from hostsim.simulate import simulate
 
     arith = config.scenario.arith
-    stmts = statements(arith)                 # refuses float64 before anything runs
+    profile = config.scenario.code_profile
+    stmts = statements(arith, profile)        # refuses float64 before anything runs
     t0 = time.perf_counter()
     trace = simulate(config if samples is None else _long_enough(config, samples))
     prog = trace.program
     inputs = inputs_from_trace(prog, trace)[:samples]
     t1 = time.perf_counter()
-    compiled = codegen.compile_step(prog, arith, stmts)
+    compiled = codegen.compile_step(prog, arith, stmts, profile=profile)
     exe = run_executor(prog, arith, inputs)
     t2 = time.perf_counter()
     from tools.progress import progress_bar
@@ -340,6 +341,7 @@ def verify(config, samples: int | None = None, strict: bool = False, log=None,
     t3 = time.perf_counter()
     result = compare(prog, arith, exe, iss, trace=trace, strict=strict)
     n = len(inputs)
+    result["profile"] = profile.key
     result["status"] = trace.status
     result["ticks"] = int(trace.ticks[n - 1] + 1) if n else 0
     result["overruns"] = int(np.sum(np.diff(trace.ticks[:n]) > 1))
@@ -360,7 +362,8 @@ def report(r: dict) -> Report:
               else f"executor cycles within {100 * c['executor_rel_error_max']:.2f} % per step")
     if r["strict"]:
         clocks += f", executor = ISS in {c['steps_executor_equals_iss']} of {r['samples']} steps"
-    title = (f"step on the 68000 vs the executor ({r['arith']}, {r['samples']} samples, "
+    title = (f"step on the 68000 vs the executor ({r['arith']}, code profile "
+             f"{r.get('profile', 'gcc')}, {r['samples']} samples, "
              f"{r['ops']} operations): {'OK' if r['ok'] else 'FAILED'}, {words} result "
              f"mismatches, {clocks}")
     mism = Table("results (every slot word after every step)",
@@ -461,6 +464,7 @@ def main(argv=None) -> int:
     try:
         cfg = _config(args)
         cfg = _long_enough(cfg, args.samples)
+        statements(cfg.scenario.arith, cfg.scenario.code_profile)   # the profile has its texts
     except ConfigError as exc:
         sys.stderr.write(f"smc68k verify-step: error: {for_the_command_line(exc)}\n")
         return 2

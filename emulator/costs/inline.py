@@ -22,21 +22,27 @@ from emulator.costs import tables
 from emulator.costs.statements import INLINE, MAX_PATHS, inline_path
 from emulator.errors import ConfigError
 
-__all__ = ["INLINE_PATH", "INLINE_OPS", "MAX_PATHS", "load_inline", "load_paths", "load_json",
+__all__ = ["INLINE_PATH", "table_path", "INLINE_OPS", "MAX_PATHS", "load_inline", "load_paths", "load_json",
            "cycles", "path_label", "worst_paths"]
 
 INLINE_PATH = Path(__file__).resolve().parent / "m68000_inline.json"
 INLINE_OPS = ops.INLINE_OPS
 
 
-def load_json(path: str | None = None) -> dict:
-    """The inline table as stored (sequence text and clocks per path)."""
-    return tables.load(Path(path) if path else INLINE_PATH, "inline cost")
+def table_path(profile=None) -> Path:
+    """The package's inline table of code ``profile`` (emulator.costs.profiles; None: gcc)."""
+    return INLINE_PATH if profile is None else INLINE_PATH.with_name(
+        profile.table_name(INLINE_PATH.name))
 
 
-def load_inline(path: str | None = None, worst: bool = True) -> np.ndarray:
+def load_json(path: str | None = None, profile=None) -> dict:
+    """The inline table as stored (sequence text and clocks per path) of code ``profile``."""
+    return tables.load(Path(path) if path else table_path(profile), "inline cost")
+
+
+def load_inline(path: str | None = None, worst: bool = True, profile=None) -> np.ndarray:
     """int64 clocks per opcode (``ops.N_OPCODES`` entries, -1 where not inline)."""
-    doc = load_json(str(path) if path else None)
+    doc = load_json(str(path) if path else None, profile)
     out = np.full(ops.N_OPCODES, -1, np.int64)
     for name, entry in doc["ops"].items():
         op = entry["opcode"]
@@ -46,10 +52,11 @@ def load_inline(path: str | None = None, worst: bool = True) -> np.ndarray:
     return out
 
 
-def load_paths(path: str | None = None) -> np.ndarray:
+def load_paths(path: str | None = None, profile=None) -> np.ndarray:
     """int64 clocks per (opcode, branch path), paths in the order of ``statements.INLINE``
-    (the index :func:`emulator.costs.statements.inline_path` gives); -1 where none."""
-    doc = load_json(str(path) if path else None)
+    (the index :func:`emulator.costs.statements.inline_path` gives); -1 where none;
+    ``profile``: the code profile's table (None: gcc)."""
+    doc = load_json(str(path) if path else None, profile)
     out = np.full((ops.N_OPCODES, MAX_PATHS), -1, np.int64)
     for op, (_, paths) in INLINE.items():
         measured = {p["path"]: p["cycles"] for p in doc["ops"][ops.NAMES[op]]["paths"]}

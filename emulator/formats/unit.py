@@ -117,12 +117,14 @@ class NumberFormat:
         """Worst-case clocks of RUNTIME opcode ``op`` (the statement around the call included)."""
         return 0
 
-    def inline_cost(self) -> np.ndarray:
-        """Clocks per (inline opcode, branch path): the measured table, or zeros if untimed."""
-        from emulator.costs import inline
+    def inline_cost(self, program=None) -> np.ndarray:
+        """Clocks per (inline opcode, branch path): the measured table of ``program``'s code
+        profile (emulator.costs.profiles; none given: gcc), or zeros if untimed."""
+        from emulator.costs import inline, profiles
         if not self.timed:
             return np.zeros((O.N_OPCODES, inline.MAX_PATHS), np.int64)
-        return inline.load_paths()
+        return inline.load_paths(profile=profiles.of_program(program) if program is not None
+                                 else None)
 
     def op_wcet(self, program, table=None) -> np.ndarray:
         """Static worst-case clocks of each operation of ``program`` (int64 per row)."""
@@ -130,11 +132,11 @@ class NumberFormat:
         if not self.timed:
             return np.zeros(len(ops), np.int64)
         table = self.prepare(program) if table is None else table
-        from emulator.costs import inline
-        out = inline.worst_paths(program.code, self.inline_cost())   # the slowest path
+        from emulator.costs import inline, profiles
+        out = inline.worst_paths(program.code, self.inline_cost(program))   # the slowest path
         runtime = O.IS_RUNTIME[ops]
         out[runtime] = [self.wcet(table, int(op)) for op in ops[runtime]]
-        return out
+        return out + profiles.frame_cycles(program)      # the procedures' entries and exits
 
     def wants_ranges(self, program) -> bool:
         """True when :meth:`prepare` needs ``program`` to carry its slots' ranges (from a
@@ -206,7 +208,10 @@ class WordFormat(NumberFormat):
         return np.asarray(self.codec.decode(np.asarray(w, dtype=np.int64)), dtype=np.float64)
 
     def prepare(self, program=None):
-        return self.costs.load_table()
+        """The costs module's table in ``program``'s code profile (none given: gcc)."""
+        from emulator.costs import profiles
+        return self.costs.load_table(profile=profiles.of_program(program)
+                                     if program is not None else None)
 
     def wcet(self, table, op):
         return int(self.costs.wcet(table, op))

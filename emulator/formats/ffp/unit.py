@@ -107,8 +107,9 @@ class FFP(WordFormat):
     codec = codec
     costs = costs
 
-    def call_statements(self):
-        return {op: seq for op, (_, seq) in costs.CALLS.items()}
+    def call_statements(self, profile=None):
+        return {op: seq for op, (_, seq) in costs.calls(profile).items()}
+
 
     def runtime_sources(self):
         return sorted(RUNTIME_DIR.glob("*.s"))

@@ -268,11 +268,11 @@ class FixedFormat(NumberFormat):
         """Static worst case per operation: each operation's own statement (its shifts)."""
         table = self.prepare(program) if table is None else table
         ops = program.code[:, 0]
-        from emulator.costs import inline
-        out = inline.worst_paths(program.code, self.inline_cost())   # the slowest path
+        from emulator.costs import inline, profiles
+        out = inline.worst_paths(program.code, self.inline_cost(program))   # the slowest path
         for k in np.nonzero(O.IS_RUNTIME[ops])[0]:
             out[k] = costs.wcet(table[k, COST:])
-        return out
+        return out + profiles.frame_cycles(program)      # the procedures' entries and exits
 
     def statements(self, program, table=None) -> list:
         """The 68000 text of every operation of ``program`` (None for inline opcodes)."""

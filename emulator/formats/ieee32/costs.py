@@ -3,7 +3,10 @@
 One operation costs the statement around the call (operand loads, pushes,
 ``JSR abs.L``, ``ADDQ`` stack cleanup, result store; measured, see
 emulator/iss/sfcalls.s) plus the routine itself, first instruction through
-``RTS``.  The routine's part is ``coef[class, 0] + Σ coef[class, 1 + i] · f_i``
+``RTS``.  (The ``pascal`` code profile's statements, :data:`PASCAL_CALLS`, push the
+operands left to right and call the routine's Pascal entry in
+emulator/costs/pascal/ieee32_entries.s; their clocks, the routine apart, are in
+``lb1sf68.pascal.json``, and replace the gcc statement's in :func:`load_table`.)  The routine's part is ``coef[class, 0] + Σ coef[class, 1 + i] · f_i``
 with the path class and loop counts of :mod:`.features`, fitted on the
 instruction-level 68000 by ``smc68k calibrate`` and stored in ``lb1sf68.json``
 beside this file (with its provenance).  NEG and ABS are inline
@@ -36,7 +39,7 @@ from emulator.errors import ConfigError
 
 from .features import N_CLASSES, N_FEATURES, features
 
-__all__ = ["TABLE_PATH", "SFCALLS", "call_statements", "load_table", "load_json", "cycles", "wcet", "py_cycles", "py_wcet",
+__all__ = ["TABLE_PATH", "SFCALLS", "PASCAL_CALLS", "table_path", "call_statements", "load_table", "load_json", "cycles", "wcet", "py_cycles", "py_wcet",
            "META", "SUPPORTED", "WRAPPER", "WCET", "MIN", "MEAN"]
 
 TABLE_PATH = Path(__file__).resolve().parent / "lb1sf68.json"
@@ -47,14 +50,51 @@ SFCALLS = Path(__file__).resolve().parents[2] / "iss" / "sfcalls.s"
 META = N_CLASSES
 SUPPORTED, WRAPPER, WCET, MIN, MEAN = range(5)
 
+_ROUTINES = {ops.ADD: "addsf3", ops.SUB: "subsf3", ops.MUL: "mulsf3", ops.DIV: "divsf3",
+             ops.CMP: "cmpsf2", ops.I2F: "floatsisf", ops.F2I: "fixsfsi"}
+# The pascal profile's statements (emulator/costs/profiles.py has the provenance): REAL
+# arguments pushed left to right, the routine's Pascal entry, the caller's clean-up; NEG
+# and ABS inline on the sign bit as in gcc's.
+PASCAL_CALLS = {
+    **{op: (f"move.l in_a,-(sp); move.l in_b,-(sp); jsr pas_{r}; addq.l #8,sp; move.l d0,in_r"
+            if op not in (ops.I2F, ops.F2I) else
+            f"move.l in_a,-(sp); jsr pas_{r}; addq.l #4,sp; move.l d0,in_r")
+       for op, r in _ROUTINES.items()},
+    ops.NEG: "move.l in_a,d0; add.l #0x80000000,d0; move.l d0,in_r",
+    ops.ABS: "move.l in_a,d0; bclr #31,d0; move.l d0,in_r",
+}
 
-def load_json(path: str | None = None) -> dict:
-    """The cost table as stored (provenance, per-op classes, statistics)."""
-    return tables.load(Path(path) if path else TABLE_PATH, "ieee32 (lb1sf68) cost")
+
+def table_path(profile=None) -> Path:
+    """The package's table of code ``profile``: the fitted model (gcc) or the pascal
+    statements' clocks (``lb1sf68.pascal.json``)."""
+    return TABLE_PATH if profile is None else TABLE_PATH.with_name(
+        profile.table_name(TABLE_PATH.name))
 
 
-def load_table(path: str | None = None) -> np.ndarray:
-    """The table as a float64 array ``(ops.N_OPCODES, N_CLASSES + 1, 1 + N_FEATURES)``."""
+def load_json(path: str | None = None, profile=None) -> dict:
+    """The cost table as stored (provenance, per-op classes, statistics); with a pascal
+    ``profile``, that profile's statement table."""
+    return tables.load(Path(path) if path else table_path(profile), "ieee32 (lb1sf68) cost")
+
+
+def load_table(path: str | None = None, profile=None) -> np.ndarray:
+    """The table as a float64 array ``(ops.N_OPCODES, N_CLASSES + 1, 1 + N_FEATURES)``;
+    a non-gcc ``profile``: its statement's clocks in place of gcc's (the totals' bounds
+    moved by the difference, the routine's model the same)."""
+    table = _load_table(path)
+    if profile is None or profile.name == "gcc":
+        return table
+    for name, entry in load_json(profile=profile)["ops"].items():
+        op = ops.BY_NAME[name]
+        delta = entry["wrapper"]["cycles"] - table[op, META, WRAPPER]
+        table[op, META, WRAPPER] += delta
+        for col in (WCET, MIN, MEAN):
+            table[op, META, col] += delta
+    return table
+
+
+def _load_table(path: str | None = None) -> np.ndarray:
     doc = load_json(str(path) if path else None)
     table = np.zeros((ops.N_OPCODES, N_CLASSES + 1, 1 + N_FEATURES), np.float64)
     for name, entry in doc["ops"].items():
@@ -104,13 +144,16 @@ def wcet(table, opcode):
     return np.int64(table[opcode, META, WCET])
 
 
-def call_statements(path: Path = SFCALLS) -> dict[int, str]:
+def call_statements(path: Path = SFCALLS, profile=None) -> dict[int, str]:
     """The lb1sf68 call statements of ``sfcalls.s``, as ``{opcode: "a; b; ..."}``.
 
     Each ``call_<op>`` body up to (not including) its ``RTS``, comments dropped,
     the file's variables ``sf_a, sf_b, sf_r`` renamed to the placeholders
-    ``in_a, in_b, in_r`` (the statement texts the cost table was measured with).
+    ``in_a, in_b, in_r`` (the statement texts the cost table was measured with); a
+    non-gcc code ``profile``: its statements (:data:`PASCAL_CALLS`).
     """
+    if profile is not None and profile.name != "gcc":
+        return dict(PASCAL_CALLS)
     out: dict[int, str] = {}
     name, body = None, []
     for raw in Path(path).read_text().splitlines():

@@ -105,8 +105,9 @@ class IEEE32(WordFormat):
     codec = codec
     costs = costs
 
-    def call_statements(self):
-        return costs.call_statements()
+    def call_statements(self, profile=None):
+        return costs.call_statements(profile=profile)
+
 
     def runtime_sources(self):
         from emulator.iss import lb1sf68
