@@ -11,11 +11,12 @@ import os
 
 from emulator import formats
 from emulator import ops as O
+from emulator.costs import profiles
 from emulator.program import C_BLOCK, C_LINE, C_OP
 from hostsim.simulate import simulate
 from tools.report import Report, Table
 
-__all__ = ["profile", "budget_report", "ranges_table", "listing_report"]
+__all__ = ["profile", "budget_report", "ranges_table", "listing_report", "asm_texts"]
 
 _ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
@@ -64,8 +65,9 @@ def budget_report(cfg=None, profiled=None, trace=None) -> Report:
                        "wcet_cycles": int(wcet[sel].sum()),
                        "mean_cycles": float(mean[sel].sum())})
     fits = total_wcet <= budget
+    code = profiles.from_key(trace.meta.get("profile", profiles.DEFAULT))
     data = {
-        "arith": arith, "firmware": trace.meta.get("firmware"), "clock_hz": board.clock_hz, "period_s": board.period_s,
+        "arith": arith, "code_profile": code.name, "range_checks": code.range_checks, "firmware": trace.meta.get("firmware"), "clock_hz": board.clock_hz, "period_s": board.period_s,
         "budget_cycles": budget, "wcet_cycles": total_wcet, "observed": observed,
         "fits": fits, "utilization": total_wcet / budget, "margin_cycles": budget - total_wcet,
         "observed_max_utilization": observed["max"] / budget,
@@ -91,8 +93,18 @@ def budget_report(cfg=None, profiled=None, trace=None) -> Report:
                   f"(period {1e3 / rate:.2f} ms)" if rate else "no 68000 cost in this format"))
     title = (f"smc68k budget: firmware {trace.meta.get('firmware')}, arith {arith}, "
              f"{board.clock_hz / 1e6:g} MHz, period {board.period_s * 1e3:g} ms, code profile "
-             f"{trace.meta.get('profile', 'gcc')}")
-    return Report(title, data, [summary, per_block], [verdict])
+             f"{code.label}")
+    assumed = f"priced as: {_ASSUMED[code.name]}"
+    return Report(title, data, [summary, per_block], [verdict, assumed])
+
+
+_ASSUMED = {
+    "gcc": "m68k-linux-gnu-gcc -O2 statements, variables at absolute addresses, operands in "
+           "D0/D1 (FFP) or pushed (lb1sf68), no procedures, no register saves (--code gcc)",
+    "pascal": "a one-pass Pascal compiler's code: globals at d16(A5), one procedure per "
+              "firmware block (LINK/UNLK, MOVEM), REAL arguments pushed and popped by the "
+              "caller, runtime entries saving their registers (--code pascal)",
+}
 
 
 def _source(path, line):
@@ -115,13 +127,39 @@ def ranges_table(prog) -> Table:
     return Table("value ranges over the run", ["slot", "name", "kind", "line", "min", "max"], rows)
 
 
-def listing_report(cfg=None, trace=None, ranges=False) -> Report:
+def asm_texts(prog, arith) -> list:
+    """The 68000 lines each operation of ``prog`` is priced with in its code profile (as
+    emulator.codegen compiles it; ConfigError for a format without a 68000 form)."""
+    from emulator import codegen
+    from emulator.errors import ConfigError
+    unit = formats.get(arith)
+    if not unit.has_68000_form:
+        raise ConfigError("--asm", f"a format with a 68000 runtime (--arith {unit.name} runs "
+                                   f"on the host)", unit.name)
+    code = profiles.of_program(prog)
+    stmts = code.statements(unit)
+    layout = codegen._layout(prog)
+    procs = profiles.procedures(prog) if code.structured else []
+    out = [codegen.operation_lines(prog, k, stmts, code, layout, procs)
+           for k in range(prog.n_ops)]
+    # the step's own instructions priced on an operation (the calls, its entry and exit)
+    for i, (name, k0, _k1) in enumerate(procs):
+        out[k0] = [f"jsr proc_{i}   | in the step: call {name}"] + out[k0]
+    if procs:
+        out[0] = [f"{profiles.STEP_ENTRY}   | the step's entry"] + out[0]
+        out[-1] = out[-1] + [f"{profiles.STEP_EXIT}   | the step's exit"]
+    return out
+
+
+def listing_report(cfg=None, trace=None, ranges=False, asm=False) -> Report:
     """Every firmware line with its operations and their cycles, like a compiler listing.
 
     From a fresh run of ``cfg`` or a saved ``trace``; ``ranges``: also every value's
-    observed range (the run is range-logged).
+    observed range (the run is range-logged); ``asm``: under each line, the 68000 text
+    each of its operations was priced with in the run's code profile.
     """
     trace, prog, mean, mx, wcet = profile(cfg, trace, log_ranges=ranges)
+    texts = asm_texts(prog, trace.meta["arith"]) if asm else None
     if ranges and prog.real_range is None:
         raise ValueError("trace: it was not range-logged; run the listing from a configuration")
     rows = []
@@ -142,20 +180,28 @@ def listing_report(cfg=None, trace=None, ranges=False) -> Report:
         data.append({"line": f"{path}:{line}", "block": group[0][4], "ops": counts,
                      "mean_cycles": float(sum(r[5] for r in group)),
                      "wcet_cycles": int(sum(r[7] for r in group)), "source": src})
+        if texts is not None:
+            data[-1]["asm"] = [{"op": r[2], "opcode": r[3], "wcet_cycles": r[7],
+                                "text": texts[r[2]]} for r in group]
+            for r in group:
+                out += [["", "", f"  op {r[2]} {r[3]}", r[5], r[7], ""]]
+                out += [["", "", "", "", "", "    " + t] for t in texts[r[2]]]
     table = Table("operations by firmware line", ["line", "block", "operations", "mean cyc",
                                                   "worst cyc", "source"], out)
     total = Table("total", ["ops", "mean cycles", "worst case"],
                   [[prog.n_ops, float(mean.sum()), int(wcet.sum())]])
     arith = trace.meta["arith"]
     tables = [table, total]
-    out_data = {"arith": arith, "firmware": trace.meta.get("firmware"), "lines": data}
+    code = profiles.from_key(trace.meta.get("profile", profiles.DEFAULT))
+    out_data = {"arith": arith, "firmware": trace.meta.get("firmware"),
+                "code_profile": code.name, "range_checks": code.range_checks, "lines": data}
     if ranges:
         rt = ranges_table(prog)
         tables.append(rt)
         out_data["ranges"] = [dict(zip(["slot", "name", "kind", "line", "min", "max"], r))
                               for r in rt.rows]
-    return Report(f"smc68k listing: firmware {trace.meta.get('firmware')}, arith {arith}",
-                  out_data, tables)
+    return Report(f"smc68k listing: firmware {trace.meta.get('firmware')}, arith {arith}, "
+                  f"code profile {code.label}", out_data, tables)
 
 
 def _groupby(rows):

@@ -205,6 +205,9 @@ def _listing_args(p):
     _budget_args(p)
     p.add_argument("--ranges", action="store_true",
                    help="also every value's observed min and max over the run (range-logged)")
+    p.add_argument("--asm", action="store_true",
+                   help="under each line, the 68000 text each operation was priced with in the "
+                        "code profile (--code)")
 
 
 def _saved_or_run(command, args):
@@ -241,7 +244,7 @@ def _budget(args) -> int:
 def _listing(args) -> int:
     from tools.budget import listing_report
     cfg, trace = _saved_or_run("listing", args)
-    print(listing_report(cfg, trace=trace, ranges=args.ranges).render(args.format))
+    print(listing_report(cfg, trace=trace, ranges=args.ranges, asm=args.asm).render(args.format))
     return 0
 
 

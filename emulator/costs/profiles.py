@@ -121,7 +121,10 @@ class CodeProfile:
     def sequence(self, op: int, c: int = 0) -> str:
         """The 68000 text of inline ``op`` (placeholders ``in_a`` ...; IDIFF: port width c)."""
         from emulator.costs import statements
-        text = statements.sequence(op, c)
+        return self._checked(op, statements.sequence(op, c))
+
+    def _checked(self, op: int, text: str) -> str:
+        """RLOAD's text with ``{$R+}``'s bound check on the index (``{bound}``: n - 1)."""
         if op == ops.RLOAD and self.range_checks:
             text = text.replace("2: lsl.l #2,d0", "2: chk #{bound},d0; lsl.l #2,d0")
         return text
@@ -130,8 +133,8 @@ class CodeProfile:
         """``{opcode: (text, paths)}`` as ``statements.INLINE`` for this profile (RLOAD's
         check bound: the calibration table's, length 4)."""
         from emulator.costs.statements import INLINE
-        return {op: (self.sequence(op).replace("{bound}", "3"), paths)
-                for op, (_, paths) in INLINE.items()}
+        return {op: (self._checked(op, text).replace("{bound}", "3"), paths)
+                for op, (text, paths) in INLINE.items()}
 
     def table_name(self, default: str) -> str:
         """The file name of a cost table of this profile (``ffp_calls.pascal.json``); the

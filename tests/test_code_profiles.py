@@ -1,0 +1,180 @@
+"""Code profiles (emulator/costs/profiles.py): gcc as before, pascal priced, compiled and run.
+
+- ``gcc`` (the default) leaves every cost a program gets as it was: the gcc tables, no
+  frame column, no procedure clocks;
+- ``pascal`` costs more than gcc in every runtime call and in every format's step;
+  its range checks add clocks on the ROM table lookups (RLOAD) and nowhere else;
+- ``verify-step --code pascal`` compiles the step in that profile and runs it on the
+  instruction-level 68000: 0 word and 0 clock mismatches (skipped without the ISS);
+- ``listing --asm`` shows the texts; a bad ``--code`` is one line and exit status 2.
+"""
+from dataclasses import replace
+
+import numpy as np
+import pytest
+
+from emulator import formats
+from emulator import ops as O
+from emulator.costs import inline, profiles
+from emulator.executor import machine
+from emulator.formats.ffp import costs as ffp_costs
+from emulator.formats.ieee32 import costs as ieee32_costs
+from emulator.iss import toolchain
+from emulator.program import C_BLOCK, C_OP
+from firmware.config import FirmwareConfig
+from hostsim.config import Config, Scenario
+from hostsim.scaling import ranged_program
+from hostsim.simulate import program_for
+from tools.cli import main
+
+PASCAL = profiles.get("pascal", True)
+UNCHECKED = profiles.get("pascal", False)
+REASON = toolchain.missing()
+needs_iss = pytest.mark.skipif(REASON is not None, reason=f"needs the ISS: {REASON}")
+
+
+def _program(arith="ffp", profile=None, **firmware):
+    unit = formats.get(arith)
+    cfg = Config() if not firmware else replace(Config(), firmware=FirmwareConfig(**firmware))
+    prog = ranged_program(cfg, unit, program_for(cfg.firmware, cfg.board, unit.capabilities))
+    return unit, (prog if profile is None else profiles.attach(prog, profile))
+
+
+def test_the_default_is_gcc_and_leaves_a_program_as_it_was():
+    assert Scenario().code_profile == profiles.get() == profiles.get("gcc")
+    unit, prog = _program()
+    assert prog.code_profile == "gcc" and profiles.attach(prog, profiles.get()) is prog
+    m = machine(prog, unit)
+    assert m.code.shape == prog.code.shape and np.array_equal(m.code, prog.code)
+    assert np.array_equal(m.inline_cost, inline.load_paths(str(inline.INLINE_PATH)))
+    assert np.array_equal(m.table, ffp_costs.load_table(str(ffp_costs.TABLE_PATH)))
+    assert not profiles.frame_cycles(prog).any()
+    # the static worst case from the gcc tables, put together here
+    want = inline.worst_paths(prog.code, inline.load_paths(str(inline.INLINE_PATH)))
+    runtime = O.IS_RUNTIME[prog.code[:, C_OP]]
+    want[runtime] = [unit.wcet(m.table, int(op)) for op in prog.code[runtime, C_OP]]
+    assert np.array_equal(unit.op_wcet(prog), want)
+
+
+def test_pascal_costs_more_than_gcc_in_every_call_and_every_step():
+    gcc_ffp, pas_ffp = ffp_costs.load_table(), ffp_costs.load_table(profile=PASCAL)
+    for op in ffp_costs.CALLS:
+        assert pas_ffp[op] > gcc_ffp[op], O.NAMES[op]
+    gcc_ie, pas_ie = ieee32_costs.load_table(), ieee32_costs.load_table(profile=PASCAL)
+    meta = ieee32_costs.META
+    for op in (O.ADD, O.SUB, O.MUL, O.DIV, O.CMP, O.I2F, O.F2I):
+        assert pas_ie[op, meta, ieee32_costs.WRAPPER] > gcc_ie[op, meta, ieee32_costs.WRAPPER]
+        assert (pas_ie[op, meta, ieee32_costs.WCET] - gcc_ie[op, meta, ieee32_costs.WCET]
+                == pas_ie[op, meta, ieee32_costs.WRAPPER] - gcc_ie[op, meta, ieee32_costs.WRAPPER])
+    for arith in ("ffp", "ieee32", "fixed"):
+        unit, gcc = _program(arith)
+        _, pas = _program(arith, PASCAL)
+        assert unit.op_wcet(pas).sum() > unit.op_wcet(gcc).sum(), arith
+
+
+def test_every_block_is_one_procedure_and_the_frame_clocks_sit_on_its_ends():
+    unit, prog = _program("ffp", PASCAL)
+    procs = profiles.procedures(prog)
+    names = [n for n, _, _ in procs]
+    assert len(names) == len(set(names)) and "runtime" not in names
+    assert procs[0][1] == 0 and procs[-1][2] == prog.n_ops - 1
+    assert all(a[2] + 1 == b[1] for a, b in zip(procs, procs[1:]))      # contiguous
+    frame = inline.load_json(profile=PASCAL)["frame"]
+    got = profiles.frame_cycles(prog)
+    assert got.sum() == (len(procs) * (frame["proc_entry"]["cycles"] + frame["proc_exit"]["cycles"])
+                         + frame["step_entry"]["cycles"] + frame["step_exit"]["cycles"])
+    ends = {k for _, k0, k1 in procs for k in (k0, k1)}
+    assert all((got[k] > 0) == (k in ends) for k in range(prog.n_ops))
+    m = machine(prog, unit)
+    assert np.array_equal(m.code[:, profiles.C_FRAME], got)
+
+
+def test_range_checks_cost_only_where_a_table_is_indexed():
+    unit, checked = _program("ffp", PASCAL, trajectory_table=True)
+    _, unchecked = _program("ffp", UNCHECKED, trajectory_table=True)
+    rload = checked.code[:, C_OP] == O.RLOAD
+    assert rload.any()
+    diff = unit.op_wcet(checked) - unit.op_wcet(unchecked)
+    assert (diff[~rload] == 0).all() and (diff[rload] > 0).all()
+    assert len(set(diff[rload].tolist())) == 1          # one CHK, the same in every lookup
+    assert "chk #" in PASCAL.sequence(O.RLOAD) and "chk" not in UNCHECKED.sequence(O.RLOAD)
+    # a program without a table: the checks change nothing
+    _, plain = _program("ffp", PASCAL)
+    _, plain_off = _program("ffp", UNCHECKED)
+    assert np.array_equal(unit.op_wcet(plain), unit.op_wcet(plain_off))
+
+
+@needs_iss
+@pytest.mark.parametrize("firmware", [{}, {"trajectory_table": True, "factored": True}],
+                         ids=["as-written", "table"])
+def test_verify_step_pascal_has_no_mismatch(firmware):
+    from tools import verify_step as V
+    cfg = replace(Config(), scenario=Scenario(code="pascal"),
+                  firmware=FirmwareConfig(**firmware))
+    r = V.verify(V._long_enough(cfg, 4), samples=4)
+    assert r["profile"] == "pascal" and r["ok"], r["examples"]
+    assert r["real_word_mismatches"] == r["int_word_mismatches"] == r["code_mismatches"] == 0
+    assert r["op_cycle_mismatches"] == 0
+    assert r["cycles"]["steps_executor_equals_iss"] == 4
+
+
+@needs_iss
+def test_a_wrong_pascal_entry_clock_is_caught():
+    """The frame clocks the executor charges are the ISS's: one clock off is a mismatch."""
+    from tools import verify_step as V
+    cfg = replace(Config(), scenario=Scenario(code="pascal", duration_s=0.03))
+    from hostsim.simulate import simulate
+    trace = simulate(cfg)
+    prog = trace.program
+    inputs = V.inputs_from_trace(prog, trace)[:1]
+    from emulator import codegen
+    compiled = codegen.compile_step(prog, "ffp", V.statements("ffp", PASCAL), profile=PASCAL)
+    iss = V.run_iss(compiled, inputs)
+    exe = V.run_executor(prog, "ffp", inputs)
+    assert np.array_equal(exe["op_cycles"], iss["op_cycles"])
+    exe["op_cycles"][0, 0] += 1
+    assert V.compare(prog, "ffp", exe, iss)["op_cycle_mismatches"] == 1
+
+
+def test_listing_asm_shows_the_texts_of_the_profile(capsys):
+    assert main(["listing", "--asm", "--code", "pascal", "--duration", "0.6"]) == 0
+    out = capsys.readouterr().out
+    assert "code profile pascal, range checks on" in out
+    for text in ("link a6,#0", "movem.l d0-d1/a0,-(sp)", "jsr pas_ffp_mul", "addq.l #8,sp",
+                 "(a5),-(sp)", "unlk a6"):
+        assert text in out, text
+    assert main(["listing", "--asm", "--duration", "0.6"]) == 0
+    out = capsys.readouterr().out
+    assert "jsr ffp_mul" in out and "(a5)" not in out and "link a6" not in out
+
+
+def test_budget_states_its_profile(capsys):
+    import json
+    assert main(["budget", "--code", "pascal", "--range-checks", "off", "--duration", "0.6",
+                 "--format", "json"]) in (0, 1)
+    data = json.loads(capsys.readouterr().out)
+    assert data["code_profile"] == "pascal" and data["range_checks"] is False
+
+
+@pytest.mark.parametrize("argv", [["budget", "--code", "cobol"],
+                                  ["budget", "--range-checks", "on"],
+                                  ["listing", "--code", "pascal", "--range-checks", "sometimes"],
+                                  ["calibrate", "--code", "cobol"]])
+def test_a_bad_code_option_is_one_line_and_exit_2(argv, capsys):
+    assert main(argv) == 2
+    cap = capsys.readouterr()
+    lines = cap.err.strip().splitlines()
+    assert len(lines) == 1 and "error:" in lines[0] and "--" in lines[0], cap.err
+
+
+def test_the_trace_carries_its_profile(tmp_path):
+    from hostsim.simulate import simulate
+    from hostsim.trace import Trace
+    t = simulate(replace(Config(), scenario=Scenario(code="pascal", range_checks="off",
+                                                     duration_s=0.06)))
+    assert t.meta["profile"] == "pascal-unchecked" and t.program.code_profile == "pascal-unchecked"
+    t.save(tmp_path / "t.npz")
+    back = Trace.load(tmp_path / "t.npz")
+    assert back.program.code_profile == "pascal-unchecked"
+    unit = formats.get("ffp")
+    assert np.array_equal(unit.op_wcet(back.program), unit.op_wcet(t.program))
