@@ -96,7 +96,7 @@ def machine(program, fmt, ranges: bool = False) -> Machine:
     acc = new_accumulators(program.n_ops, len(program.real_init), len(program.int_init))
     table = unit.prepare(program)
     from emulator.costs import profiles      # the code profile: its tables and frame clocks
-    return Machine(unit, program, table, profiles.machine_code(program),
+    return Machine(unit, program, table, profiles.machine_code(program, unit.timed),
                    initial_words(unit, program, table), program.int_init.copy(),
                    unit.inline_cost(program),
                    acc, executor_for(unit, ranges))

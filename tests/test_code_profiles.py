@@ -72,6 +72,13 @@ def test_pascal_costs_more_than_gcc_in_every_call_and_every_step():
         assert unit.op_wcet(pas).sum() > unit.op_wcet(gcc).sum(), arith
 
 
+def test_a_host_format_costs_nothing_in_any_profile():
+    unit, prog = _program("float64", PASCAL)
+    m = machine(prog, unit)
+    assert m.code.shape == prog.code.shape and not unit.op_wcet(prog).any()
+    assert m.step() == 0
+
+
 def test_every_block_is_one_procedure_and_the_frame_clocks_sit_on_its_ends():
     unit, prog = _program("ffp", PASCAL)
     procs = profiles.procedures(prog)

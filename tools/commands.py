@@ -251,6 +251,8 @@ def _listing(args) -> int:
 def _compare_args(p):
     add_config_args(p, arith=False)
     refuse(p, ("--arith",), "compare runs every number format")
+    from tools.options import add_code_args
+    add_code_args(p)
     from emulator import formats
     p.add_argument("--common-delay", choices=formats.names(), default="ffp", metavar="FORMAT",
                    help="the second table runs every format with this format's computation "

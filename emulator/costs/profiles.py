@@ -267,12 +267,13 @@ def frame_cycles(program, profile: CodeProfile | None = None, table=None) -> np.
     return out
 
 
-def machine_code(program) -> np.ndarray:
-    """The code array the executor runs: the program's (gcc), or with a column
-    :data:`C_FRAME` of frame clocks per operation (a structured profile)."""
+def machine_code(program, timed: bool = True) -> np.ndarray:
+    """The code array the executor runs: the program's (gcc, or a format that costs no
+    68000 time: ``timed`` False), or with a column :data:`C_FRAME` of frame clocks per
+    operation (a structured profile)."""
     code = np.ascontiguousarray(program.code)
     profile = of_program(program)
-    if not profile.structured:
+    if not profile.structured or not timed:
         return code
     return np.ascontiguousarray(np.column_stack([code, frame_cycles(program, profile)
                                                  .astype(code.dtype)]))
