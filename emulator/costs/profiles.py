@@ -17,7 +17,10 @@ runs them.
 ``pascal``
     The code shape of a one-pass Pascal compiler of the early 1980s for the same
     program (``--range-checks on|off`` as Pascal's ``{$R+}``/``{$R-}``, on by
-    default).  The choices and where they come from:
+    default).  The documented conventions found are Apple's for Lisa/Macintosh Pascal
+    on the 68000 (cited below); no documentation of Oregon Software's Pascal-2,
+    Motorola's or Sun's Pascal code generation was at hand, so where Apple's does not
+    decide a choice it is named an assumption.  The choices and where they come from:
 
     - *Variables.*  The controller's variables (state kept from step to step,
       constants, the values one block hands to the next) are the program's globals,
@@ -53,7 +56,7 @@ runs them.
     - *Range checks.*  Where the firmware indexes a ROM table (RLOAD), ``{$R+}``
       adds ``CHK #n-1,D0`` on the index before it is scaled (the 68000's bound
       check, made for this: MC68000 user manual, CHK; an array index is checked
-      against its subrange, ISO 7185 6.5.3.2).  The firmware's own clamp comes
+      against its index type: an index outside it is an error in ISO 7185, indexed-variables).  The firmware's own clamp comes
       first, so the check never traps.  Nothing else is indexed.
     - *Inline integer statements* keep the ``gcc`` instruction shape with the
       operands at ``d16(A5)`` (a one-pass compiler evaluates ``r := a op b`` into
