@@ -185,3 +185,22 @@ def test_the_trace_carries_its_profile(tmp_path):
     assert back.program.code_profile == "pascal-unchecked"
     unit = formats.get("ffp")
     assert np.array_equal(unit.op_wcet(back.program), unit.op_wcet(t.program))
+
+
+@needs_iss
+@pytest.mark.parametrize("profile", [PASCAL, UNCHECKED], ids=["checked", "unchecked"])
+def test_the_pascal_inline_table_is_what_calibrate_measures(profile):
+    from tools.calibrate import calibrate_inline
+    fresh = calibrate_inline(log=lambda *_: None, profile=profile)
+    stored = inline.load_json(profile=profile)
+    assert fresh["ops"] == stored["ops"] and fresh["frame"] == stored["frame"]
+
+
+@needs_iss
+def test_the_pascal_call_tables_are_what_calibrate_measures():
+    from tools.calibrate import calibrate_ffp_calls, calibrate_ieee32_calls
+    assert calibrate_ffp_calls(log=lambda *_: None, profile=PASCAL)["ops"] == \
+        ffp_costs.load_json(profile=PASCAL)["ops"]
+    if toolchain.missing(libgcc=True) is None:
+        assert calibrate_ieee32_calls(log=lambda *_: None, profile=PASCAL)["ops"] == \
+            ieee32_costs.load_json(profile=PASCAL)["ops"]

@@ -9,6 +9,11 @@ over; the executor runs the same program on the same inputs.  Compared after
 every step: the D/A codes, every slot word (reals and integers), and the clocks
 of every operation.
 
+``--code PROFILE`` (emulator.costs.profiles): the step compiled and priced as that code
+profile's (pascal: globals at d16(A5), one procedure per firmware block, the runtime's
+Pascal entries); its procedures' entries and exits are charged to their first and last
+operations, in the executor and here alike.
+
 The executor charges an inline opcode the clocks of the branch path its operands
 take (emulator/costs/statements.py ``inline_path``); a format with an exact cost
 model (ffp) is held to the ISS's clocks in every operation and every step's total.

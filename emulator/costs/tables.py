@@ -2,7 +2,8 @@
 
 The tables shipped in the package (``emulator/costs/m68000_inline.json``,
 ``emulator/formats/ffp/ffp_calls.json``, ``emulator/formats/ieee32/lb1sf68.json``)
-are read-only defaults.  ``smc68k calibrate`` writes its tables to a user directory
+are read-only defaults (with, per code profile other than gcc, its own
+``<name>.<profile>.json`` beside each: emulator.costs.profiles).  ``smc68k calibrate`` writes its tables to a user directory
 (:func:`user_dir`, or ``--out``); a run reads them from there only when told to:
 ``SMC68K_COSTS=DIR`` in the environment or ``--costs DIR`` on the command line
 (which sets it).  A table missing from that directory falls back to the default.
