@@ -16,6 +16,16 @@ The format is reached through its unit: its ``runtime_sources()`` are linked
 (ffp: ``firmware/runtime/ffp/*.s``; ieee32: lb1sf68 rewritten for the 68000), and
 a format without a 68000 runtime (float64) is refused.
 
+In a structured code profile (``pascal``, emulator/costs/profiles.py) the variables
+are addressed ``d16(A5)`` (negative offsets from ``step_slots_end``, the value A5 holds
+when ``step`` is called: :attr:`CompiledStep.registers_a`), and the step is a
+procedure (``LINK A6`` ... ``UNLK A6``) calling one procedure per firmware block
+(``JSR``; ``LINK``, ``MOVEM`` save, the block's operations, ``MOVEM`` restore,
+``UNLK``, ``RTS``).  :attr:`CompiledStep.region_start` / ``region_op`` say which
+operation each instruction's clocks belong to: a procedure's call and entry to its
+first operation, its exit to its last, the step's entry to operation 0 and its exit
+to the last (as the executor charges them, emulator.costs.profiles.frame_cycles).
+
 >>> c = compile_step(program, "ffp", statements)     # doctest: +SKIP
 >>> Board(c.image).call("step", memory={c.int_address(slot): count})  # doctest: +SKIP
 """
@@ -33,7 +43,8 @@ from emulator.program import C_A, C_B, C_C, C_DST, C_LINE, C_OP, Program
 from emulator.iss import toolchain
 from emulator.iss.toolchain import Image
 
-__all__ = ["CompiledStep", "split_statement", "step_source",
+__all__ = ["CompiledStep", "split_statement", "step_source", "fill_operands", "FRAME",
+           "operation_lines",
            "compile_step", "runtime_sources", "real_label", "int_label"]
 
 M32 = 0xFFFFFFFF
@@ -44,7 +55,8 @@ M32 = 0xFFFFFFFF
 _KIND = {O.REAL: "r", O.INT: "i"}
 _OPERANDS = {code: tuple(_KIND.get(k) for k in spec.operands) + (_KIND[spec.writes],)
              for code, spec in O.SPECS.items()}
-_PLACEHOLDER = re.compile(r"\bin_(a|b|c|r|s|tab)\b")
+_PLACEHOLDER = re.compile(r"\bin_(a|b|c|r|s|tab)\b(?:\+(\d+))?")
+FRAME = -2             # region_op of the step's final RTS (the caller's, not an operation's)
 _LOCAL_DEF = re.compile(r"^(\d+):\s*")
 _LOCAL_REF = re.compile(r"(?<![\w.$])(\d+)([fb])\b")
 
@@ -55,6 +67,22 @@ def real_label(slot: int) -> str:
 
 def int_label(slot: int) -> str:
     return f"slot_i{slot}"
+
+
+def fill_operands(text: str, names: Mapping[str, tuple], profile=None, where: str = "") -> str:
+    """``text`` with its placeholders ``in_a`` ... (``in_a+3``: a byte of it) replaced:
+    ``names[key] = (label, offset from the base register or None)``, written as the code
+    ``profile`` addresses variables (absolute ``label`` in gcc, ``offset(a5)`` in pascal)."""
+    from emulator.costs import profiles
+    profile = profile or profiles.get()
+
+    def fill(m):
+        if m.group(1) not in names:
+            raise ValueError(f"{where}statement uses in_{m.group(1)}, which is not one of its "
+                             f"operands")
+        label, offset = names[m.group(1)]
+        return profile.operand(label, offset, int(m.group(2) or 0))
+    return _PLACEHOLDER.sub(fill, text)
 
 
 def split_statement(text: str) -> list[str]:
@@ -133,50 +161,97 @@ def _where(program: Program, k: int) -> str:
     return f"{path}:{line}"
 
 
-def step_source(program: Program, arith: str, statements: Mapping[int, str]) -> str:
+def _layout(program: Program) -> tuple:
+    """Offsets of the variables from the globals' base (A5 = ``step_slots_end``): real slots,
+    integer slots, RLOAD lengths (by operation), in the order ``.data`` holds them."""
+    rloads = [k for k in range(program.n_ops) if int(program.code[k, C_OP]) == O.RLOAD]
+    n_real, n_int = len(program.real_init), len(program.int_init)
+    n = n_real + n_int + len(rloads)
+    return ([4 * (i - n) for i in range(n_real)], [4 * (n_real + i - n) for i in range(n_int)],
+            {k: 4 * (n_real + n_int + j - n) for j, k in enumerate(rloads)})
+
+
+def operation_lines(program: Program, k: int, statements: Mapping[int, str], profile=None,
+                    layout=None, procs=None) -> list[str]:
+    """The 68000 lines operation ``k`` is priced and compiled as in code ``profile``: its
+    statement with its operands named (and, in a structured profile, the entry of the
+    procedure it opens and the exit of the one it closes)."""
+    from emulator.costs import profiles
+    profile = profile or profiles.get()
+    layout = _layout(program) if layout is None else layout
+    real_off, int_off, len_off = layout
+    row = program.code[k]
+    op, d, a, b, c = (int(row[C_OP]), int(row[C_DST]), int(row[C_A]), int(row[C_B]),
+                      int(row[C_C]))
+    if op not in statements:
+        raise ValueError(f"op {k} ({O.NAMES.get(op, op)}, {_where(program, k)}): "
+                         f"no statement for this opcode in the table")
+    names = {}
+    for key, kind, slot in zip(("a", "b", "c", "r"), _OPERANDS[op], (a, b, c, d)):
+        if kind is not None:
+            names[key] = ((real_label(slot), real_off[slot]) if kind == "r"
+                          else (int_label(slot), int_off[slot]))
+    if O.SPECS[op].second == "c":
+        names["s"] = (real_label(c), real_off[c])
+    if op == O.RLOAD:
+        names["tab"] = (real_label(a), real_off[a])
+        names["c"] = (f"rload_n{k}", len_off[k])
+    st = statements[op]
+    st = st(program, k) if callable(st) else st       # a statement per operation
+    lines = [fill_operands(s_, names, profile, f"op {k} ({O.NAMES[op]}): ")
+             for s_ in split_statement(st)]
+    if profile.structured:
+        procs = profiles.procedures(program) if procs is None else procs
+        if any(k0 == k for _, k0, _ in procs):
+            lines = split_statement(profiles.PROC_ENTRY.split("; ", 1)[1]) + lines
+        if any(k1 == k for _, _, k1 in procs):
+            lines = lines + split_statement(profiles.PROC_EXIT)
+    return lines
+
+
+def step_source(program: Program, arith: str, statements: Mapping[int, str],
+                profile=None) -> str:
     """The 68000 assembly of ``step`` and its slot variables (GNU as, ``-m68000``).
 
     ``statements``: ``{opcode: "instr; instr; ..."}`` with the placeholders
     ``in_a, in_b, in_c, in_r, in_s, in_tab`` (as smc68k calibrate measured them), or
     ``{opcode: f}`` with ``f(program, k)`` giving operation ``k``'s own text (a format
-    whose statements differ per operation, as fixed point's shifts do).
+    whose statements differ per operation, as fixed point's shifts do).  ``profile``:
+    the code profile (emulator.costs.profiles; default gcc): how variables are addressed
+    and whether the step is made of procedures.
     """
+    from emulator.costs import profiles
+    profile = profile or profiles.get()
     _check_format(arith, program)
     rw, iv = _words(arith, program)
     arith = _unit(arith).name
-    text = [f"| step of the traced firmware in {arith}, generated by emulator/codegen.py",
-            "\t.text", "\t.globl step, step_end, step_slots, step_slots_end", "step:"]
+    layout = _layout(program)
+    if profile.structured and layout[0] + layout[1] and min(layout[0] + layout[1]) < -32768:
+        raise ValueError("codegen: the variables are beyond d16(A5)'s 32 KB")
+    procs = profiles.procedures(program) if profile.structured else []
+    text = [f"| step of the traced firmware in {arith}, code profile {profile.label}, "
+            f"generated by emulator/codegen.py",
+            "\t.text", "\t.globl step, step_end, step_slots, step_slots_end, step_code_end",
+            "step:"]
+    if profile.structured:
+        text += [f"\t{profiles.STEP_ENTRY}"]
+        for i, (name, _k0, _k1) in enumerate(procs):
+            text += [f"call_{i}:\t| {name}", f"\tjsr proc_{i}"]
+        text += ["step_exit:", f"\t{profiles.STEP_EXIT}", "step_end:", "\trts"]
+    first = {k0: i for i, (_, k0, _) in enumerate(procs)}
     lengths = []                      # RLOAD table lengths: (label, n)
     for k, row in enumerate(program.code):
-        op, d, a, b, c = (int(row[C_OP]), int(row[C_DST]), int(row[C_A]), int(row[C_B]),
-                          int(row[C_C]))
-        if op not in statements:
-            raise ValueError(f"op {k} ({O.NAMES.get(op, op)}, {_where(program, k)}): "
-                             f"no statement for this opcode in the table")
-        kinds = _OPERANDS[op]
-        names = {}
-        for key, kind, slot in zip(("a", "b", "c", "r"), kinds, (a, b, c, d)):
-            if kind is not None:
-                names[key] = real_label(slot) if kind == "r" else int_label(slot)
-        if O.SPECS[op].second == "c":
-            names["s"] = real_label(c)
+        op = int(row[C_OP])
         if op == O.RLOAD:
-            names["tab"] = real_label(a)
-            names["c"] = f"rload_n{k}"
-            lengths.append((names["c"], c))
-
-        def fill(m, k=k, op=op):
-            if m.group(1) not in names:
-                raise ValueError(f"op {k} ({O.NAMES[op]}): statement uses in_{m.group(1)}, "
-                                 f"which is not an operand of {O.NAMES[op]}")
-            return names[m.group(1)]
-
-        st = statements[op]
-        st = st(program, k) if callable(st) else st       # a statement per operation
-        lines = [_PLACEHOLDER.sub(fill, s) for s in split_statement(st)]
+            lengths.append((f"rload_n{k}", int(row[C_C])))
+        if k in first:
+            text.append(f"proc_{first[k]}:")
         text.append(f"op_{k}:\t| {O.NAMES[op]}  {_where(program, k)}")
+        lines = operation_lines(program, k, statements, profile, layout, procs)
         text += [ln if ln.endswith(":") else "\t" + ln for ln in _localize(lines, k)]
-    text += ["step_end:", "\trts", "", "\t.data", "\t.balign 4", "step_slots:"]
+    if not profile.structured:
+        text += ["step_end:", "\trts"]
+    text += ["step_code_end:", "", "\t.data", "\t.balign 4", "step_slots:"]
     for i, w in enumerate(rw):
         kind = "rom" if program.real_is_const[i] else "ram"
         text.append(f"{real_label(i)}:\t.long {int(w):#010x}\t| {kind} {program.real_init[i]!r}")
@@ -188,9 +263,11 @@ def step_source(program: Program, arith: str, statements: Mapping[int, str]) -> 
     return "\n".join(text)
 
 
-def runtime_sources(arith) -> list:
-    """The REAL runtime to link with the step: paths or (name, text) pairs (the format's)."""
-    return _unit(arith).runtime_sources()
+def runtime_sources(arith, profile=None) -> list:
+    """The REAL runtime to link with the step: paths or (name, text) pairs (the format's,
+    and the code ``profile``'s entries to it)."""
+    extra = profile.runtime_sources(_unit(arith)) if profile is not None else []
+    return [*_unit(arith).runtime_sources(), *extra]
 
 
 @dataclasses.dataclass(frozen=True)
@@ -200,6 +277,10 @@ class CompiledStep:
     ``op_address[k]``: first instruction of operation k; ``end``: the final RTS;
     ``real_base``/``int_base``: addresses of real slot 0 / integer slot 0 (slot i
     is 4 i bytes further); ``slots``/``slots_end``: the slot variables' span.
+    ``region_start``/``region_op``: the step's code from ``code_start`` to ``code_end`` in
+    regions (sorted start addresses) and the operation each one's clocks belong to
+    (:data:`FRAME` for the final RTS); ``registers_a``: A0.. as ``step`` expects them
+    (pascal: A5 the globals' base); ``profile``: the code profile.
     """
     arith: str
     program: Program
@@ -211,6 +292,20 @@ class CompiledStep:
     int_base: int
     slots: int
     slots_end: int
+    region_start: np.ndarray = None
+    region_op: np.ndarray = None
+    code_start: int = 0
+    code_end: int = 0
+    registers_a: tuple = ()
+    profile: object = None
+
+    def region_of(self, pcs: np.ndarray) -> np.ndarray:
+        """The operation (or :data:`FRAME`) each address of the step's code belongs to;
+        -1 outside it (the runtime's routines)."""
+        pcs = np.asarray(pcs, np.int64)
+        i = np.searchsorted(self.region_start, pcs, side="right") - 1
+        inside = (pcs >= self.code_start) & (pcs < self.code_end) & (i >= 0)
+        return np.where(inside, self.region_op[np.maximum(i, 0)], -1)
 
     def real_address(self, slot: int) -> int:
         return self.real_base + 4 * int(slot)
@@ -235,11 +330,14 @@ class CompiledStep:
 
 
 def compile_step(program: Program, arith: str, statements: Mapping[int, str],
-                 base: int = 0x1000) -> CompiledStep:
-    """Assemble ``step`` for ``arith`` and link it with that format's runtime."""
-    src = step_source(program, arith, statements)
+                 base: int = 0x1000, profile=None) -> CompiledStep:
+    """Assemble ``step`` for ``arith`` in code ``profile`` (default gcc) and link it with
+    that format's runtime."""
+    from emulator.costs import profiles
+    profile = profile or profiles.get()
+    src = step_source(program, arith, statements, profile)
     arith = _unit(arith).name
-    image = toolchain.assemble([*runtime_sources(arith), ("step.s", src)], base=base)
+    image = toolchain.assemble([*runtime_sources(arith, profile), ("step.s", src)], base=base)
     sym = image.symbols
     op_address = np.array([sym[f"op_{k}"] for k in range(program.n_ops)], np.int64)
     real_base = sym[real_label(0)] if len(program.real_init) else sym["step_slots"]
@@ -250,9 +348,23 @@ def compile_step(program: Program, arith: str, statements: Mapping[int, str],
     if len(program.int_init) and sym[int_label(len(program.int_init) - 1)] != \
             int_base + 4 * (len(program.int_init) - 1):
         raise RuntimeError("codegen: integer slot variables are not consecutive longs")
-    if np.any(np.diff(op_address) <= 0) or (len(op_address) and op_address[0] != sym["step"]):
+    straight = not profile.structured
+    if np.any(np.diff(op_address) <= 0) or (straight and len(op_address)
+                                            and op_address[0] != sym["step"]):
         raise RuntimeError("codegen: operation labels out of order")
+    n = program.n_ops
+    regions = [(int(a), k) for k, a in enumerate(op_address)] + [(sym["step_end"], FRAME)]
+    if not straight and n:        # the step's body: entry, the calls, exit (see the module doc)
+        procs = profiles.procedures(program)
+        regions += [(sym["step"], 0), (sym["step_exit"], n - 1)]
+        regions += [(sym[f"call_{i}"], k0) for i, (_, k0, _) in enumerate(procs)]
+    regions.sort()
     return CompiledStep(arith=arith, program=program, source=src, image=image,
                         op_address=op_address, end=sym["step_end"], real_base=real_base,
                         int_base=int_base, slots=sym["step_slots"],
-                        slots_end=sym["step_slots_end"])
+                        slots_end=sym["step_slots_end"],
+                        region_start=np.array([a for a, _ in regions], np.int64),
+                        region_op=np.array([k for _, k in regions], np.int64),
+                        code_start=sym["step"], code_end=sym["step_code_end"],
+                        registers_a=(() if straight else (0, 0, 0, 0, 0, sym["step_slots_end"])),
+                        profile=profile)

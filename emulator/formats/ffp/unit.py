@@ -136,8 +136,8 @@ class FFP(WordFormat):
         from . import kernels
         return int(costs.wcet(table, op)) + int(table[WAIT_STATES]) * (int(kernels.wcet_op(op)) // 4)
 
-    def call_statements(self):
-        return {op: seq for op, (_, seq) in costs.CALLS.items()}
+    def call_statements(self, profile=None):
+        return {op: seq for op, (_, seq) in costs.calls(profile).items()}
 
     def runtime_sources(self):
         return sorted(RUNTIME_DIR.glob("*.s"))
