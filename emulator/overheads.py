@@ -117,7 +117,11 @@ def apply_wait_states(m, wait_states: int) -> None:
     if with_ws is None:
         raise ConfigError("wait_states", f"0 with --arith {m.unit.name} (its runtime has no "
                                          "bus-cycle model; ffp has one)", wait_states)
-    from emulator.costs import bus_counts
+    from emulator.costs import bus_counts, profiles
+    code = profiles.of_program(m.program)
+    if code.name != "gcc":
+        raise ConfigError("wait_states", f"0 with --code {code.name} (the bus counts are "
+                                         "measured for the gcc profile's statements)", wait_states)
     m.table = with_ws(m.table, wait_states)
     inline = m.inline_cost
     m.inline_cost = np.where(inline >= 0, inline + wait_states * bus_counts.inline_bus(), inline)

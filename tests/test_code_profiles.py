@@ -23,7 +23,7 @@ from emulator.iss import toolchain
 from emulator.program import C_BLOCK, C_OP
 from firmware.config import FirmwareConfig
 from hostsim.config import Config, Scenario
-from hostsim.scaling import ranged_program
+from hostsim.simulate import ranged_program
 from hostsim.simulate import program_for
 from tools.cli import main
 
@@ -47,7 +47,8 @@ def test_the_default_is_gcc_and_leaves_a_program_as_it_was():
     m = machine(prog, unit)
     assert m.code.shape == prog.code.shape and np.array_equal(m.code, prog.code)
     assert np.array_equal(m.inline_cost, inline.load_paths(str(inline.INLINE_PATH)))
-    assert np.array_equal(m.table, ffp_costs.load_table(str(ffp_costs.TABLE_PATH)))
+    assert np.array_equal(m.table[:-1], ffp_costs.load_table(str(ffp_costs.TABLE_PATH)))
+    assert m.table[-1] == 0                          # the board's wait states
     assert not profiles.frame_cycles(prog).any()
     # the static worst case from the gcc tables, put together here
     want = inline.worst_paths(prog.code, inline.load_paths(str(inline.INLINE_PATH)))

@@ -117,8 +117,9 @@ class FFP(WordFormat):
     costs = costs
 
     def prepare(self, program=None):
-        """The call statements' clocks per opcode, then the board's wait states (0)."""
-        return np.append(costs.load_table(), 0.0)
+        """The call statements' clocks per opcode in ``program``'s code profile, then the
+        board's wait states (0)."""
+        return np.append(super().prepare(program), 0.0)
 
     def with_wait_states(self, table, wait_states):
         """``table`` for a board whose memory adds ``wait_states`` clocks to each bus cycle:
