@@ -152,8 +152,9 @@ def run_sweep(spec, out_dir, *, scheduler=None, workers: int = 2, resume: bool =
                     client.cancel(list(futures))
                     result["stopped"] = sum(len(c) for c in futures.values())
                     break
-    t1 = time.perf_counter()
-    result.update(wall_s=t1 - t0, tasks_s=t1 - t_tasks, workers=n_workers, batch=size)
+        t_last = time.perf_counter()          # the last part written (the cluster's
+    t1 = time.perf_counter()                  # shutdown is not the tasks' cost)
+    result.update(wall_s=t1 - t0, tasks_s=t_last - t_tasks, workers=n_workers, batch=size)
     return result
 
 

@@ -8,6 +8,7 @@ from __future__ import annotations
 import logging
 from contextlib import contextmanager
 
+import dask
 from distributed import Client, LocalCluster, WorkerPlugin
 
 from tools.sweep_run import warm_up
@@ -38,9 +39,12 @@ def client_for(scheduler=None, workers: int = 2):
         with Client(scheduler) as client:
             yield client
         return
-    cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
-                           host=LOCALHOST, dashboard_address=None,
-                           silence_logs=logging.ERROR)
+    # the workers' statistical profiler samples the task thread every 10 ms and takes the
+    # GIL to do it: off, it costs the loop nothing
+    with dask.config.set({"distributed.worker.profile.enabled": False}):
+        cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
+                               host=LOCALHOST, dashboard_address=None,
+                               silence_logs=logging.ERROR)
     try:
         with Client(cluster) as client:
             client.wait_for_workers(workers)   # so that every one is warmed before tasks
