@@ -8,10 +8,12 @@ float64 and once in the format: the D/A write lands when the format's computatio
 import pytest
 from hypothesis import given, settings
 
-from emulator.testing import disturbances, payloads
+from emulator.peripherals import BoardConfig
+from emulator.testing import disturbances, eq37_arms, payloads
 from firmware.config import FirmwareConfig
 from hostsim.config import Config, Scenario
 from hostsim.simulate import simulate
+from hostsim.ultimate_bound import run_s_bound, s_max
 from hostsim.verdict import Thresholds
 
 RUN_S = 2.0
@@ -67,3 +69,29 @@ def test_overrunning_ieee32_stays_bounded_when_it_measures_the_ticks(payload, di
     excess = [e - r for e, r in zip(err, err_ref)]
     assert tr.overruns > 0
     assert max(err) < 2 * TRACKING, f"ieee32: max |e| {err} rad, excess over float64 {excess} rad"
+
+
+FINE_PERIOD_S = 0.002
+
+
+@LOOP
+@given(eq37_arms(variation=0.1))
+def test_float64_loop_at_a_fine_period_stays_within_theorem_4_3(arm):
+    """Theorem 4.3: with β̂ keeping Eq. 37, ‖s‖ ends below sqrt(ε̄ / 2γ̄).  The theorem is
+    continuous-time, so the loop runs in float64 (no computation delay) at a 2-ms period;
+    the arm's links' masses, inertias and centres of mass are varied by ±10 % and its
+    payload drawn up to what keeps Eq. 37 (2 kg at most).  The bound comes from the
+    parameters (:func:`hostsim.ultimate_bound.run_s_bound`: ε̄ = Σ|α_i|δ_i with the drawn
+    arm's (α, β, η), γ̄ = σd / λ_max(D) over every pose of the drawn arm's links).
+
+    Measured at the paper's arm (README, "What reproduces"): max ‖s‖ after the transient
+    0.10-0.14 rad/s against bounds of 0.20 (no load) and 0.25 (2 kg) at 1-5 ms; at 15 ms
+    the sampled loop's limit cycle exceeds the bound (0.39 against 0.25), which is why the
+    period is fine here.
+    """
+    cfg = Config(arm=arm, board=BoardConfig(period_s=FINE_PERIOD_S),
+                 scenario=Scenario(duration_s=4.0, payload_kg=arm.payload_kg, arith="float64"))
+    tr = simulate(cfg)
+    assert tr.status == "ok"
+    measured, bound = s_max(tr), run_s_bound(cfg)
+    assert measured < bound, f"max ||s|| {measured:.4f} rad/s above the bound {bound:.4f}"
