@@ -45,7 +45,7 @@ from emulator.iss.toolchain import Image
 
 __all__ = ["CompiledStep", "split_statement", "step_source", "fill_operands", "FRAME",
            "operation_lines",
-           "compile_step", "runtime_sources", "real_label", "int_label"]
+           "compile_step", "locate", "runtime_sources", "real_label", "int_label"]
 
 M32 = 0xFFFFFFFF
 
@@ -336,8 +336,16 @@ def compile_step(program: Program, arith: str, statements: Mapping[int, str],
     from emulator.costs import profiles
     profile = profile or profiles.get()
     src = step_source(program, arith, statements, profile)
-    arith = _unit(arith).name
     image = toolchain.assemble([*runtime_sources(arith, profile), ("step.s", src)], base=base)
+    return locate(program, arith, src, image, profile)
+
+
+def locate(program: Program, arith: str, src: str, image: Image, profile=None) -> CompiledStep:
+    """Where the step of ``src`` (:func:`step_source`) is in a linked ``image`` (the
+    flat one of :func:`compile_step`, or a whole firmware's, emulator.rom)."""
+    from emulator.costs import profiles
+    profile = profile or profiles.get()
+    arith = _unit(arith).name
     sym = image.symbols
     op_address = np.array([sym[f"op_{k}"] for k in range(program.n_ops)], np.int64)
     real_base = sym[real_label(0)] if len(program.real_init) else sym["step_slots"]

@@ -170,18 +170,22 @@ def _write_sources(sources: Iterable[Source], tmp: Path) -> list[Path]:
 
 
 def assemble(sources: Iterable[Source], base: int = 0x1000, objects: Iterable[os.PathLike] = (),
-             defsyms: Mapping[str, int] | None = None, asflags: Sequence[str] = ()) -> Image:
+             defsyms: Mapping[str, int] | None = None, asflags: Sequence[str] = (),
+             script: str | None = None, elf_out: os.PathLike | None = None) -> Image:
     """Assemble 68000 sources, link them with ``objects`` at ``base``, return the :class:`Image`.
 
     ``sources``: paths of ``.s`` files, or ``(name, text)`` pairs.  ``defsyms``:
     absolute symbols given to the linker (``--defsym name=value``).  ``asflags``:
-    extra assembler options.  Raises :class:`ToolchainError` with the tool's
+    extra assembler options.  ``script``: a linker script instead of the flat layout (it
+    defines ``__image_writable`` and ``__image_end``; the image holds the load addresses
+    from ``base``, emulator.rom's EPROM); ``elf_out``: keep the linked ELF there.  Raises :class:`ToolchainError` with the tool's
     message on any assembler or linker error (unknown instruction, undefined
     symbol, ...).
     """
     if not 0 <= base < 1 << 24 or base % 2:
         raise ValueError(f"base: must be an even 24-bit address (got {base:#x})")
     asm, ld, objcopy, nm = _tool("as"), _tool("ld"), _tool("objcopy"), _tool("nm")
+    script_text = script
     with tempfile.TemporaryDirectory(prefix="smc68k-as-") as td:
         tmp = Path(td)
         objs = []
@@ -194,7 +198,7 @@ def assemble(sources: Iterable[Source], base: int = 0x1000, objects: Iterable[os
         if not objs:
             raise ValueError("sources: nothing to link")
         script = tmp / "image.ld"
-        script.write_text(_LINKER_SCRIPT.format(base=base))
+        script.write_text(_LINKER_SCRIPT.format(base=base) if script_text is None else script_text)
         elf = tmp / "image.elf"
         extra = []
         for k, v in (defsyms or {}).items():
@@ -225,6 +229,8 @@ def assemble(sources: Iterable[Source], base: int = 0x1000, objects: Iterable[os
             data = bytes(start - base) + data
         data = data[: end - base] + bytes(max(0, end - base - len(data)))
         dis = _run([_tool("objdump"), "-d", str(elf)], f"{PREFIX}objdump")
+        if elf_out is not None:
+            shutil.copyfile(elf, elf_out)
         return Image(base=base, data=data, symbols=symbols, sizes=sizes,
                      writable=symbols["__image_writable"], disassembly=dis)
 

@@ -1,0 +1,242 @@
+"""The EPROM image on the instruction-level 68000, with the board's ports as models.
+
+machine68k (Musashi) runs the code; every instruction is priced by the project's timing
+model (emulator.iss.timing) in an instruction hook, which keeps the board's clock.  The
+I/O page (emulator/rom/memory_map.py) is a machine68k special range whose reads and
+writes call the port models: the encoder registers return the counts the closed loop
+latched at the tick; a store to a D/A register is recorded with the clock at the end of
+the storing instruction; the timer's status write clears its flag; a write to the LED
+port (the fault stubs) stops the run with :class:`~emulator.iss.target.CPUFault`.
+
+machine68k has no interrupt input, so the board takes the timer interrupt itself, as
+the 68000 does between two instructions: at the first boundary of the background loop's
+``BRA.S`` (10 clocks) at or after the tick (at once when a tick came while the handler
+ran: its flag is still set), it stacks PC and SR, raises the mask to the timer's level,
+loads vector 64 and charges Table 8-14's 44 clocks; the run ends when the handler's
+``RTE`` is back in ``rom_idle``.  ``clock`` counts from the timer's first tick (clock 0);
+start-up runs before it.
+"""
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+
+from emulator.iss import timing
+from emulator.iss.target import CPUFault, _CPUState, _Shared
+
+from . import memory_map as M
+
+__all__ = ["RomBoard", "Interrupt"]
+
+_RAM_KIB = (M.RAM + M.RAM_BYTES) // 1024
+_SLICE = 4000            # Musashi cycles per execute call (the idle loop past RTE is spun)
+_FILL = 0xA5             # RAM at power-up: not zero, so start-up must initialise it
+
+
+@dataclasses.dataclass
+class Interrupt:
+    """One timer interrupt: ``taken`` the clock of exception processing's start,
+    ``dac`` the D/A stores ``[(clock, channel, code)]``, ``step_start``/``step_end`` the
+    clocks at the step's first instruction and at its final RTS (the body between), ``op``
+    the clocks of each operation (as verify-step attributes them), ``end`` the clock back
+    in the background loop, ``cleared`` the clock of the timer flag's clear."""
+    taken: int
+    dac: list
+    step_start: int
+    step_end: int
+    op: np.ndarray
+    end: int
+    cleared: int
+
+    @property
+    def body(self) -> int:
+        return self.step_end - self.step_start
+
+
+class RomBoard:
+    """The board with ``rom`` (emulator.rom.RomImage) in its EPROM, after a reset."""
+
+    def __init__(self, rom):
+        self.rom = rom
+        sym = rom.image.symbols
+        self.idle, self.period = sym["rom_idle"], rom.period_clocks
+        step = rom.step
+        self.step_pc, self.step_end_pc = sym["step"], step.end
+        # region starts inside the step's code -> operation (runtime code keeps the caller's)
+        self._starts = {int(a): int(k) for a, k in zip(step.region_start, step.region_op)}
+        self._n_ops = step.program.n_ops
+        self.encoders = [0, 0]
+        self.clock = 0
+        self._sh = _Shared.get(_RAM_KIB)
+        self._sh.owner = self                  # other Boards reload themselves after this
+        m = self._sh.machine
+        self.machine, self.cpu, self.mem = m, m.cpu, m.mem
+        self.mem.set_trace_mode(False)
+        self.mem.set_trace_func(None)
+        self.mem.set_invalid_func(self._invalid)
+        self.mem.set_special_range_read_funcs(M.IO_PAGE, 1, self._r8, self._r16, self._r32)
+        self.mem.set_special_range_write_funcs(M.IO_PAGE, 1, self._w8, self._w16, self._w32)
+        self._decoded: dict = {}
+        self._state = _CPUState(self.cpu, self.mem)
+        self.fault = None
+        self.timer_started = None
+        self.startup_clocks = self._reset()
+        self._bra = timing.decode(self.mem.r16, self.idle).cycles
+
+    # --- the port models ------------------------------------------------------------------
+    def _io_fault(self, what):
+        if self.fault is None:
+            self.fault = f"{what} (pc {self.cpu.r_pc():#x})"
+
+    def _invalid(self, mode, width, addr):
+        self._io_fault(f"bus error: {'read' if mode == 'R' else 'write'} at {addr:#x}, "
+                       f"no memory there")
+
+    def _r16(self, addr):
+        if addr in M.ENC:
+            return self.encoders[M.ENC.index(addr)] & 0xFFFF
+        self._io_fault(f"read of {addr:#x}: no 16-bit register there")
+        return 0
+
+    def _r8(self, addr):
+        if addr == M.TSR:
+            return int(self._pending)
+        self._io_fault(f"byte read of {addr:#x}: no register there")
+        return 0
+
+    def _r32(self, addr):
+        return (self._r16(addr) << 16) | self._r16(addr + 2)
+
+    def _w16(self, addr, value):
+        if addr in M.DAC:
+            self._dac.append((self.clock, M.DAC.index(addr), value & 0xFFF))
+        else:
+            self._io_fault(f"write of {value:#x} to {addr:#x}: no 16-bit register there")
+
+    def _w8(self, addr, value):
+        if addr == M.TSR:
+            if value & 1:
+                self._pending, self._cleared = False, self.clock
+        elif addr == M.TCR:
+            self.timer_started = self.clock if value & 1 else None
+        elif addr == M.LED:
+            self._io_fault(f"the board stopped: unexpected exception, vector {value}")
+        else:
+            self._io_fault(f"byte write of {value:#x} to {addr:#x}: no register there")
+
+    def _w32(self, addr, value):
+        if addr == M.TPR:
+            if value != self.period:
+                self._io_fault(f"timer period {value} clocks, the board's is {self.period}")
+        else:
+            self._io_fault(f"long write to {addr:#x}: no 32-bit register there")
+
+    # --- running ----------------------------------------------------------------------------
+    def _run_until_idle(self) -> None:
+        """Execute, pricing each instruction, until the PC is back at ``rom_idle``."""
+        decoded, state, read16 = self._decoded, self._state, self.mem.r16
+        starts, op = self._starts, self._op
+        idle, first, last = self.idle, self.step_pc, self.step_end_pc
+        me = self
+        cur = [-1]
+        back = [False]
+
+        def hook(pc):
+            if pc == idle:
+                back[0] = True
+                return
+            t = decoded.get(pc)
+            if t is None:
+                t = decoded[pc] = timing.decode(read16, pc)
+            c = t.cycles if t.dynamic is None else t.dynamic(state)
+            k = starts.get(pc)
+            if k is not None:
+                cur[0] = k
+                if pc == first:
+                    me._step_start = me.clock
+                elif pc == last:
+                    me._step_end = me.clock
+            me.clock += c
+            if cur[0] >= 0:
+                op[cur[0]] += c
+
+        self.cpu.set_instr_hook_callback(hook)
+        try:
+            spun = 0
+            while not back[0]:
+                self.machine.execute(_SLICE)
+                if self.fault:
+                    raise CPUFault(self.fault)
+                spun += 1
+                if spun * _SLICE > 50 * self.period:
+                    raise CPUFault(f"the handler did not return within 50 periods "
+                                   f"(pc {self.cpu.r_pc():#x})")
+        finally:
+            self.cpu.set_instr_hook_callback(None)
+
+    def _reset(self) -> int:
+        """Power-up: EPROM loaded, RAM filled with a pattern, RESET; start-up runs to the
+        background loop.  Returns its clocks (the reset exception's 40 included)."""
+        mem = self.mem
+        mem.w_block(M.RAM, bytes([_FILL]) * M.RAM_BYTES)
+        mem.w_block(M.EPROM, bytes(M.EPROM_BYTES))
+        mem.w_block(M.EPROM, self.rom.image.data)
+        self._dac, self._pending, self._cleared = [], False, 0
+        self._op = np.zeros(self._n_ops, np.int64)
+        self.cpu.pulse_reset()
+        self.clock = timing.EXCEPTIONS["RESET"].clocks
+        self._run_until_idle()
+        if self.timer_started is None:
+            raise CPUFault("start-up did not start the timer")
+        startup = self.clock
+        # clock 0 = the timer's first tick, one period after it was started
+        self.clock -= self.timer_started + self.period
+        self._idle_since = self.clock
+        return startup
+
+    def interrupt(self, tick_clock: int) -> Interrupt:
+        """The timer's interrupt for the tick at ``tick_clock``, through the handler's RTE."""
+        if _Shared._instance is not self._sh or self._sh.owner is not self:
+            raise RuntimeError("RomBoard: another board used the process's machine68k since")
+        bra = self._bra      # the background loop's BRA.S: interrupts are taken between them
+        if self._idle_since < tick_clock and not self._pending:
+            taken = self._idle_since + -(-(tick_clock - self._idle_since) // bra) * bra
+        else:
+            taken = self._idle_since
+        self._pending = True
+        cpu, mem = self.cpu, self.mem
+        sr, sp = cpu.r_sr(), cpu.r_reg(15) & 0xFFFFFFFF
+        sp -= 6
+        mem.w16(sp, sr)
+        mem.w32(sp + 2, cpu.r_pc())
+        cpu.w_reg(15, sp)
+        cpu.w_sr((sr & 0x00FF) | 0x2000 | (M.TIMER_LEVEL << 8))
+        cpu.w_pc(mem.r32(4 * M.TIMER_VECTOR))
+        self.clock = taken + timing.INTERRUPT.clocks
+        self._dac, self._op = [], np.zeros(self._n_ops, np.int64)
+        self._step_start = self._step_end = None
+        self._run_until_idle()
+        if self._step_start is None or self._step_end is None:
+            raise CPUFault("the timer handler did not run the step")
+        # a tick after the flag was cleared leaves it set: the next interrupt at once
+        next_tick = (self._cleared // self.period + 1) * self.period
+        self._pending = next_tick <= self.clock
+        self._idle_since = self.clock
+        return Interrupt(taken, self._dac, self._step_start, self._step_end, self._op,
+                         self.clock, self._cleared)
+
+    def next_tick(self) -> int:
+        """The tick whose interrupt comes next: the one left pending in the handler, or the
+        first after it returned."""
+        last = self.clock // self.period
+        return last if self._pending else last + 1
+
+    def read_long(self, addr: int) -> int:
+        return self.mem.r32(addr)
+
+    def rom_intact(self) -> bool:
+        """The EPROM's bytes unchanged (the 68000 cannot write an EPROM; a store there is
+        a firmware bug the model would otherwise hide)."""
+        data = self.rom.image.data
+        return bytes(self.mem.r_block(M.EPROM, len(data))) == data

@@ -1,0 +1,204 @@
+"""The complete firmware, linked as the EPROM would hold it (``smc68k rom``).
+
+The EPROM (emulator/rom/memory_map.py) holds, in this order:
+
+1. the exception vectors: 0 the initial SSP (top of RAM), 1 the initial PC
+   (``rom_reset``), 64 the timer's handler, every other one a stub ``rom_fault_<n>``
+   that sets both D/A registers to mid-scale (0 V), shows ``n`` on the LED port and
+   stops the board (``STOP #$2700``);
+2. start-up ``rom_reset``: ``.data`` (the step's slot variables with their power-up
+   words, the ROM tables among them, and the runtime's data) copied from its load address
+   in EPROM to RAM, ``.bss`` cleared, the timer's period written and the timer started,
+   interrupts enabled, then the background loop ``rom_idle`` (``BRA.S`` to itself);
+3. the timer handler ``rom_timer_isr``: emulator.overheads ``ISR_ENTRY`` (the registers
+   the step changes saved, the timer's flag cleared), the encoder registers read into the
+   step's input slots and the sample counter into its tick slot, at the first sample the
+   power-up latches (Program.latches), ``JSR step``, the two output slots written to the
+   D/A registers, ``ISR_EXIT`` (restore, ``RTE``).  In a structured code profile (pascal)
+   the handler also keeps A5 and points it at the globals (``step_slots_end``);
+4. the step (emulator/codegen.py ``step_source`` in the chosen code profile) and the
+   number format's runtime (ffp: firmware/runtime/ffp/*.s; ieee32: lb1sf68).
+
+The linker (emulator.iss.toolchain) writes the ELF with every symbol; the EPROM's bytes
+are its load image, also written as S-records (emulator/rom/srec.py).
+"""
+from __future__ import annotations
+
+import dataclasses
+import tempfile
+from pathlib import Path
+
+from emulator.errors import ConfigError
+
+from . import memory_map as M
+from .srec import to_srec
+
+__all__ = ["RomImage", "rom_source", "build_rom", "write_rom", "FILES"]
+
+FILES = ("firmware.s28", "firmware.elf", "firmware.bin", "rom.s", "step.s")
+
+_SCRIPT = f"""\
+MEMORY
+{{
+  eprom (rx) : ORIGIN = {M.EPROM:#x}, LENGTH = {M.EPROM_BYTES:#x}
+  ram (rwx)  : ORIGIN = {M.RAM:#x}, LENGTH = {M.RAM_BYTES:#x}
+}}
+SECTIONS
+{{
+  .vectors : {{ KEEP(*(.vectors)) }} > eprom
+  .text : {{ *(.text .text.*) }} > eprom
+  .rodata : {{ *(.rodata .rodata.*) . = ALIGN(4); __image_writable = .; }} > eprom
+  .data : {{ __data_start = .; *(.data .data.*) . = ALIGN(4); __data_end = .; }} > ram AT > eprom
+  __data_load = LOADADDR(.data);
+  .romend : {{ __image_end = .; }} > eprom
+  .bss (NOLOAD) : {{ __bss_start = .; *(.bss .bss.* COMMON) . = ALIGN(4); __bss_end = .; }} > ram
+  /DISCARD/ : {{ *(.note.*) *(.comment) *(.eh_frame) }}
+}}
+"""
+
+
+@dataclasses.dataclass(frozen=True)
+class RomImage:
+    """The linked firmware: ``image`` the EPROM's bytes from address 0 with every symbol
+    (emulator.iss.toolchain.Image), ``step`` where the step is in it (codegen.CompiledStep),
+    ``elf`` the linker's output, ``sources`` the generated assembly (name -> text),
+    ``period_clocks`` the timer period it programs."""
+    image: object
+    step: object
+    elf: bytes
+    sources: dict
+    period_clocks: int
+
+    @property
+    def ram_end(self) -> int:
+        """First RAM address above ``.bss`` (the stack grows down to it)."""
+        return self.image.symbols["__bss_end"]
+
+    def srec(self) -> str:
+        """The EPROM as S0/S2/S8 records (S8: the reset PC)."""
+        return to_srec(self.image.data, M.EPROM, self.image.symbols["rom_reset"],
+                       header="smc68k firmware")
+
+
+def _latch_lines(program, int_label) -> list[str]:
+    """The power-up latches: state slot = input slot (sign-extended from ``bits``)."""
+    out = []
+    for dst, (src, bits) in program.latches.items():
+        out.append(f"move.l {int_label(src)},d0")
+        if bits:
+            out += [f"moveq #{32 - bits},d1", "lsl.l d1,d0", "asr.l d1,d0"]
+        out.append(f"move.l d0,{int_label(dst)}")
+    return out
+
+
+def rom_source(program, profile, board) -> str:
+    """``rom.s``: vectors, start-up, the timer handler and the fault stubs (GNU as)."""
+    from emulator import overheads
+    from emulator.codegen import split_statement
+
+    n_real = len(program.real_init)
+
+    def int_label(slot):        # codegen's slot labels are local to step.s: from step_slots
+        return f"step_slots+{4 * (n_real + int(slot))}"
+
+    if board.encoder_bits != 16:
+        raise ConfigError("encoder_bits", "16 for the EPROM image (its ports are two 16-bit "
+                                          "counter registers)", board.encoder_bits)
+    if board.dac_bits != 12:
+        raise ConfigError("dac_bits", "12 for the EPROM image (its D/A registers are 12-bit)",
+                          board.dac_bits)
+    period = board.budget_cycles
+    mid = board.dac_mid
+    ins = program.inputs
+    lines = ["| firmware of the smc68k board: vectors, start-up, timer handler, faults",
+             "| generated by emulator/rom/build.py; memory map: emulator/rom/memory_map.py"]
+    lines += [f"\t.equ {name},{value:#x}" for name, value in (
+        ("enc1", M.ENC[0]), ("enc2", M.ENC[1]), ("dac1", M.DAC[0]), ("dac2", M.DAC[1]),
+        ("timer_tcr", M.TCR), ("timer_tsr", M.TSR), ("timer_tpr", M.TPR), ("led", M.LED))]
+    lines += ["\t.section .vectors,\"a\"", "\t.globl rom_vectors", "rom_vectors:",
+              f"\t.long {M.STACK_TOP:#x}\t| 0: initial SSP", "\t.long rom_reset\t| 1: initial PC"]
+    for v in range(2, 256):
+        lines.append(f"\t.long {'rom_timer_isr' if v == M.TIMER_VECTOR else f'rom_fault_{v}'}")
+    lines += ["", "\t.text", "\t.globl rom_reset, rom_idle, rom_timer_isr, rom_fault",
+              "rom_reset:",
+              "\tlea __data_load,a0", "\tlea __data_start,a1", "\tlea __data_end,a2",
+              "1:\tcmpa.l a2,a1", "\tbcc.s 2f", "\tmove.l (a0)+,(a1)+", "\tbra.s 1b",
+              "2:\tlea __bss_start,a1", "\tlea __bss_end,a2",
+              "3:\tcmpa.l a2,a1", "\tbcc.s 4f", "\tclr.l (a1)+", "\tbra.s 3b",
+              f"4:\tmove.l #{period},timer_tpr\t| the sample period in clocks",
+              "\tmove.b #1,timer_tcr\t| start the timer: the first tick one period on",
+              "\tmove.w #0x2000,sr\t| supervisor, interrupts enabled",
+              "rom_idle:", "\tbra.s rom_idle", "",
+              "rom_timer_isr:"]
+    lines += ["\t" + s for s in split_statement(overheads.ISR_ENTRY)]
+    if profile.structured:
+        lines += ["\tmove.l a5,-(sp)", "\tlea step_slots_end,a5\t| the globals' base"]
+    for name, port in (("encoder1", "enc1"), ("encoder2", "enc2")):
+        if name in ins:
+            lines += ["\tmoveq #0,d0", f"\tmove.w {port},d0", f"\tmove.l d0,{int_label(ins[name])}"]
+    if "tick" in ins:
+        lines += [f"\tmove.l rom_ticks,{int_label(ins['tick'])}"]
+    lines += ["\taddq.l #1,rom_ticks"]
+    if program.latches:
+        lines += ["\ttst.b rom_powered", "\tbne.s 5f"]
+        lines += ["\t" + s for s in _latch_lines(program, int_label)]
+        lines += ["\tst rom_powered", "5:"]
+    lines += ["\tjsr step"]
+    for name, port in (("dac1", "dac1"), ("dac2", "dac2")):
+        lines.append(f"\tmove.w {int_label(program.outputs[name])}+2,{port}")
+    if profile.structured:
+        lines += ["\tmove.l (sp)+,a5"]
+    lines += ["\t" + s for s in split_statement(overheads.ISR_EXIT)]
+    lines += ["", "rom_fault:\t| d0: the vector; motors to 0 V, the vector on the LED, stop",
+              "\tmove.w #0x2700,sr", f"\tmove.w #{mid},dac1", f"\tmove.w #{mid},dac2",
+              "\tmove.b d0,led", "6:\tstop #0x2700", "\tbra.s 6b"]
+    for v in range(2, 256):
+        if v != M.TIMER_VECTOR:
+            lines += [f"rom_fault_{v}:", f"\tmove.w #{v},d0", "\tbra.w rom_fault"]
+    lines += ["", "\t.bss", "\t.balign 4", "rom_ticks:\t.space 4\t| samples taken",
+              "rom_powered:\t.space 4\t| nonzero after the first sample's latches", ""]
+    return "\n".join(lines)
+
+
+def build_rom(program, arith, profile, board) -> RomImage:
+    """Link the firmware of ``program`` (emulator.program.Program, traced for ``board``) in
+    number format ``arith`` and code ``profile`` into an EPROM image."""
+    from emulator import codegen, formats
+    from emulator.iss import toolchain
+
+    unit = formats.get(arith)
+    if not unit.has_68000_form:
+        raise ConfigError("arith", "a format with a 68000 runtime (the EPROM holds 68000 code)",
+                          unit.name)
+    if board.wait_states:
+        raise ConfigError("wait_states", "0 for the EPROM image's board model", board.wait_states)
+    stmts = profile.statements(unit)
+    step = codegen.step_source(program, arith, stmts, profile)
+    rom = rom_source(program, profile, board)
+    with tempfile.TemporaryDirectory(prefix="smc68k-rom-") as td:
+        elf = Path(td) / "firmware.elf"
+        image = toolchain.assemble([*codegen.runtime_sources(arith, profile), ("step.s", step),
+                                    ("rom.s", rom)], base=M.EPROM, script=_SCRIPT,
+                                   elf_out=elf)
+        elf_bytes = elf.read_bytes()
+    if image.end > M.EPROM + M.EPROM_BYTES:
+        raise ConfigError("arith", f"a firmware that fits the {M.EPROM_BYTES // 1024} KiB "
+                                   f"EPROM (this one is {len(image.data)} bytes)", unit.name)
+    if image.symbols["__bss_end"] + 1024 > M.STACK_TOP:
+        raise ConfigError("arith", "a firmware whose RAM leaves 1 KiB of stack", unit.name)
+    compiled = codegen.locate(program, arith, step, image, profile)
+    return RomImage(image=image, step=compiled, elf=elf_bytes,
+                    sources={"rom.s": rom, "step.s": step}, period_clocks=board.budget_cycles)
+
+
+def write_rom(rom: RomImage, out_dir) -> list[Path]:
+    """Write :data:`FILES` into ``out_dir``; returns their paths."""
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    paths = [out / name for name in FILES]
+    paths[0].write_text(rom.srec())
+    paths[1].write_bytes(rom.elf)
+    paths[2].write_bytes(rom.image.data)
+    paths[3].write_text(rom.sources["rom.s"])
+    paths[4].write_text(rom.sources["step.s"])
+    return paths

@@ -1,0 +1,50 @@
+"""The board's memory map: a plausible 1980s MC68000 single-board computer.
+
+======================  ==========================================================
+``0x000000-0x00FFFF``   EPROM, 64 KiB (two 27256, 32K x 8, on the even and odd
+                        bytes of the 16-bit bus): the vectors, start-up, handler,
+                        step, runtime, and the initial RAM contents (``.data``)
+``0x010000-0x01FFFF``   static RAM, 64 KiB: ``.data`` (copied from EPROM at reset),
+                        ``.bss`` (cleared at reset), the supervisor stack at the top
+``0xFFF000``            ENC1, 16-bit read-only: joint 1's quadrature counter
+``0xFFF002``            ENC2, 16-bit read-only: joint 2's counter (both latched on
+                        the timer's tick, so the handler reads the tick instant)
+``0xFFF010``            DAC1, 16-bit write-only: joint 1's 12-bit D/A code, right-
+                        justified (bits 15-12 ignored)
+``0xFFF012``            DAC2, 16-bit write-only: joint 2's D/A code
+``0xFFF020``            TCR, byte: timer control (bit 0 starts the sample timer)
+``0xFFF021``            TSR, byte: timer status (bit 0: a tick is pending; writing a
+                        1 clears it and withdraws the interrupt request)
+``0xFFF024``            TPR, 32-bit: the timer's period in CPU clocks
+``0xFFF030``            LED, byte write-only: the fault display (the number of the
+                        unexpected exception; the board then stops)
+======================  ==========================================================
+
+The I/O page is at the top of the 24-bit space, so the handler reaches every port with
+16-bit absolute addresses (``$F000.W`` sign-extends to ``$FFF000``) as boards of the
+time decoded it.  The timer raises level-6 interrupts and supplies vector 64 (a vectored
+interrupt, Table 8-14's 44(5/3); an autovector through VPA* would add the E-clock
+synchronisation).
+"""
+from __future__ import annotations
+
+from types import MappingProxyType
+
+__all__ = ["MAP", "EPROM", "EPROM_BYTES", "RAM", "RAM_BYTES", "IO_PAGE", "ENC", "DAC", "TCR",
+           "TSR", "TPR", "LED", "TIMER_LEVEL", "TIMER_VECTOR", "STACK_TOP"]
+
+EPROM, EPROM_BYTES = 0x000000, 0x10000
+RAM, RAM_BYTES = 0x010000, 0x10000
+STACK_TOP = RAM + RAM_BYTES
+IO_PAGE = 0xFF0000            # the 64 KiB page the port models answer
+ENC = (0xFFF000, 0xFFF002)
+DAC = (0xFFF010, 0xFFF012)
+TCR, TSR, TPR = 0xFFF020, 0xFFF021, 0xFFF024
+LED = 0xFFF030
+TIMER_LEVEL, TIMER_VECTOR = 6, 64
+
+MAP = MappingProxyType({"eprom": EPROM, "eprom_bytes": EPROM_BYTES, "ram": RAM,
+                        "ram_bytes": RAM_BYTES, "stack_top": STACK_TOP, "enc1": ENC[0],
+                        "enc2": ENC[1], "dac1": DAC[0], "dac2": DAC[1], "timer_tcr": TCR,
+                        "timer_tsr": TSR, "timer_tpr": TPR, "led": LED,
+                        "timer_level": TIMER_LEVEL, "timer_vector": TIMER_VECTOR})

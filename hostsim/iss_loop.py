@@ -1,0 +1,161 @@
+"""``smc68k run --engine iss``: the EPROM image (emulator.rom) in the closed loop on the
+instruction-level 68000.
+
+Per timer tick k: the encoder models latch the plant's angles (emulator.peripherals
+``encoder_port``, as the emulator's loop); the board (emulator.rom.board) takes the
+timer interrupt and runs the handler, which reads the encoder registers, runs the step
+and stores the D/A registers; each store changes that joint's voltage at the clock the
+ISS executed it (``dac_timing="store"``).  The plant is integrated between those instants
+by the emulator loop's own ``_advance`` (hostsim.plant.rk4_advance), and the next sample
+is the tick the board's timer raises next.
+
+``dac_timing="step-end"`` applies the emulator's law instead: both codes at the end of the
+step body (t_k + body clocks / f_clk) and the next sample ``next_tick(body)`` ticks on; with
+it the ISS run and the emulator's are the same computation in the same loop, so they can
+be compared bit for bit.  The difference between the two laws (the interrupt entry, the
+handler's port reads and writes, the JSR/RTS of the step, the background loop's phase)
+is what the emulator does not charge; ``trace.meta["iss"]`` gives it per sample.
+"""
+from __future__ import annotations
+
+import time
+from dataclasses import replace
+from types import SimpleNamespace
+
+import numpy as np
+
+from emulator import formats
+from emulator.costs import profiles
+from emulator.errors import ConfigError
+from emulator.peripherals import dac_volts, encoder_port, next_tick
+from firmware.config import ModelMismatch
+from hostsim import loop
+from hostsim.loop_kernel import _advance, _diverged
+from hostsim.simulate import (_config, _plant_phases, _substeps, _trace, program_for,
+                              ranged_program)
+
+__all__ = ["simulate_iss", "DAC_TIMINGS"]
+
+DAC_TIMINGS = ("store", "step-end")
+
+
+def simulate_iss(config=None, *, dac_timing: str = "store", progress=None, **scenario):
+    """Run the closed loop with the EPROM image on the ISS; returns a hostsim Trace.
+
+    ``dac_timing``: ``"store"`` (each D/A register changes at the clock of its store) or
+    ``"step-end"`` (the emulator's law, for comparison).  ``trace.meta["iss"]`` holds per
+    sample the interrupt's clock, the step's start, the D/A stores' clocks (from the tick)
+    and the wall time.
+    """
+    from emulator.rom import build_rom
+    from emulator.rom.board import RomBoard
+
+    if dac_timing not in DAC_TIMINGS:
+        raise ConfigError("dac_timing", f"one of {', '.join(DAC_TIMINGS)}", dac_timing)
+    cfg = _config(config, None, scenario)
+    world_meta = cfg.world()
+    if cfg.model != ModelMismatch():
+        cfg = replace(cfg, firmware=cfg.controller(), model=ModelMismatch())
+    sc, board = cfg.scenario, cfg.board
+    unit = formats.get(sc.arith)
+    prog = ranged_program(cfg, unit, program_for(cfg.firmware, board, unit.capabilities))
+    prog = profiles.attach(prog, sc.code_profile)
+    rom = build_rom(prog, unit.name, sc.code_profile, board)
+    t0 = time.perf_counter()
+    iss = RomBoard(rom)
+    step = rom.step
+    real_names = [n for n, (kind, _) in prog.probes.items() if kind == "real"]
+    int_names = [n for n, (kind, _) in prog.probes.items() if kind != "real"]
+    real_addr = [step.real_address(prog.probes[n][1]) for n in real_names]
+    int_addr = [step.int_address(prog.probes[n][1]) for n in int_names]
+    plants, phase_tick = _plant_phases(cfg)
+    home = np.array(cfg.firmware.home, dtype=float)
+    dist = np.asarray(sc.disturbance, dtype=float)
+    substeps = _substeps(cfg)
+    T, f, P = board.period_s, board.clock_hz, board.budget_cycles
+    h = T / substeps
+    n_ticks = cfg.n_samples()
+    x0 = [home[0] + sc.initial_offset[0], home[1] + sc.initial_offset[1], 0.0, 0.0]
+    if cfg.drive.electrics:
+        x0 += [0.0, 0.0]
+    out = loop.new_outputs(n_ticks, len(real_names), len(int_names), unit.word_dtype, len(x0))
+    state = loop.new_state(x0, [0.0, 0.0])
+    x, v = state.x, state.v
+    n_ops = prog.n_ops
+    op_sum, op_min = np.zeros(n_ops, np.int64), np.full(n_ops, np.iinfo(np.int64).max)
+    op_max = np.zeros(n_ops, np.int64)
+    log = {"taken": [], "step_start": [], "dac": [], "end": []}
+    tick, n, overruns, phase, status = 0, 0, 0, 0, loop.OK
+    while tick < n_ticks:
+        while phase + 1 < len(phase_tick) and phase_tick[phase + 1] <= tick:
+            phase += 1
+        p = plants[phase]
+        t_k = tick * T
+        for j in range(2):
+            out.counts[n, j] = encoder_port(x[j], home[j], board.counts_per_rad,
+                                            board.encoder_bits)
+        iss.encoders = [int(out.counts[n, 0]), int(out.counts[n, 1])]
+        r = iss.interrupt(tick * P)
+        body = r.body
+        codes = out.codes[n - 1].copy() if n else np.full(2, -1, np.int64)
+        writes = []                        # (seconds, channel, code) in store order
+        for clock, ch, code in r.dac:
+            codes[ch] = code
+            writes.append((t_k + (clock - tick * P) / f, ch, code))
+        if dac_timing == "step-end":
+            writes = [(t_k + body / f, ch, code) for _, ch, code in writes]
+            nxt = tick + next_tick(body, P)
+        else:
+            nxt = iss.next_tick()
+        out.codes[n] = codes
+        for i, a in enumerate(real_addr):
+            out.real_probes[n, i] = iss.read_long(a)
+        for i, a in enumerate(int_addr):
+            w = iss.read_long(a)
+            out.int_probes[n, i] = w - (1 << 32) if w & 0x80000000 else w
+        out.t[n], out.ticks[n], out.cycles[n] = t_k, tick, body
+        out.x[n, :] = x
+        op_sum += r.op
+        np.minimum(op_min, r.op, out=op_min)
+        np.maximum(op_max, r.op, out=op_max)
+        log["taken"].append(r.taken - tick * P)
+        log["step_start"].append(r.step_start - tick * P)
+        log["dac"].append([c - tick * P for c, _, _ in r.dac])
+        log["end"].append(r.end - tick * P)
+        if nxt - tick > 1:
+            overruns += 1
+        t_next = nxt * T
+        state.x_prev[:] = x
+        t_from, volts = t_k, v.copy()
+        for t_w, ch, code in writes:       # each joint's new voltage from its store on
+            _advance(p, dist, x, volts, t_from, min(t_w, t_next), h)
+            volts = volts.copy()
+            volts[ch] = dac_volts(code, board.dac_mid, board.dac_volts, board.dac_offset_lsb,
+                                  board.dac_gain_error)
+            t_from = t_w
+        _advance(p, dist, x, volts, t_from, t_next, h)
+        v[:] = volts
+        n += 1
+        tick = nxt
+        if progress is not None:
+            progress(min(tick, n_ticks), n_ticks)
+        if _diverged(x):
+            x[:] = state.x_prev
+            status = loop.DIVERGED
+            break
+    wall = time.perf_counter() - t0
+    state.counters[:] = [tick, n, overruns, phase, 1]
+    m = SimpleNamespace(table=unit.prepare(prog), acc=SimpleNamespace(
+        op_sum=op_sum, op_min=np.where(n > 0, op_min, 0), op_max=op_max, op_flags=None))
+    tr = _trace(cfg, unit, prog, m, out, state, n, status, real_names, int_names, False,
+                substeps)
+    tr.meta["world"] = world_meta
+    tr.meta["engine"] = "iss"
+    tr.meta["iss"] = {"dac_timing": dac_timing, "wall_s": wall,
+                      "startup_clocks": iss.startup_clocks, "rom_bytes": len(rom.image.data),
+                      "rom_intact": iss.rom_intact(),
+                      "taken": np.array(log["taken"], np.int64),
+                      "step_start": np.array(log["step_start"], np.int64),
+                      "dac_stores": np.array(log["dac"], np.int64),
+                      "end": np.array(log["end"], np.int64)}
+    return tr
