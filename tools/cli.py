@@ -18,6 +18,8 @@ PASSTHROUGH = {
     "verify-step": ("tools.verify_step", "run the firmware step compiled to 68000 code on the "
                                          "instruction-level 68000 against the executor: codes, "
                                          "slot words, clocks"),
+    "rom": ("tools.rom", "write the complete firmware as burnt into the EPROM: S-records, "
+                         "ELF with symbols, the generated assembly"),
     "scale": ("tools.scale", "propose a fixed-point scaling from float64 range logs, check it in "
                              "a fixed run, write it as JSON"),
 }

@@ -93,6 +93,13 @@ def _run_args(p):
     p.add_argument("--out", metavar="DIR", help="write trace.npz and the figures here")
     p.add_argument("--json", action="store_true",
                    help="print the summary, with its verdict, as one JSON object")
+    e = p.add_argument_group("engine")
+    e.add_argument("--engine", choices=("emulator", "iss"), default="emulator",
+                   help="emulator (default): the executor's cost model; iss: the EPROM image "
+                        "(smc68k rom) on the instruction-level 68000 (hostsim.iss_loop)")
+    e.add_argument("--dac-timing", choices=("store", "step-end"), default="store",
+                   help="--engine iss: each D/A code at the clock of its store (default), or "
+                        "both at the end of the step body (the emulator's law, to compare)")
     v = p.add_argument_group("verdict (in --json; the exit status with --check)")
     v.add_argument("--check", action="store_true",
                    help="exit 1 when the verdict fails (divergence, tracking, saturation, "
@@ -117,7 +124,12 @@ def _run(args) -> int:
         writable_dir(args.out, "--out")
     warn("run", [cfg])
     delay = delay_from_args(args)
-    trace = _simulate(cfg, not args.json, **delay)
+    if args.engine == "iss":
+        trace = _simulate_iss(args, cfg, delay)
+        if trace is None:
+            return 2
+    else:
+        trace = _simulate(cfg, not args.json, **delay)
     summary = trace.summary()
     judged = verdict(summary, thresholds)
     report = _summary_report(summary)
@@ -127,6 +139,14 @@ def _run(args) -> int:
                                                       if "delay_of" in delay else
                                                       f"{delay['delay_s']:g} s")
                             + f" (the arithmetic is {cfg.scenario.arith}'s)")
+    if args.engine == "iss":        # the format's events are the executor's model, not seen here
+        report.tables[:] = [t for t in report.tables if not t.title.startswith("exception")]
+        report.notes += _iss_notes(trace, cfg)
+        m = trace.meta["iss"]
+        report.data["engine"] = {"engine": "iss", "dac_timing": m["dac_timing"],
+                                 "wall_s": m["wall_s"], "rom_bytes": m["rom_bytes"],
+                                 "startup_clocks": m["startup_clocks"],
+                                 "rom_intact": m["rom_intact"]}
     if args.json:
         report.data["verdict"] = judged
     elif not judged["ok"]:
@@ -159,6 +179,54 @@ def _simulate(cfg, show_progress: bool, **kw):
             advance(n - done[0])
             done[0] = n
         return simulate(cfg, progress=progress, **kw)
+
+
+def _simulate_iss(args, cfg, delay):
+    """The run on the ISS (None after writing why it cannot run)."""
+    from emulator import formats
+    from emulator.iss import toolchain
+    from hostsim.iss_loop import simulate_iss
+    from tools.progress import progress_bar
+    if delay:
+        sys.stderr.write("smc68k run: error: --engine iss: the D/A write is timed by the ISS; "
+                         "--delay-of/--delay-s are the emulator's\n")
+        return None
+    reason = toolchain.missing(libgcc="libgcc" in formats.get(cfg.scenario.arith).runtime_needs)
+    if reason:
+        sys.stderr.write(f"smc68k run: cannot run --engine iss: {reason}\n")
+        return None
+    try:
+        with progress_bar(cfg.n_samples(), "ISS", enabled=not args.json) as advance:
+            done = [0]
+
+            def progress(n, total):
+                advance(n - done[0])
+                done[0] = n
+            return simulate_iss(cfg, dac_timing=args.dac_timing, progress=progress)
+    except ConfigError as exc:
+        from tools.options import for_the_command_line
+        sys.stderr.write(f"smc68k run: error: {for_the_command_line(exc)}\n")
+        return None
+
+
+def _iss_notes(trace, cfg) -> list:
+    """What the ISS run measured: speed, start-up, the D/A stores against the step's end."""
+    import numpy as np
+    m = trace.meta["iss"]
+    sim = len(trace.t) * cfg.board.period_s
+    end = m["step_start"] + trace.cycles
+    after = m["dac_stores"] - end[:, None] if len(m["dac_stores"]) else np.zeros((0, 2))
+    lat = m["dac_stores"] - trace.cycles[:, None] if len(trace.t) else np.zeros((0, 2))
+    rng = lambda a: f"{int(a.min())}..{int(a.max())}" if a.size else "-"  # noqa: E731
+    return [f"engine iss: EPROM image {m['rom_bytes']} bytes, start-up {m['startup_clocks']} "
+            f"clocks, EPROM intact {m['rom_intact']}; {m['wall_s']:.2f} s wall for "
+            f"{sim:g} s simulated ({m['wall_s'] / sim:.3f} s per simulated second)",
+            f"D/A stores after the tick minus the step body (what the emulator's "
+            f"t_k + cycles/f_clk leaves out): D/A1 {rng(lat[:, 0])}, D/A2 {rng(lat[:, 1])} "
+            f"clocks (interrupt taken {rng(m['taken'])} clocks after the tick, step entered "
+            f"{rng(m['step_start'][1:] - m['taken'][1:])} after that, stores "
+            f"{rng(after[:, 0])} / {rng(after[:, 1])} after its end); D/A timing: "
+            f"{m['dac_timing']}"]
 
 
 def _shown(check) -> str:

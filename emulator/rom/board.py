@@ -106,6 +106,8 @@ class RomBoard:
         return 0
 
     def _r32(self, addr):
+        if addr == M.TCNT:
+            return max(0, self.clock // self.period) & 0xFFFFFFFF
         return (self._r16(addr) << 16) | self._r16(addr + 2)
 
     def _w16(self, addr, value):

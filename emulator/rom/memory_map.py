@@ -16,13 +16,15 @@
 ``0xFFF021``            TSR, byte: timer status (bit 0: a tick is pending; writing a
                         1 clears it and withdraws the interrupt request)
 ``0xFFF024``            TPR, 32-bit: the timer's period in CPU clocks
+``0xFFF028``            TCNT, 32-bit read-only: ticks since the timer started (the
+                        tick being served: the sample's number, overruns included)
 ``0xFFF030``            LED, byte write-only: the fault display (the number of the
                         unexpected exception; the board then stops)
 ======================  ==========================================================
 
-The I/O page is at the top of the 24-bit space, so the handler reaches every port with
-16-bit absolute addresses (``$F000.W`` sign-extends to ``$FFF000``) as boards of the
-time decoded it.  The timer raises level-6 interrupts and supplies vector 64 (a vectored
+The I/O page is at the top of the 24-bit space, where 16-bit absolute addresses reach it
+(``$F000.W`` sign-extends to ``$FFF000``) as boards of the time decoded it; the handler
+addresses the ports absolute long, as emulator.overheads' ``ISR_ENTRY`` was priced.  The timer raises level-6 interrupts and supplies vector 64 (a vectored
 interrupt, Table 8-14's 44(5/3); an autovector through VPA* would add the E-clock
 synchronisation).
 """
@@ -31,7 +33,7 @@ from __future__ import annotations
 from types import MappingProxyType
 
 __all__ = ["MAP", "EPROM", "EPROM_BYTES", "RAM", "RAM_BYTES", "IO_PAGE", "ENC", "DAC", "TCR",
-           "TSR", "TPR", "LED", "TIMER_LEVEL", "TIMER_VECTOR", "STACK_TOP"]
+           "TSR", "TPR", "TCNT", "LED", "TIMER_LEVEL", "TIMER_VECTOR", "STACK_TOP"]
 
 EPROM, EPROM_BYTES = 0x000000, 0x10000
 RAM, RAM_BYTES = 0x010000, 0x10000
@@ -39,12 +41,12 @@ STACK_TOP = RAM + RAM_BYTES
 IO_PAGE = 0xFF0000            # the 64 KiB page the port models answer
 ENC = (0xFFF000, 0xFFF002)
 DAC = (0xFFF010, 0xFFF012)
-TCR, TSR, TPR = 0xFFF020, 0xFFF021, 0xFFF024
+TCR, TSR, TPR, TCNT = 0xFFF020, 0xFFF021, 0xFFF024, 0xFFF028
 LED = 0xFFF030
 TIMER_LEVEL, TIMER_VECTOR = 6, 64
 
 MAP = MappingProxyType({"eprom": EPROM, "eprom_bytes": EPROM_BYTES, "ram": RAM,
                         "ram_bytes": RAM_BYTES, "stack_top": STACK_TOP, "enc1": ENC[0],
                         "enc2": ENC[1], "dac1": DAC[0], "dac2": DAC[1], "timer_tcr": TCR,
-                        "timer_tsr": TSR, "timer_tpr": TPR, "led": LED,
+                        "timer_tsr": TSR, "timer_tpr": TPR, "timer_tcnt": TCNT, "led": LED,
                         "timer_level": TIMER_LEVEL, "timer_vector": TIMER_VECTOR})
