@@ -4,8 +4,15 @@ Writes ``DIR/firmware.s28`` (Motorola S0/S2/S8 records), ``DIR/firmware.elf`` (t
 linker's output, every symbol), ``DIR/firmware.bin`` (the EPROM's bytes from address 0)
 and the generated ``rom.s`` and ``step.s``; the memory map is emulator/rom/memory_map.py's.
 The firmware, board, number format (``--arith``) and code profile (``--code``) options
-are those of ``smc68k run``.  Exit 0 on success, 2 on a bad option or a missing cross
-toolchain.
+are those of ``smc68k run``.
+
+``--compare``: also run the options' experiment (``--duration``, default the paper's 4 s)
+on both engines, the emulator's and the image on the ISS (hostsim.iss_loop) under both
+D/A timings, and print what differs (D/A codes, cycles, trace) and each engine's wall time
+per simulated second, measured in this one run (the emulator's after a warm-up run, so
+without its compilation).  Exit 0 on success (with ``--compare``: when the ISS under the
+emulator's D/A law equals the emulator's run), 1 when it does not, 2 on a bad option or a
+missing cross toolchain.
 """
 from __future__ import annotations
 
@@ -21,12 +28,14 @@ def main(argv=None) -> int:
     from tools.report import FORMATS, Report, Table
 
     p = argparse.ArgumentParser(prog="smc68k rom", description=__doc__.splitlines()[0])
-    add_config_args(p, arith_default="ffp", duration=False)
+    add_config_args(p, arith_default="ffp")
     p.add_argument("--out", required=True, metavar="DIR", help="the folder to write the files to")
+    p.add_argument("--compare", action="store_true",
+                   help="run the experiment on both engines and compare them (see above)")
     p.add_argument("--format", choices=FORMATS, default="text")
     args = p.parse_args(argv)
     from emulator.iss import toolchain
-    reason = toolchain.missing(machine=False, libgcc=args.arith == "ieee32")
+    reason = toolchain.missing(machine=args.compare, libgcc=args.arith == "ieee32")
     if reason:
         sys.stderr.write(f"smc68k rom: cannot link the firmware: {reason}\n")
         return 2
@@ -67,9 +76,74 @@ def main(argv=None) -> int:
              f"reset PC {sym['rom_reset']:#x}, timer handler {sym['rom_timer_isr']:#x} "
              f"(vector {M.TIMER_VECTOR}, level {M.TIMER_LEVEL}), step {sym['step']:#x}, "
              f"timer period {rom.period_clocks} clocks"]
-    print(Report(title, data, [Table("memory", ["region", "address", "bytes", ""], rows)],
-                 notes).render(args.format))
-    return 0
+    tables = [Table("memory", ["region", "address", "bytes", ""], rows)]
+    status = 0
+    if args.compare:
+        table, data["compare"] = compare(cfg)
+        tables.append(table)
+        status = 0 if data["compare"]["step-end"]["identical"] else 1
+    print(Report(title, data, tables, notes).render(args.format))
+    return status
+
+
+def _differences(e, i) -> dict:
+    import numpy as np
+    n = min(len(e.t), len(i.t))
+    bad = np.nonzero((e.codes[:n] != i.codes[:n]).any(axis=1))[0]
+    same = (len(e.t) == len(i.t) and all(np.array_equal(getattr(e, f), getattr(i, f)) for f in
+                                         ("ticks", "counts", "codes", "cycles", "q", "qdot"))
+            and all(np.array_equal(v, i.probes[k]) for k, v in e.probes.items()))
+    rel = np.abs(i.cycles[:n] / e.cycles[:n] - 1.0) if n else np.zeros(0)
+    return {"samples": [len(e.t), len(i.t)], "identical": bool(same),
+            "code_mismatches": int((e.codes[:n] != i.codes[:n]).sum()),
+            "first_code_mismatch": int(bad[0]) if len(bad) else None,
+            "cycle_mismatches": int((e.cycles[:n] != i.cycles[:n]).sum()),
+            "cycles_rel_max": float(rel.max()) if n else 0.0,
+            "max_abs_dq_rad": float(np.abs(e.q[:n] - i.q[:n]).max()) if n else 0.0,
+            "overruns": [int(e.overruns), int(i.overruns)], "wall_s": i.meta["iss"]["wall_s"]}
+
+
+def compare(cfg):
+    """``(Table, data)``: the emulator's run of ``cfg`` against the ISS engine's, under the
+    emulator's D/A law and at the store clocks; wall times measured here."""
+    import time
+
+    from hostsim.iss_loop import simulate_iss
+    from hostsim.simulate import simulate
+    from tools.report import Table
+
+    simulate(cfg)                                   # warm-up: the loop's compilation
+    t0 = time.perf_counter()
+    e = simulate(cfg)
+    emulator_s = time.perf_counter() - t0
+    sim_s = cfg.n_samples() * cfg.board.period_s
+    out = {"simulated_s": sim_s, "emulator_wall_s": emulator_s}
+    for mode in ("step-end", "store"):
+        i = simulate_iss(cfg, dac_timing=mode)
+        out[mode] = _differences(e, i)
+        m = i.meta["iss"]
+        lat = m["dac_stores"] - i.cycles[:, None]
+        out[mode]["store_minus_body_clocks"] = [[int(lat[1:, j].min()), int(lat[1:, j].max())]
+                                                for j in range(2)] if len(lat) > 1 else []
+    iss_s = out["store"]["wall_s"]
+    out["wall_per_simulated_s"] = {"emulator": emulator_s / sim_s, "iss": iss_s / sim_s,
+                                   "ratio": iss_s / emulator_s}
+    rows = []
+    for mode in ("step-end", "store"):
+        d = out[mode]
+        lat = d["store_minus_body_clocks"]
+        rows.append([f"ISS, D/A {'at the step end (the emulator law)' if mode == 'step-end' else 'at its store'}",
+                     "yes" if d["identical"] else "no", d["code_mismatches"],
+                     d["cycle_mismatches"], f"{d['max_abs_dq_rad']:.3g}",
+                     " / ".join(f"{a}..{b}" for a, b in lat), f"{d['wall_s'] / sim_s:.3f}"])
+    rows.append(["emulator (default engine)", "-", "-", "-", "-", "0 / 0",
+                 f"{emulator_s / sim_s:.5f}"])
+    title = (f"the image on the ISS vs the emulator, {sim_s:g} s simulated "
+             f"({len(e.t)} samples): ISS {out['wall_per_simulated_s']['ratio']:.0f}x the "
+             f"emulator's wall time")
+    return Table(title, ["engine", "trace identical", "code mismatches", "cycle mismatches",
+                         "max |dq| (rad)", "D/A1 / D/A2 after tick - body (clocks)",
+                         "wall s per simulated s"], rows), out
 
 
 if __name__ == "__main__":

@@ -202,9 +202,9 @@ class RomBoard:
         if _Shared._instance is not self._sh or self._sh.owner is not self:
             raise RuntimeError("RomBoard: another board used the process's machine68k since")
         bra = self._bra      # the background loop's BRA.S: interrupts are taken between them
-        if self._idle_since < tick_clock and not self._pending:
+        if self._idle_since < tick_clock:
             taken = self._idle_since + -(-(tick_clock - self._idle_since) // bra) * bra
-        else:
+        else:           # the tick came before RTE (its flag still set): taken at once
             taken = self._idle_since
         self._pending = True
         cpu, mem = self.cpu, self.mem
