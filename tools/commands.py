@@ -124,6 +124,9 @@ def _run(args) -> int:
         writable_dir(args.out, "--out")
     warn("run", [cfg])
     delay = delay_from_args(args)
+    if args.engine != "iss" and args.dac_timing != "store":
+        sys.stderr.write("smc68k run: error: --dac-timing: given with --engine iss only\n")
+        return 2
     if args.engine == "iss":
         trace = _simulate_iss(args, cfg, delay)
         if trace is None:
