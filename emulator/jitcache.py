@@ -2,8 +2,10 @@
 
 Numba's ``cache=True`` checks only the file of the function it loads: a kernel
 whose callee in another module changed would be loaded stale.  So the cache
-lives in a folder named by a hash of every source file of the four packages:
-any edit starts a fresh cache, and the same source always reuses its cache.
+lives in a folder named by a hash of every source file of the four packages and
+of the data tables under ``emulator/`` (a kernel can freeze a table's content at
+import: the FFP models pack ``ffp_bus.json``'s bus counts into their block
+constants): any edit starts a fresh cache, and the same source always reuses it.
 Imported first by each package (before numba reads its configuration).
 A user's own ``NUMBA_CACHE_DIR`` is respected.
 """
@@ -15,6 +17,7 @@ __all__ = ["source_hash", "specialize"]
 
 _ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 _PACKAGES = ("emulator", "firmware", "hostsim", "tools")
+_DATA = ("emulator",)        # packages whose .json tables are hashed too
 
 
 def source_hash() -> str:
@@ -23,7 +26,7 @@ def source_hash() -> str:
         for folder, dirs, files in sorted(os.walk(os.path.join(_ROOT, pkg))):
             dirs.sort()
             for name in sorted(files):
-                if name.endswith(".py"):
+                if name.endswith(".py") or (pkg in _DATA and name.endswith(".json")):
                     path = os.path.join(folder, name)
                     h.update(os.path.relpath(path, _ROOT).encode())
                     with open(path, "rb") as f:

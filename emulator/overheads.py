@@ -19,16 +19,21 @@ instruction-level 68000 (``python3 -m tools.bus_counts`` stores the counts in
 - ``logging`` (values per sample, 0 = off): after the D/A write the step stores that many
   32-bit values (default: the paper's plotted probes) to a RAM ring buffer of
   :data:`LOG_BYTES` (:func:`logging_text`); the wrap branch is taken once per buffer.
+
+In the loop (:func:`loop_overheads`, hostsim/loop_kernel.py) the handler runs: interrupt
+entry, the step (ending in the D/A write), logging, exit.  The entry delays the write; the
+logging and the exit only keep the processor busy.  A sample's ``cycles`` is all of it.
 """
 from __future__ import annotations
 
 import numpy as np
 
+from emulator import ops
 from emulator.errors import ConfigError
 
 __all__ = ["ISR_ENTRY", "ISR_EXIT", "ISR_REGISTERS", "LOG_BYTES", "LOG_PROBES", "logging_text",
            "apply_wait_states", "op_wcet", "interrupt_cycles", "logging_cycles", "step_overhead",
-           "describe"]
+           "loop_overheads", "describe"]
 
 ISR_REGISTERS = "d0-d1/a0-a1"
 ISR_ENTRY = f"movem.l {ISR_REGISTERS},-(sp); move.b #1,timer_tsr"
@@ -53,10 +58,14 @@ def _price(entry, ws):
     return entry["clocks"] + ws * entry["bus"]
 
 
-def interrupt_cycles(ws: int = 0) -> int:
-    """Clocks of interrupt entry, handler entry and exit around one step at ``ws``."""
+_ENTRY, _EXIT = ("exception", "isr_entry"), ("isr_exit",)
+
+
+def interrupt_cycles(ws: int = 0, parts=_ENTRY + _EXIT) -> int:
+    """Clocks of interrupt entry, handler entry and exit around one step at ``ws``
+    (``parts``: the entries of the table to add)."""
     t = _table()
-    return sum(_price(t[k], ws) for k in ("exception", "isr_entry", "isr_exit"))
+    return sum(_price(t[k], ws) for k in parts)
 
 
 def logging_cycles(n: int, ws: int = 0, wrap: bool = False) -> int:
@@ -81,17 +90,28 @@ def step_overhead(board, steps: int | None = None) -> dict:
         wraps = k // depth
         log_mean = (wraps * log_worst + (k - wraps) * logging_cycles(n, ws)) / k
     return {"interrupt": irq, "logging_worst": log_worst, "logging_mean": log_mean,
-            "worst": irq + log_worst, "mean": irq + log_mean}
+            "worst": irq + log_worst, "mean": irq + log_mean, "in_cycles": True}
+
+
+def loop_overheads(board) -> tuple:
+    """The loop kernel's overhead clocks (hostsim.loop.LoopBoard's last five fields):
+    interrupt entry, interrupt exit, logging per sample, the extra of the sample whose
+    logging wraps the buffer, and the buffer's depth in samples (0: no logging)."""
+    ws, n = board.wait_states, board.logging
+    entry = interrupt_cycles(ws, _ENTRY) if board.interrupt else 0
+    leave = interrupt_cycles(ws, _EXIT) if board.interrupt else 0
+    log = logging_cycles(n, ws) if n else 0
+    wrap = logging_cycles(n, ws, wrap=True) - log if n else 0
+    depth = LOG_BYTES // (4 * n) if n else 0
+    return tuple(np.int64(v) for v in (entry, leave, log, wrap, depth))
 
 
 def describe(board) -> str:
     """One line: the board overheads assumed."""
-    return (f"board overheads: {board.wait_states} wait state(s); timer interrupt "
-            f"{'on (entry 44(5/3), MOVEM.L ' + ISR_REGISTERS + ', RTE)' if board.interrupt else 'off'}; "
-            f"logging {board.logging} value(s) per sample" if board.logging else
-            f"board overheads: {board.wait_states} wait state(s); timer interrupt "
-            f"{'on (entry 44(5/3), MOVEM.L ' + ISR_REGISTERS + ', RTE)' if board.interrupt else 'off'}; "
-            "logging off")
+    irq = f"on (entry 44(5/3), MOVEM.L {ISR_REGISTERS}, RTE)" if board.interrupt else "off"
+    log = f"{board.logging} value(s) per sample" if board.logging else "off"
+    return (f"board overheads: {board.wait_states} wait state(s); timer interrupt {irq}; "
+            f"logging {log}")
 
 
 def op_wcet(unit, program, wait_states: int = 0) -> np.ndarray:
@@ -101,8 +121,7 @@ def op_wcet(unit, program, wait_states: int = 0) -> np.ndarray:
     from emulator.costs import bus_counts, inline
     table = unit.with_wait_states(unit.prepare(program), wait_states)
     out = unit.op_wcet(program, table)
-    rows = ~np.asarray([bool(x) for x in __import__("emulator.ops", fromlist=["IS_RUNTIME"])
-                        .IS_RUNTIME[program.code[:, 0]]])
+    rows = ~ops.IS_RUNTIME[program.code[:, 0]].astype(bool)
     paths = unit.inline_cost()
     priced = np.where(paths >= 0, paths + wait_states * bus_counts.inline_bus(), paths)
     out[rows] = inline.worst_paths(program.code, priced)[rows]

@@ -30,9 +30,14 @@ World.__doc__ = ("The plant parameter vector per phase (from tick phase_tick[i] 
                  "disturbance u_r (2, 3).")
 LoopBoard = namedtuple("LoopBoard", ["home", "counts_per_rad", "dac_mid", "dac_volts",
                                      "period_s", "budget_cycles", "clock_hz", "substeps",
-                                     "encoder_bits", "dac_offset_lsb", "dac_gain_error"])
+                                     "encoder_bits", "dac_offset_lsb", "dac_gain_error",
+                                     "irq_entry", "irq_exit", "log_cycles", "log_wrap",
+                                     "log_depth"])
 LoopBoard.__doc__ = ("The board's scales and timing, the plant's RK4 substeps, the encoder "
-                     "port's width and the D/A's offset (codes) and gain error.")
+                     "port's width and the D/A's offset (codes) and gain error; the board "
+                     "overheads' clocks (emulator.overheads.loop_overheads: interrupt entry "
+                     "and exit, logging per sample, the extra when its buffer wraps, every "
+                     "log_depth samples; 0 when off).")
 Outputs = namedtuple("Outputs", ["t", "ticks", "x", "counts", "codes", "cycles", "real_probes",
                                  "int_probes"])
 Outputs.__doc__ = "One row per sample."

@@ -16,6 +16,13 @@ Each timer tick k (time t_k = k·T):
 ``cycles`` in 3. and 4. is the step's own unless ``timing`` (:class:`hostsim.loop.Timing`)
 says otherwise: ``DELAY_OF`` runs another format's program on the same port readings in
 lockstep and takes its cycles; ``DELAY_FIXED`` takes a given number of cycles.
+
+The board's overheads (emulator.overheads, all 0 when off) in the order the handler runs
+them: the timer interrupt's entry (exception processing, register saves) comes before
+the step, so it delays the D/A write; the data logging and the handler's exit
+(restores, ``RTE``) come after the write, so they keep the processor busy (they count
+towards an overrun and towards the sample's ``cycles``) without moving the write.
+``DELAY_FIXED`` replaces the whole time from the tick to the write, entry included.
 """
 import math
 
@@ -76,6 +83,8 @@ def closed_loop(machine, ports, world, board, out, state, stop_tick, timing):
     dac_mid, dac_volts = board.dac_mid, board.dac_volts
     encoder_bits, dac_offset, dac_gain = board.encoder_bits, board.dac_offset_lsb, board.dac_gain_error
     period_s, budget_cycles, clock_hz = board.period_s, board.budget_cycles, board.clock_hz
+    irq_entry, irq_exit = board.irq_entry, board.irq_exit
+    log_cycles, log_wrap, log_depth = board.log_cycles, board.log_wrap, board.log_depth
     o_t, o_ticks, o_x, o_counts, o_codes, o_cycles, o_rp, o_ip = out
     tm, tp, timing_mode = timing.machine, timing.ports, timing.mode
     h = period_s / board.substeps
@@ -111,12 +120,17 @@ def closed_loop(machine, ports, world, board, out, state, stop_tick, timing):
                     tm.iv[tp.latch_dst[i]] = latched(tm.iv[tp.latch_src[i]], tp.latch_bits[i])
             powered = 1
         cycles = execute(table, code, rw, iv, inline_cost, acc)  # noqa: F821
-        delay = cycles
+        delay = irq_entry + cycles
         if timing_mode == DELAY_OF:
-            delay = execute_timer(tm.table, tm.code, tm.rw, tm.iv,  # noqa: F821
-                                  tm.inline_cost, tm.acc)
+            delay = irq_entry + execute_timer(tm.table, tm.code, tm.rw, tm.iv,  # noqa: F821
+                                              tm.inline_cost, tm.acc)
         elif timing_mode == DELAY_FIXED:
             delay = timing.cycles
+        after = irq_exit                  # after the D/A write: logging, then the exit
+        if log_depth > 0:
+            after += log_cycles
+            if (n + 1) % log_depth == 0:  # the ring buffer's pointer reaches its end
+                after += log_wrap
         for j in range(2):
             o_codes[n, j] = iv[dac_slot[j]]
             v_new[j] = dac_output(iv[dac_slot[j]], dac_mid, dac_volts, dac_offset, dac_gain)
@@ -126,9 +140,9 @@ def closed_loop(machine, ports, world, board, out, state, stop_tick, timing):
             o_ip[n, i] = iv[int_probe[i]]
         o_t[n] = t_k
         o_ticks[n] = tick
-        o_cycles[n] = cycles
+        o_cycles[n] = irq_entry + cycles + after
         o_x[n, :] = x
-        step = next_tick(delay, budget_cycles)
+        step = next_tick(delay + after, budget_cycles)
         if step > 1:
             overruns += 1
         t_write = t_k + delay / clock_hz

@@ -137,7 +137,8 @@ def simulate(config: Config | None = None, *, firmware=None, log_ranges: bool = 
                             float(board.dac_volts), float(board.period_s),
                             np.int64(board.budget_cycles), float(board.clock_hz),
                             np.int64(substeps), np.int64(board.encoder_bits),
-                            float(board.dac_offset_lsb), float(board.dac_gain_error))
+                            float(board.dac_offset_lsb), float(board.dac_gain_error),
+                            *overheads.loop_overheads(board))
     n_ticks = cfg.n_samples()
     x0 = [home[0] + sc.initial_offset[0], home[1] + sc.initial_offset[1], 0.0, 0.0]
     if cfg.drive.electrics:
@@ -207,7 +208,9 @@ def _timer(cfg, delay_of, delay_s):
     unit = formats.get(delay_of)
     prog = ranged_program(cfg, unit,
                                   program_for(cfg.firmware, cfg.board, unit.capabilities))
-    return unit, machine(profiles.attach(prog, cfg.scenario.code_profile), unit)
+    m = machine(profiles.attach(prog, cfg.scenario.code_profile), unit)
+    overheads.apply_wait_states(m, cfg.board.wait_states)    # its time on the same board
+    return unit, m
 
 
 def _payloads(cfg):

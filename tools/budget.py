@@ -56,9 +56,10 @@ def budget_report(cfg=None, profiled=None, trace=None) -> Report:
     total_wcet = int(wcet.sum())
     extra = trace.meta.get("overheads") or {"worst": 0, "mean": 0.0, "assumed": "board overheads: none"}
     total_wcet += int(extra["worst"])           # board overheads (emulator.overheads), their own row
-    cyc = trace.cycles + int(extra["worst"])
-    observed = {"min": int(cyc.min()), "mean": float(trace.cycles.mean() + extra["mean"]),
-                "max": int(cyc.max())}
+    # a trace's cycles hold the overheads the loop ran (older traces: add the worst case)
+    cyc = trace.cycles if extra.get("in_cycles") else trace.cycles + int(extra["worst"])
+    observed = {"min": int(cyc.min()), "mean": float(cyc.mean()) if extra.get("in_cycles")
+                else float(trace.cycles.mean() + extra["mean"]), "max": int(cyc.max())}
     blocks = []
     for b, name in enumerate(prog.blocks):
         sel = prog.code[:, C_BLOCK] == b
