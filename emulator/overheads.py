@@ -6,8 +6,9 @@ instruction-level 68000 (``python3 -m tools.bus_counts`` stores the counts in
 ``emulator/costs/bus_counts.json``; tests/test_board_overheads.py runs the texts):
 
 - ``wait_states`` (0..15): every bus cycle ``k`` clocks late; each operation costs its
-  clocks plus ``k`` times its bus cycles (:func:`apply_wait_states`: the inline table and
-  the format's table; FFP's routines by ffp/bus.py).
+  clocks plus ``k`` times its bus cycles (:func:`apply_wait_states`: the inline table, the
+  format's table and the pascal profile's frames, each code profile's counts measured;
+  FFP's routines by ffp/bus.py).
 - ``interrupt``: the step runs in the timer's interrupt handler.  Exception processing
   is Table 8-14's interrupt entry, 44(5/3), taking the acknowledge as one 4-clock bus
   cycle that returns the vector (a vectored interrupt; an autovector through VPA* would
@@ -33,7 +34,7 @@ from emulator.errors import ConfigError
 
 __all__ = ["ISR_ENTRY", "ISR_EXIT", "ISR_REGISTERS", "LOG_BYTES", "LOG_PROBES", "logging_text",
            "apply_wait_states", "op_wcet", "interrupt_cycles", "logging_cycles", "step_overhead",
-           "loop_overheads", "describe"]
+           "loop_overheads", "sample_overheads", "describe"]
 
 ISR_REGISTERS = "d0-d1/a0-a1"
 ISR_ENTRY = f"movem.l {ISR_REGISTERS},-(sp); move.b #1,timer_tsr"
@@ -106,6 +107,16 @@ def loop_overheads(board) -> tuple:
     return tuple(np.int64(v) for v in (entry, leave, log, wrap, depth))
 
 
+def sample_overheads(board, n: int) -> np.ndarray:
+    """int64 overhead clocks of each of the first ``n`` samples, as the loop adds them to
+    a sample's cycles (the same rule as hostsim/loop_kernel.py)."""
+    entry, leave, log, wrap, depth = (int(v) for v in loop_overheads(board))
+    out = np.full(n, entry + leave + log, np.int64)
+    if depth:
+        out[depth - 1::depth] += wrap
+    return out
+
+
 def describe(board) -> str:
     """One line: the board overheads assumed."""
     irq = f"on (entry 44(5/3), MOVEM.L {ISR_REGISTERS}, RTE)" if board.interrupt else "off"
@@ -114,33 +125,54 @@ def describe(board) -> str:
             f"logging {log}")
 
 
+def _priced_inline(unit, program, wait_states: int) -> np.ndarray:
+    """The inline table of ``program``'s profile with each path's bus cycles at
+    ``wait_states``."""
+    from emulator.costs import bus_counts, profiles
+    paths = unit.inline_cost(program)
+    bus = bus_counts.inline_bus(profiles.of_program(program))
+    return np.where(paths >= 0, paths + wait_states * bus, paths)
+
+
+def _frame_bus_cycles(program, wait_states: int) -> np.ndarray:
+    """int64 clocks the wait states add to each operation's frame (pascal's procedures)."""
+    from emulator.costs import bus_counts, profiles
+    code = profiles.of_program(program)
+    if not code.structured:
+        return np.zeros(program.n_ops, np.int64)
+    return wait_states * profiles.frame_cycles(program, code, bus_counts.frame_bus(code))
+
+
+def _check_priced(unit, wait_states: int) -> None:
+    """ConfigError unless ``unit``'s runtime has a bus-cycle model."""
+    if getattr(unit, "with_wait_states", None) is None:
+        raise ConfigError("wait_states", f"0 with --arith {unit.name} (its runtime has no "
+                                         "bus-cycle model; ffp has one)", wait_states)
+
+
 def op_wcet(unit, program, wait_states: int = 0) -> np.ndarray:
     """Static worst case per operation of ``program`` in ``unit`` at ``wait_states``."""
     if not wait_states or not unit.timed:
         return unit.op_wcet(program)
-    from emulator.costs import bus_counts, inline
-    table = unit.with_wait_states(unit.prepare(program), wait_states)
-    out = unit.op_wcet(program, table)
-    rows = ~ops.IS_RUNTIME[program.code[:, 0]].astype(bool)
-    paths = unit.inline_cost()
-    priced = np.where(paths >= 0, paths + wait_states * bus_counts.inline_bus(), paths)
-    out[rows] = inline.worst_paths(program.code, priced)[rows]
-    return out
+    from emulator.costs import inline, profiles
+    _check_priced(unit, wait_states)
+    table = unit.with_wait_states(unit.prepare(program), wait_states, program)
+    out = unit.op_wcet(program, table)          # the runtime rows, frames at 0 wait states
+    rows = ~ops.IS_RUNTIME[program.code[:, 0]]
+    priced = inline.worst_paths(program.code, _priced_inline(unit, program, wait_states))
+    out[rows] = (priced + profiles.frame_cycles(program))[rows]
+    return out + _frame_bus_cycles(program, wait_states)
 
 
 def apply_wait_states(m, wait_states: int) -> None:
-    """Price machine ``m`` (emulator.executor.Machine) for a board with ``wait_states``."""
+    """Price machine ``m`` (emulator.executor.Machine) for a board with ``wait_states``:
+    the runtime's table, the inline paths and (pascal) the frame column of its code."""
     if not wait_states or not m.unit.timed:
         return
-    with_ws = getattr(m.unit, "with_wait_states", None)
-    if with_ws is None:
-        raise ConfigError("wait_states", f"0 with --arith {m.unit.name} (its runtime has no "
-                                         "bus-cycle model; ffp has one)", wait_states)
-    from emulator.costs import bus_counts, profiles
-    code = profiles.of_program(m.program)
-    if code.name != "gcc":
-        raise ConfigError("wait_states", f"0 with --code {code.name} (the bus counts are "
-                                         "measured for the gcc profile's statements)", wait_states)
-    m.table = with_ws(m.table, wait_states)
-    inline = m.inline_cost
-    m.inline_cost = np.where(inline >= 0, inline + wait_states * bus_counts.inline_bus(), inline)
+    from emulator.costs import profiles
+    _check_priced(m.unit, wait_states)
+    m.table = m.unit.with_wait_states(m.table, wait_states, m.program)
+    m.inline_cost = _priced_inline(m.unit, m.program, wait_states)
+    if profiles.of_program(m.program).structured:
+        m.code = m.code.copy()
+        m.code[:, profiles.C_FRAME] += _frame_bus_cycles(m.program, wait_states).astype(m.code.dtype)

@@ -2,9 +2,10 @@
 
 ``python3 -m tools.bus_counts`` assembles the same texts ``smc68k calibrate`` measures
 the clocks of (inline statements per branch path, the statement around each FFP
-routine), runs each on the instruction-level 68000 and writes their bus read + write
-cycles (the stub's final ``RTS``, 16(4/0), and for a call the routine's own cycles
-taken off) to ``emulator/costs/bus_counts.json``.
+routine; in each code profile, and the pascal step's frame), runs each on the
+instruction-level 68000 and writes their bus read + write cycles (the stub's final
+``RTS``, 16(4/0), and for a call the routine's own cycles taken off) to
+``emulator/costs/bus_counts.json``.
 """
 from __future__ import annotations
 
@@ -17,35 +18,72 @@ __all__ = ["measure", "main"]
 _RTS_BUS = 4
 
 
-def measure() -> dict:
+def _inline_counts(profile) -> dict:
+    """Bus cycles per inline opcode and branch path of ``profile``'s texts."""
     from emulator import ops
-    from emulator.costs.statements import INLINE
+    from emulator.iss import target, toolchain
+    from tools import calibrate
+
+    img = toolchain.assemble([("inline.s", calibrate._inline_source(profile))])
+    board = target.Board(img)
+    regs = (0, 0, 0, 0, 0, img.symbols["pframe"]) if profile.structured else ()
+    return {ops.NAMES[op]: {
+        label: board.call(calibrate.inline_routine(op, c), a=regs,
+                          memory={"in_a": a, "in_b": b, "in_c": c}).bus_cycles - _RTS_BUS
+        for label, a, b, c in paths} for op, (_, paths) in profile.inline().items()}
+
+
+def _frame_counts(profile) -> dict:
+    """Bus cycles of the step's entry and exit and a procedure's call + entry and exit
+    (``profile`` structured): calibrate's frame spans on a board at 1 wait state less the
+    same spans at 0 (a wait state adds one clock per bus cycle)."""
+    from emulator.iss import target, toolchain
+    from tools import calibrate
+
+    img = toolchain.assemble([("inline.s", calibrate._inline_source(profile))])
+    at = [calibrate._frame(target.Board(img, wait_states=ws), img) for ws in (0, 1)]
+    return {name: at[1][name]["cycles"] - at[0][name]["cycles"] for name in at[0]}
+
+
+def _ffp_call_counts(profile) -> dict:
+    """Bus cycles of the statement around each FFP routine in ``profile`` (pascal: the
+    runtime's Pascal entry included), the routine's own taken off."""
+    from emulator import ops
+    from emulator.formats import get
     from emulator.formats.ffp import costs as ffp_costs
     from emulator.iss import target, toolchain
     from tools import calibrate, verify_ffp
 
-    board = target.Board(toolchain.assemble([("inline.s", calibrate._inline_source())]))
-    inline = {}
-    for op, (_, paths) in INLINE.items():
-        inline[ops.NAMES[op]] = {
-            label: board.call(calibrate.inline_routine(op, c),
-                              memory={"in_a": a, "in_b": b, "in_c": c}).bus_cycles - _RTS_BUS
-            for label, a, b, c in paths}
-    lines = ["\t.data", "\t.balign 4", "\t.globl in_a, in_b, in_r, in_s",
-             "in_a:\t.long 0", "in_b:\t.long 0", "in_r:\t.long 0", "in_s:\t.long 0", "\t.text"]
-    for op, (name, seq) in ffp_costs.CALLS.items():
-        lines += [f"\t.globl call_{name}", f"call_{name}:"]
-        lines += ["\t" + part.strip() for part in seq.split(";")] + ["\trts"]
-    board = target.Board(toolchain.assemble(list(verify_ffp.sources())
-                                            + [("ffpcalls.s", "\n".join(lines) + "\n")]))
+    calls = ffp_costs.calls(profile)
+    lines = calibrate._harness_data()
+    for op, (name, seq) in calls.items():
+        lines += calibrate._routine(f"call_{name}", seq, profile)
+    img = toolchain.assemble(list(verify_ffp.sources()) + profile.runtime_sources(get("ffp"))
+                             + [("ffpcalls.s", "\n".join(lines) + "\n")])
+    board = target.Board(img)
+    regs = (0, 0, 0, 0, 0, img.symbols["pframe"]) if profile.structured else ()
     one, two = 0x80000041, 0xC0000042
-    calls = {}
-    for op, (name, _seq) in ffp_costs.CALLS.items():
+    out = {}
+    for op, (name, _seq) in calls.items():
         a = 3 if op == ops.I2F else one
-        whole = board.call(f"call_{name}", memory={"in_a": a, "in_b": two}).bus_cycles
+        whole = board.call(f"call_{name}", a=regs, memory={"in_a": a, "in_b": two}).bus_cycles
         routine = board.call(verify_ffp.SYMBOLS[name], d=[a, two]).bus_cycles
-        calls[name] = whole - _RTS_BUS - routine
-    return {"inline": inline, "ffp_calls": calls, "overheads": overheads()}
+        out[name] = whole - _RTS_BUS - routine
+    return out
+
+
+def measure() -> dict:
+    """The gcc profile's counts at the top level, each other profile's under ``profiles``
+    (its key: inline, ffp_calls, frame), and the board overheads."""
+    from emulator.costs import profiles
+    gcc = profiles.get("gcc")
+    out = {"inline": _inline_counts(gcc), "ffp_calls": _ffp_call_counts(gcc),
+           "overheads": overheads(), "profiles": {}}
+    for checks in (True, False):
+        p = profiles.get("pascal", checks)
+        out["profiles"][p.key] = {"inline": _inline_counts(p), "ffp_calls": _ffp_call_counts(p),
+                                  "frame": _frame_counts(p)}
+    return out
 
 
 def _static(text: str) -> dict:

@@ -75,16 +75,19 @@ def inputs_from_trace(program: Program, trace) -> np.ndarray:
 
 
 # --- the executor, one operation at a time -----------------------------------------------
-def run_executor(program: Program, fmt, inputs: np.ndarray) -> dict:
+def run_executor(program: Program, fmt, inputs: np.ndarray, wait_states: int = 0) -> dict:
     """Run ``program`` in format ``fmt`` sample by sample, one operation at a time.
 
     Through the same kernel as the closed loop (one operation at a time), so each
-    operation's clocks are known.  Returns per sample: ``real``/``int`` slot words
-    (32-bit), ``op_cycles`` (the executor's clocks of each operation), ``total``.
+    operation's clocks are known; priced for a board with ``wait_states``.  Returns per
+    sample: ``real``/``int`` slot words (32-bit), ``op_cycles`` (the executor's clocks of
+    each operation), ``total``.
     """
+    from emulator import overheads
     from emulator.executor import machine
 
     m = machine(program, fmt)       # in the program's code profile (its frame clocks too)
+    overheads.apply_wait_states(m, wait_states)
     slots = [program.inputs.get(name) for name in INPUTS]
     n, n_ops = len(inputs), program.n_ops
     out = {"real": np.zeros((n, len(m.rw)), np.int64), "int": np.zeros((n, len(m.iv)), np.int64),
@@ -194,7 +197,8 @@ def _rel(a, b):
     return float(a) / float(b) - 1.0 if b else float("nan")
 
 
-def compare(program: Program, fmt, exe: dict, iss: dict, trace=None, strict=False) -> dict:
+def compare(program: Program, fmt, exe: dict, iss: dict, trace=None, strict=False,
+            wait_states: int = 0) -> dict:
     """Mismatches and cycle agreement of an executor run and an ISS run (plain data).
 
     A format whose cost model is exact (``unit.exact_costs``) is held to the ISS's
@@ -235,7 +239,8 @@ def compare(program: Program, fmt, exe: dict, iss: dict, trace=None, strict=Fals
     code_bad = int((iss_codes != exe_codes).sum())
     rerun_bad = 0
     if trace is not None:       # the executor re-run here must be the closed loop's
-        rerun_bad = int((exe_codes != trace.codes[:n]).sum() + (exe["total"] != trace.cycles[:n]).sum())
+        loop_cycles = trace.cycles[:n] - _overheads_of(trace, n)
+        rerun_bad = int((exe_codes != trace.codes[:n]).sum() + (exe["total"] != loop_cycles).sum())
 
     op_bad = exe["op_cycles"] != iss["op_cycles"]
     runtime_ops = O.IS_RUNTIME[program.code[:, C_OP]]
@@ -244,7 +249,8 @@ def compare(program: Program, fmt, exe: dict, iss: dict, trace=None, strict=Fals
         example("operation clocks", s, k, exe["op_cycles"][s, k], iss["op_cycles"][s, k])
         if len(examples) >= _EXAMPLES:
             break
-    wcet = int(unit.op_wcet(program).sum())
+    from emulator import overheads
+    wcet = int(overheads.op_wcet(unit, program, wait_states).sum())
     body, total = iss["body"], exe["total"]
     rel = (total - body) / body
     per_op = []
@@ -287,6 +293,18 @@ def compare(program: Program, fmt, exe: dict, iss: dict, trace=None, strict=Fals
     }
     result["ok"] = _ok(result)
     return result
+
+
+def _overheads_of(trace, n: int) -> np.ndarray:
+    """The board overheads the closed loop added to each of ``trace``'s first ``n``
+    samples' cycles (the interrupt entry and exit, the logging: not in the compiled step)."""
+    from emulator import overheads
+    from emulator.peripherals import BoardConfig
+    b = trace.meta.get("board") or {}
+    board = BoardConfig(interrupt=bool(b.get("interrupt", False)),
+                        logging=int(b.get("logging", 0)),
+                        wait_states=int(b.get("wait_states", 0)))
+    return overheads.sample_overheads(board, n)
 
 
 def _ok(r: dict) -> bool:
@@ -338,15 +356,19 @@ def verify(config, samples: int | None = None, strict: bool = False, log=None,
     inputs = inputs_from_trace(prog, trace)[:samples]
     t1 = time.perf_counter()
     compiled = codegen.compile_step(prog, arith, stmts, profile=profile)
-    exe = run_executor(prog, arith, inputs)
+    ws = config.board.wait_states
+    exe = run_executor(prog, arith, inputs, ws)
     t2 = time.perf_counter()
+    from emulator.iss import target
     from tools.progress import progress_bar
     with progress_bar(len(inputs), "verify-step: ISS", enabled=show_progress) as advance:
-        iss = run_iss(compiled, inputs, advance=advance)
+        iss = run_iss(compiled, inputs, board=target.Board(compiled.image, wait_states=ws),
+                      advance=advance)
     t3 = time.perf_counter()
-    result = compare(prog, arith, exe, iss, trace=trace, strict=strict)
+    result = compare(prog, arith, exe, iss, trace=trace, strict=strict, wait_states=ws)
     n = len(inputs)
     result["profile"] = profile.key
+    result["wait_states"] = ws
     result["status"] = trace.status
     result["ticks"] = int(trace.ticks[n - 1] + 1) if n else 0
     result["overruns"] = int(np.sum(np.diff(trace.ticks[:n]) > 1))
@@ -368,8 +390,8 @@ def report(r: dict) -> Report:
     if r["strict"]:
         clocks += f", executor = ISS in {c['steps_executor_equals_iss']} of {r['samples']} steps"
     title = (f"step on the 68000 vs the executor ({r['arith']}, code profile "
-             f"{r.get('profile', 'gcc')}, {r['samples']} samples, "
-             f"{r['ops']} operations): {'OK' if r['ok'] else 'FAILED'}, {words} result "
+             f"{r.get('profile', 'gcc')}, {r.get('wait_states', 0)} wait state(s), "
+             f"{r['samples']} samples, {r['ops']} operations): {'OK' if r['ok'] else 'FAILED'}, {words} result "
              f"mismatches, {clocks}")
     mism = Table("results (every slot word after every step)",
                  ["what", "compared", "mismatches"],

@@ -5,7 +5,9 @@ A wait state adds one clock to every bus cycle, so a statement's clocks on a boa
 the inline statements (per branch path, in the order of ``statements.INLINE``) and of
 the statements around each FFP routine call are measured on the instruction-level 68000
 (``CallResult.reads + writes``, the routine's own bus cycles taken off) by ``python3 -m
-tools.bus_counts``, which writes ``bus_counts.json`` beside this file.
+tools.bus_counts``, which writes ``bus_counts.json`` beside this file: the gcc profile's
+at the top level, each other code profile's (and the pascal step's frame: its entry and
+exit, a procedure's call + entry and exit) under ``profiles`` by the profile's key.
 """
 from __future__ import annotations
 
@@ -18,7 +20,7 @@ import numpy as np
 from emulator import ops
 from emulator.costs.statements import INLINE, MAX_PATHS
 
-__all__ = ["TABLE_PATH", "load", "inline_bus", "ffp_call_bus"]
+__all__ = ["TABLE_PATH", "load", "inline_bus", "ffp_call_bus", "frame_bus"]
 
 TABLE_PATH = Path(__file__).resolve().parent / "bus_counts.json"
 
@@ -29,9 +31,17 @@ def load() -> dict:
     return json.loads(TABLE_PATH.read_text())
 
 
-def inline_bus() -> np.ndarray:
-    """int64 bus cycles per (opcode, branch path), 0 where there is no inline path."""
-    doc = load()["inline"]
+def _section(profile) -> dict:
+    """The counts of code ``profile`` (emulator.costs.profiles; None or gcc: the top level)."""
+    if profile is None or profile.name == "gcc":
+        return load()
+    return load()["profiles"][profile.key]
+
+
+def inline_bus(profile=None) -> np.ndarray:
+    """int64 bus cycles per (opcode, branch path) in code ``profile``, 0 where there is no
+    inline path."""
+    doc = _section(profile)["inline"]
     out = np.zeros((ops.N_OPCODES, MAX_PATHS), np.int64)
     for op, (_, paths) in INLINE.items():
         for i, (label, *_operands) in enumerate(paths):
@@ -39,9 +49,16 @@ def inline_bus() -> np.ndarray:
     return out
 
 
-def ffp_call_bus() -> np.ndarray:
-    """float64 bus cycles of the statement around each FFP call, per opcode (0: none)."""
+def ffp_call_bus(profile=None) -> np.ndarray:
+    """float64 bus cycles of the statement around each FFP call in code ``profile``, per
+    opcode (0: none)."""
     out = np.zeros(ops.N_OPCODES)
-    for name, bus in load()["ffp_calls"].items():
+    for name, bus in _section(profile)["ffp_calls"].items():
         out[ops.BY_NAME[name]] = bus
     return out
+
+
+def frame_bus(profile) -> dict:
+    """Bus cycles of a structured profile's frame pieces, shaped like the inline table's
+    ``frame`` section (``{piece: {"cycles": bus}}``, for ``profiles.frame_cycles``)."""
+    return {k: {"cycles": v} for k, v in _section(profile)["frame"].items()}

@@ -121,13 +121,15 @@ class FFP(WordFormat):
         board's wait states (0)."""
         return np.append(super().prepare(program), 0.0)
 
-    def with_wait_states(self, table, wait_states):
+    def with_wait_states(self, table, wait_states, program=None):
         """``table`` for a board whose memory adds ``wait_states`` clocks to each bus cycle:
-        each statement's clocks plus its bus cycles times ``wait_states``
-        (emulator/costs/bus_counts.json), and the routines priced the same way (ffp/bus.py)."""
-        from emulator.costs import bus_counts
+        each statement's clocks (in ``program``'s code profile; none: gcc) plus its bus
+        cycles times ``wait_states`` (emulator/costs/bus_counts.json), and the routines
+        priced the same way (ffp/bus.py)."""
+        from emulator.costs import bus_counts, profiles
+        profile = profiles.of_program(program) if program is not None else None
         out = np.array(table, dtype=float)
-        out[:WAIT_STATES] += wait_states * bus_counts.ffp_call_bus()
+        out[:WAIT_STATES] += wait_states * bus_counts.ffp_call_bus(profile)
         out[WAIT_STATES] = wait_states
         return out
 
