@@ -5,7 +5,8 @@ the clocks of (inline statements per branch path, the statement around each FFP
 routine; in each code profile, and the pascal step's frame), runs each on the
 instruction-level 68000 and writes their bus read + write cycles (the stub's final
 ``RTS``, 16(4/0), and for a call the routine's own cycles taken off) to
-``emulator/costs/bus_counts.json``.
+``emulator/costs/bus_counts.json``; and the bus cycles of each fixed-point instruction
+form (its clocks at one wait state less at none).
 """
 from __future__ import annotations
 
@@ -72,13 +73,19 @@ def _ffp_call_counts(profile) -> dict:
     return out
 
 
+def _fixed_forms() -> dict:
+    """Bus cycles of each fixed-point instruction form (emulator/formats/fixed/forms.py)."""
+    from emulator.formats.fixed import forms
+    return forms.measure_bus()
+
+
 def measure() -> dict:
     """The gcc profile's counts at the top level, each other profile's under ``profiles``
     (its key: inline, ffp_calls, frame), and the board overheads."""
     from emulator.costs import profiles
     gcc = profiles.get("gcc")
     out = {"inline": _inline_counts(gcc), "ffp_calls": _ffp_call_counts(gcc),
-           "overheads": overheads(), "profiles": {}}
+           "overheads": overheads(), "profiles": {}, "fixed_forms": _fixed_forms()}
     for checks in (True, False):
         p = profiles.get("pascal", checks)
         out["profiles"][p.key] = {"inline": _inline_counts(p), "ffp_calls": _ffp_call_counts(p),

@@ -24,7 +24,7 @@ from .code import (ALWAYS, B_NZ, B_Z, FITS, N_WHEN, OVF_HI, OVF_LO, PER_ONE_B, P
 from .specialize import NEAREST, SATURATE
 
 __all__ = ["TABLE_PATH", "load_json", "clocks", "clocks_of", "statement", "text", "cost_row",
-           "ones", "cycles", "wcet", "WHEN", "N_WHEN", "ALWAYS", "FITS", "OVF_HI", "OVF_LO",
+           "ones", "cycles", "wcet", "bus_row", "WHEN", "N_WHEN", "ALWAYS", "FITS", "OVF_HI", "OVF_LO",
            "B_NZ", "B_Z", "Q_FITS", "Q_BIG", "PER_ONE_B", "PER_ONE_Q", "PER_ONE_U"]
 
 TABLE_PATH = Path(__file__).resolve().parent / "fixed_costs.json"
@@ -85,6 +85,19 @@ def _row(instrs: tuple, c: tuple) -> np.ndarray:
     row = np.zeros(N_WHEN, np.int64)
     for instr in instrs:
         row[instr[3]] += clocks_of(instr, c)
+    return row
+
+
+def bus_row(instrs) -> np.ndarray:
+    """Bus cycles (the manual's ``r + w``) per condition of a statement, int64: each form's
+    as measured (``python3 -m tools.bus_counts``: its clocks at one wait state less at
+    none, emulator/costs/bus_counts.json); a rate (per bit, per one) is internal clocks."""
+    from emulator.costs import bus_counts
+    bus = bus_counts.load()["fixed_forms"]
+    row = np.zeros(N_WHEN, np.int64)
+    for _, form, _count, when, times in instrs:
+        if form is not None and form in forms.FORMS:
+            row[when] += times * bus[form]
     return row
 
 

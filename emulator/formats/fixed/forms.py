@@ -18,7 +18,7 @@ instruction and one ``NOP`` (a branch's target; the return address of ``RTS``).
 """
 from __future__ import annotations
 
-__all__ = ["FORMS", "RATES", "RATE_POINTS", "source", "measure"]
+__all__ = ["FORMS", "RATES", "RATE_POINTS", "source", "measure", "measure_bus"]
 
 # name -> (setup instructions, the measured instruction)
 FORMS = {
@@ -121,21 +121,41 @@ def source() -> str:
     return "\n".join(lines) + "\n"
 
 
-def measure() -> dict:
-    """``{form or rate: clocks}`` measured on the instruction-level 68000.
-
-    Raises RuntimeError if a rate is not the same at every point of :data:`RATE_POINTS`.
-    """
+def _measured(wait_states: int = 0) -> dict:
+    """``{case key: clocks}`` of every case's measured instruction on a board with
+    ``wait_states``."""
     from emulator.iss import target, toolchain
 
     far = "\t.text\n\t.globl fm_far\nfm_far:\n\trts\n"
     img = toolchain.assemble([("fixed_forms.s", source()), ("far.s", far)])
-    board = target.Board(img)
+    board = target.Board(img, wait_states=wait_states)
     got = {}
     for i, (key, _, _) in enumerate(_cases()):
         at = img.address(f"fm_{i}_at")
         r = board.call(f"fm_{i}", trace=True)
         got[key] = sum(c for pc, c in r.trace if pc == at)
+    return got
+
+
+def measure_bus() -> dict:
+    """``{form: bus cycles}`` (the manual's ``r + w``): each form's clocks on a board with
+    one wait state less its clocks at none (a wait state adds a clock per bus cycle); the
+    rates' per-unit bus cycles must be 0 (internal clocks only)."""
+    one, zero = _measured(1), _measured(0)
+    out = {name: one[name] - zero[name] for name in FORMS}
+    for rate, (form, _, top) in RATES.items():
+        extra = (one[f"{rate}@{top}"] - zero[f"{rate}@{top}"]) - out[form]
+        if extra:
+            raise RuntimeError(f"{rate}: {extra} more bus cycles at {top} units")
+    return out
+
+
+def measure() -> dict:
+    """``{form or rate: clocks}`` measured on the instruction-level 68000.
+
+    Raises RuntimeError if a rate is not the same at every point of :data:`RATE_POINTS`.
+    """
+    got = _measured()
     out = {name: got[name] for name in FORMS}
     for rate, (form, _, top) in RATES.items():
         base = got[f"{rate}@0"]

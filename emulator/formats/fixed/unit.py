@@ -254,6 +254,17 @@ class FixedFormat(NumberFormat):
             t[k, COST:] = costs.cost_row(self.statement_of(op, fa, fb, fo, fc))
         return t
 
+    def with_wait_states(self, table, wait_states, program=None):
+        """``table`` for a board whose memory adds ``wait_states`` clocks to each bus cycle:
+        every statement's cost row plus ``wait_states`` times its bus row (each
+        instruction form's bus cycles, :func:`.costs.bus_row`); exact as the clocks are."""
+        out = np.array(table, copy=True)
+        for k in range(out.shape[0]):
+            if out[k, WO] != 0:
+                instrs = self.statement_of(int(out[k, OPC]), *out[k, FA:FC + 1])
+                out[k, COST:] += wait_states * costs.bus_row(instrs)
+        return out
+
     def statement_of(self, op, fa, fb, fo, fc=0):
         """The instructions of one operation in these formats (emulator.formats.fixed.code)."""
         return costs.statement(op, int(fa), int(fb), int(fo), int(fc), self.word_bits,
