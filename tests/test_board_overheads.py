@@ -84,3 +84,99 @@ def test_cli_errors_exit_2_one_line(args):
                        capture_output=True, text=True)
     assert p.returncode == 2
     assert len(p.stderr.strip().splitlines()) == 1
+
+
+def _board(**kw):
+    from emulator.peripherals import BoardConfig
+    from hostsim.config import Config
+    return Config(board=BoardConfig(**kw))
+
+
+def test_the_interrupt_entry_delays_the_write_and_the_exit_and_logging_do_not():
+    from dataclasses import replace
+
+    from emulator import overheads
+    from hostsim.simulate import simulate
+    base = simulate(duration_s=0.1)
+    cfg = _board(interrupt=True, logging=6)
+    run = simulate(cfg, duration_s=0.1)
+    entry, leave, log, wrap, depth = (int(v) for v in overheads.loop_overheads(cfg.board))
+    assert entry == 44 + 60 and leave == 64 and depth == overheads.LOG_BYTES // 24
+    # the first step reads the same ports: its cycles are the step's plus every overhead
+    assert run.cycles[0] == base.cycles[0] + entry + leave + log
+    # a run delayed by the entry alone has the D/A write at the same instant, so the plant
+    # (hence the next readings) matches: the exit and the logging do not move the write
+    only_entry = simulate(replace(cfg, board=replace(cfg.board, logging=0)), duration_s=0.1,
+                          delay_s=(base.cycles[0] + entry) / cfg.board.clock_hz)
+    fixed = simulate(cfg, duration_s=0.1, delay_s=(base.cycles[0] + entry) / cfg.board.clock_hz)
+    assert np.array_equal(only_entry.counts, fixed.counts)
+    assert np.array_equal(run.counts[:2], fixed.counts[:2])
+
+
+def test_the_log_buffer_wraps_once_per_depth():
+    from emulator import overheads
+    board = _board(logging=6).board
+    per = overheads.sample_overheads(board, 3 * overheads.LOG_BYTES // 24)
+    depth = overheads.LOG_BYTES // 24
+    assert per[depth - 1] - per[0] == overheads.logging_cycles(6, 0, True) - overheads.logging_cycles(6)
+    assert (np.flatnonzero(per != per[0]) == np.arange(depth - 1, 3 * depth, depth)).all()
+
+
+def test_overheads_are_in_the_trace_cycles_and_the_budget_counts_them_once():
+    from hostsim.simulate import simulate
+    from tools.budget import budget_report
+    t = simulate(_board(interrupt=True, logging=2), duration_s=0.2)
+    d = budget_report(profiled=None, trace=t).data
+    assert d["observed"]["max"] == int(t.cycles.max())
+    assert d["observed"]["mean"] == pytest.approx(float(t.cycles.mean()))
+
+
+@pytest.mark.parametrize("arith", ["ieee32", "fixed"])
+def test_wait_states_are_priced_in_every_68000_format(arith):
+    from hostsim.simulate import simulate
+    a = simulate(_board(), duration_s=0.1, arith=arith)
+    b = simulate(_board(wait_states=1), duration_s=0.1, arith=arith)
+    assert b.cycles[0] > a.cycles[0]
+    assert b.op_cycles.mean.sum() > a.op_cycles.mean.sum()
+
+
+def test_the_delay_of_machine_has_the_boards_wait_states():
+    from hostsim.simulate import simulate
+    a = simulate(_board(), duration_s=0.2, arith="float64", delay_of="ffp")
+    b = simulate(_board(wait_states=1), duration_s=0.2, arith="float64", delay_of="ffp")
+    assert not np.array_equal(a.counts, b.counts)
+
+
+def test_describe_names_every_overhead():
+    from emulator import overheads
+    text = overheads.describe(_board(wait_states=2, interrupt=True, logging=3).board)
+    assert "2 wait state(s)" in text and "RTE" in text and "logging 3 value(s)" in text
+    assert overheads.describe(_board().board).endswith("timer interrupt off; logging off")
+
+
+def test_a_format_without_a_bus_model_is_refused_with_wait_states():
+    from emulator import overheads
+    from emulator.errors import ConfigError
+    from emulator.formats.unit import WordFormat
+
+    class NoBus(WordFormat):
+        name = "nobus"
+        timed = True
+    with pytest.raises(ConfigError, match="wait_states"):
+        overheads._check_priced(NoBus(), 1)
+
+
+def test_the_numba_cache_key_follows_the_ffp_bus_table(tmp_path, monkeypatch):
+    import shutil
+
+    from emulator import jitcache
+    root = tmp_path / "tree"
+    for pkg in jitcache._PACKAGES:
+        (root / pkg).mkdir(parents=True)
+    table = root / "emulator" / "ffp_bus.json"
+    table.write_text('{"blocks": {}}')
+    monkeypatch.setattr(jitcache, "_ROOT", str(root))
+    before = jitcache.source_hash()
+    table.write_text('{"blocks": {"addsub.HEAD": 3}}')
+    assert jitcache.source_hash() != before
+    shutil.rmtree(root)

@@ -205,3 +205,45 @@ def test_the_pascal_call_tables_are_what_calibrate_measures():
     if toolchain.missing(libgcc=True) is None:
         assert calibrate_ieee32_calls(log=lambda *_: None, profile=PASCAL)["ops"] == \
             ieee32_costs.load_json(profile=PASCAL)["ops"]
+
+
+@needs_iss
+@pytest.mark.parametrize("arith,code,firmware", [
+    ("ffp", "pascal", {}), ("ffp", "pascal", {"trajectory_table": True, "factored": True}),
+    ("ffp", "gcc", {}), ("fixed", "gcc", {})], ids=["ffp-pascal", "ffp-pascal-table",
+                                                    "ffp-gcc", "fixed-gcc"])
+def test_verify_step_at_one_wait_state_has_no_mismatch(arith, code, firmware):
+    from emulator.peripherals import BoardConfig
+    from tools import verify_step as V
+    cfg = replace(Config(), scenario=Scenario(arith=arith, code=code),
+                  firmware=FirmwareConfig(**firmware), board=BoardConfig(wait_states=1))
+    r = V.verify(V._long_enough(cfg, 3), samples=3)
+    assert r["wait_states"] == 1 and r["ok"], r["examples"]
+    assert r["real_word_mismatches"] == r["int_word_mismatches"] == r["code_mismatches"] == 0
+    assert r["op_cycle_mismatches"] == 0 and r["executor_rerun_mismatches"] == 0
+
+
+@needs_iss
+def test_the_bus_counts_are_what_the_iss_measures():
+    from emulator.costs import bus_counts
+    from tools import bus_counts as tool
+    fresh = tool.measure()
+    stored = bus_counts.load()
+    for key in ("inline", "ffp_calls", "overheads", "profiles", "fixed_forms"):
+        assert fresh[key] == stored[key], key
+
+
+def test_pascal_wait_states_price_the_frames_too():
+    from emulator import overheads
+    unit, prog = _program("ffp", PASCAL)
+    from emulator.costs import bus_counts
+    zero, one = overheads.op_wcet(unit, prog, 0), overheads.op_wcet(unit, prog, 1)
+    assert (one > zero).all()                   # every operation has bus cycles
+    # an inline operation: its slowest path's clocks and bus cycles, plus its frame's
+    rows = ~O.IS_RUNTIME[prog.code[:, C_OP]]
+    paths = unit.inline_cost(prog)
+    priced = np.where(paths >= 0, paths + bus_counts.inline_bus(PASCAL), paths)
+    frame = (profiles.frame_cycles(prog)
+             + profiles.frame_cycles(prog, PASCAL, bus_counts.frame_bus(PASCAL)))
+    assert np.array_equal(one[rows], (inline.worst_paths(prog.code, priced) + frame)[rows])
+    assert frame[rows].any()

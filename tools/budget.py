@@ -102,7 +102,12 @@ def budget_report(cfg=None, profiled=None, trace=None) -> Report:
              f"{board.clock_hz / 1e6:g} MHz, period {board.period_s * 1e3:g} ms, code profile "
              f"{code.label}")
     assumed = f"priced as: {_ASSUMED[code.name]}"
-    return Report(title, data, [summary, per_block], [verdict, assumed, extra["assumed"]])
+    notes = [verdict, assumed, extra["assumed"]]
+    ws = int((trace.meta.get("board") or {}).get("wait_states", 0))
+    bus_model = getattr(formats.get(arith), "bus_model", None)
+    if ws and bus_model:
+        notes.append(bus_model)
+    return Report(title, data, [summary, per_block], notes)
 
 
 _ASSUMED = {

@@ -201,6 +201,14 @@ def _budget_args(p):
                         "fresh run of the options")
 
 
+def _budget_command_args(p):
+    _budget_args(p)
+    p.add_argument("--sensitivity", action="store_true",
+                   help="the table of worst case and mean per format, code profile, range "
+                        "checks, wait states and overheads (tools/sensitivity.py; about a "
+                        "minute: 60 runs)")
+
+
 def _listing_args(p):
     _budget_args(p)
     p.add_argument("--ranges", action="store_true",
@@ -232,9 +240,27 @@ def _saved_or_run(command, args):
                           f"{args.trace}: {exc}") from None
 
 
+def _sensitivity(args) -> int:
+    """``budget --sensitivity``: every variant of tools.sensitivity on the options' base
+    (its format, code, range-check and board-overhead options are the table's, not given)."""
+    from tools import sensitivity
+    from tools.progress import progress_bar
+    if args.trace:
+        raise ConfigError("--trace", "not with --sensitivity (the table runs its own "
+                                     "configurations)", args.trace)
+    base = config_from_args(args)
+    rows = sensitivity.variants()
+    with progress_bar(len(rows), "budget --sensitivity", enabled=args.format == "text") as advance:
+        out = sensitivity.measure(base, rows, advance)
+    print(sensitivity.report(out).render(args.format))
+    return 0
+
+
 def _budget(args) -> int:
     """Exit 0 when the static worst case fits the period, 1 when it does not."""
     from tools.budget import budget_report
+    if getattr(args, "sensitivity", False):
+        return _sensitivity(args)
     cfg, trace = _saved_or_run("budget", args)
     report = budget_report(cfg, trace=trace)
     print(report.render(args.format))
@@ -342,7 +368,7 @@ COMMANDS = {
             _run_args, _run),
     "figures": ("draw Figs. 4-9 (runs with and without the load)", _figures_args, _figures),
     "budget": ("timing budget: does a step fit the sample period at the clock, and where the "
-               "cycles go (exit 1 if the worst case does not fit)", _budget_args, _budget),
+               "cycles go (exit 1 if the worst case does not fit)", _budget_command_args, _budget),
     "listing": ("the program with each operation's cycles, grouped by firmware line",
                 _listing_args, _listing),
     "compare": ("every number format side by side: tracking, D/A codes, cycles, fit",

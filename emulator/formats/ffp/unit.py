@@ -115,6 +115,9 @@ class FFP(WordFormat):
     value = value
     codec = codec
     costs = costs
+    bus_model = ("wait states: the statements' and routines' bus cycles measured per block "
+                 "(exact per run); the static worst case bounds a routine's bus cycles by its "
+                 "worst-case clocks / 4 (sound, not the exact worst path)")
 
     def prepare(self, program=None):
         """The call statements' clocks per opcode in ``program``'s code profile, then the

@@ -146,6 +146,8 @@ class FixedFormat(NumberFormat):
         The ROM sine table (default: 256 intervals over a quarter wave, 16-bit entries).
     """
     name = "fixed"
+    bus_model = ("wait states: each instruction form's bus cycles measured (exact, as its "
+                 "clocks)")
     exceptions = ("overflow", "divzero")
     capabilities = frozenset({"sincos"})
     exact_costs = True           # verify-step: every operation's clocks equal the ISS's

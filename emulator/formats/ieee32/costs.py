@@ -39,10 +39,12 @@ from emulator.errors import ConfigError
 
 from .features import N_CLASSES, N_FEATURES, features
 
-__all__ = ["TABLE_PATH", "SFCALLS", "PASCAL_CALLS", "table_path", "call_statements", "load_table", "load_json", "cycles", "wcet", "py_cycles", "py_wcet",
+__all__ = ["TABLE_PATH", "BUS_PATH", "with_wait_states", "SFCALLS", "PASCAL_CALLS", "table_path", "call_statements", "load_table", "load_json", "cycles", "wcet", "py_cycles", "py_wcet",
            "META", "SUPPORTED", "WRAPPER", "WCET", "MIN", "MEAN"]
 
 TABLE_PATH = Path(__file__).resolve().parent / "lb1sf68.json"
+# the bus cycles of the routines (fitted per class) and statements: python3 -m tools.ieee32_bus
+BUS_PATH = TABLE_PATH.with_name("lb1sf68_bus.json")
 # the statements around each call, as the measurement harness runs them (call_<op> stubs)
 SFCALLS = Path(__file__).resolve().parents[2] / "iss" / "sfcalls.s"
 
@@ -92,6 +94,29 @@ def load_table(path: str | None = None, profile=None) -> np.ndarray:
         for col in (WCET, MIN, MEAN):
             table[op, META, col] += delta
     return table
+
+
+def with_wait_states(table: np.ndarray, wait_states: int, profile=None) -> np.ndarray:
+    """``table`` (:func:`load_table`) for a board whose memory adds ``wait_states`` clocks to
+    each bus cycle: each class's coefficients plus ``wait_states`` times its bus-cycle fit
+    (``lb1sf68_bus.json``, fitted on the same features; its largest error per opcode is
+    stored there as ``model_max_error``), the statement's clocks plus its bus cycles in
+    code ``profile``, the bounds moved by their bus counts (the worst case by the largest
+    routine bus count measured, on the same operands as its clocks' search)."""
+    import json
+    doc = json.loads(BUS_PATH.read_text())["ops"]
+    code = "gcc" if profile is None or profile.name == "gcc" else "pascal"
+    out = np.array(table, copy=True)
+    for name, e in doc.items():
+        op = ops.BY_NAME[name]
+        for cls in e["classes"]:
+            out[op, cls["class"], :] += wait_states * np.asarray(cls["coef"])
+        w = e["wrapper_bus"][code]
+        out[op, META, WRAPPER] += wait_states * w
+        out[op, META, WCET] += wait_states * (w + e["routine_max"])
+        out[op, META, MIN] += wait_states * (w + e["routine_min"])
+        out[op, META, MEAN] += wait_states * (w + e["routine_mean"])
+    return out
 
 
 def _load_table(path: str | None = None) -> np.ndarray:

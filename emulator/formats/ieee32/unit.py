@@ -94,6 +94,9 @@ def value(w):
 
 class IEEE32(WordFormat):
     name = "ieee32"
+    bus_model = ("wait states: the routines' bus cycles fitted per path class like their "
+                 "clocks (lb1sf68_bus.json: largest fit error per operation), the worst case "
+                 "with the largest bus count measured")
     description = ("IEEE 754 binary32 as libgcc's 68000 soft-float (lb1sf68) computes it, "
                    "costs fitted on the instruction-level 68000")
     opcodes = frozenset(O.RUNTIME_OPS) - {O.SINCOS}
@@ -104,6 +107,13 @@ class IEEE32(WordFormat):
     value = value
     codec = codec
     costs = costs
+
+    def with_wait_states(self, table, wait_states, program=None):
+        """``table`` for a board with ``wait_states`` (costs.with_wait_states: the bus
+        cycles fitted per class like the clocks)."""
+        from emulator.costs import profiles
+        profile = profiles.of_program(program) if program is not None else None
+        return costs.with_wait_states(table, wait_states, profile)
 
     def call_statements(self, profile=None):
         return costs.call_statements(profile=profile)

@@ -1,0 +1,135 @@
+"""Measure the bus cycles of the ieee32 runtime (lb1sf68) for boards with wait states.
+
+``python3 -m tools.ieee32_bus [--samples N] [--seed S]`` runs every REAL opcode of the
+ieee32 format on the operands ``smc68k calibrate`` samples (seeded, plus the directed
+boundary pairs and the clock search's worst-case pair of ``lb1sf68.json``) on two
+boards, one with zero-wait-state memory and one with one wait state; a wait state adds
+one clock per bus cycle, so the difference of the two clocks is the bus read + write
+count (the manual's ``r + w``) of the routine and of the statement around it.  The
+routine's count is fitted per path class on the same features as its clocks
+(emulator.formats.ieee32.features, emulator.calibration.fit) and stored with the fit's
+largest error, the count's range and mean, and the statements' counts in both code
+profiles, in ``emulator/formats/ieee32/lb1sf68_bus.json``.
+"""
+from __future__ import annotations
+
+import argparse
+import datetime
+import json
+import sys
+
+import numpy as np
+
+__all__ = ["measure", "main"]
+
+
+def _pascal_wrappers(bench0, bench1) -> dict:
+    """Bus cycles of each pascal statement (its Pascal entry included), the routine's off."""
+    from emulator import ops
+    from emulator.calibration import sampling
+    from emulator.costs import profiles
+    from emulator.formats import get
+    from emulator.formats.ieee32 import costs
+    from emulator.iss import lb1sf68, target, toolchain
+    from tools import calibrate
+
+    profile = profiles.get("pascal", True)
+    rewritten, _ = lb1sf68.sources()
+    lines = calibrate._harness_data()
+    for op, seq in costs.call_statements(profile=profile).items():
+        lines += calibrate._routine(f"pcall_{ops.NAMES[op]}", seq, profile)
+    img = toolchain.assemble([*rewritten, *lb1sf68.our_sources(),
+                              *profile.runtime_sources(get("ieee32")),
+                              ("sfpcalls.s", "\n".join(lines) + "\n")])
+    board = target.Board(img)
+    regs = (0, 0, 0, 0, 0, img.symbols["pframe"])
+    out = {}
+    for op in calibrate.MEASURED_OPS:
+        da, db = sampling.directed(op)
+        found = set()
+        for a, b in list(zip(da.tolist(), db.tolist()))[:16]:
+            routine = bench1.one(op, a, b)[1] - bench0.one(op, a, b)[1]
+            r = board.call(f"pcall_{ops.NAMES[op]}", a=regs, memory={"in_a": a, "in_b": b})
+            found.add(r.bus_cycles - 4 - routine)          # less the stub's RTS, 16(4/0)
+        if len(found) != 1:
+            raise RuntimeError(f"{ops.NAMES[op]}: pascal statement bus cycles vary: {found}")
+        out[ops.NAMES[op]] = found.pop()
+    return out
+
+
+def measure(samples: int = 1000, seed: int = 1, log=print) -> dict:
+    """The table :mod:`emulator.formats.ieee32.costs` reads for wait states (a dict)."""
+    from emulator import ops
+    from emulator.calibration import fit, measure as cal, sampling
+    from emulator.formats.ieee32 import costs
+    from emulator.iss import target
+    from tools import calibrate
+
+    bench0, bench1 = cal.Bench(), cal.Bench()
+    bench1.board = target.Board(bench1.image, wait_states=1)
+    clocks = costs.load_json()["ops"]
+    doc = {"source": "bus read + write cycles (r + w) of lb1sf68's routines and their "
+                     "statements: clocks at 1 wait state less clocks at 0, on the ISS",
+           "provenance": {"command": f"python3 -m tools.ieee32_bus --samples {samples} "
+                                     f"--seed {seed}",
+                          "date": datetime.date.today().isoformat()},
+           "ops": {}}
+    pascal = _pascal_wrappers(bench0, bench1)
+    for op in calibrate.MEASURED_OPS:
+        name = ops.NAMES[op]
+        ra, rb = sampling.operands(op, samples, seed)
+        da, db = sampling.directed(op)
+        worst = clocks[name].get("worst_case", {})
+        a = np.concatenate([ra, da, [worst.get("a", 0)]])
+        b = np.concatenate([rb, db, [worst.get("b", 0)]])
+        m0, m1 = bench0.run(op, a, b), bench1.run(op, a, b)
+        routine = m1.routine - m0.routine
+        wrappers = np.unique(m1.wrapper - m0.wrapper)
+        if len(wrappers) != 1:
+            raise RuntimeError(f"{name}: statement bus cycles vary: {wrappers}")
+        coef, classes = fit.fit_classes(op, a, b, routine)
+        err = np.abs(np.floor(fit.predict(op, coef, a, b) + 0.5) - routine)
+        for cls in classes:
+            cls["coef"] = coef[cls["class"]].tolist()
+        doc["ops"][name] = {"opcode": op, "wrapper_bus": {"gcc": int(wrappers[0]),
+                                                          "pascal": int(pascal[name])},
+                            "classes": classes, "n": int(len(a)),
+                            "routine_min": int(routine.min()), "routine_max": int(routine.max()),
+                            "routine_mean": round(float(routine.mean()), 3),
+                            "model_max_error": int(err.max()),
+                            "model_mae": round(float(err.mean()), 3)}
+        log(f"ieee32 {name:4s} bus: statement {int(wrappers[0])} (pascal {pascal[name]}), routine "
+            f"{routine.min()}..{routine.max()} mean {routine.mean():.1f}, fit max error "
+            f"{int(err.max())}")
+    return doc
+
+
+def main(argv=None) -> int:
+    from emulator.formats.ieee32 import costs
+    from emulator.iss import toolchain
+    from tools.options import OneLineParser
+
+    p = OneLineParser(prog="python3 -m tools.ieee32_bus", description=__doc__.split("\n")[0])
+    p.add_argument("--samples", type=int, default=1000,
+                   help="random operand pairs per opcode (1 to 100,000; default %(default)s)")
+    p.add_argument("--seed", type=int, default=1)
+    try:
+        args = p.parse_args(sys.argv[1:] if argv is None else argv)
+    except SystemExit as exc:
+        return exc.code
+    if not 1 <= args.samples <= 100_000:
+        sys.stderr.write(f"tools.ieee32_bus: error: --samples must be from 1 to 100,000 "
+                         f"(got {args.samples})\n")
+        return 2
+    reason = toolchain.missing()
+    if reason:
+        sys.stderr.write(f"tools.ieee32_bus: cannot run: {reason}\n")
+        return 2
+    doc = measure(args.samples, args.seed)
+    costs.BUS_PATH.write_text(json.dumps(doc, indent=1, sort_keys=True) + "\n")
+    print(f"wrote {costs.BUS_PATH}")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -1,0 +1,109 @@
+"""``smc68k budget --sensitivity``: how the step's worst case and mean move with the
+assumptions it is priced under.
+
+One row per (number format, firmware shape, code profile, board): the static worst case
+(:func:`tools.budget.budget_report`, the board overheads included) and the observed mean
+of a run of the configuration, whether the worst case fits the period, the highest
+sample rate the worst case allows at the configuration's clock (clock / worst case) and
+the lowest clock at which it still fits the period (worst case / period: below it the
+step stops fitting).
+
+The variants (:data:`SHAPES`, :data:`CODES`, :data:`BOARDS`): the firmware as written
+and factored with the trajectory in ROM (``--factored --trajectory-table``, the only
+shape whose step indexes a table, so the only one where Pascal's range checks cost
+anything); the ``gcc`` and ``pascal`` code profiles (pascal with range checks on, and
+off where they matter); 0 and 1 bus wait states; no overheads and the timer interrupt
+with the paper's data logging (6 values per sample).
+"""
+from __future__ import annotations
+
+from dataclasses import replace
+
+from emulator.overheads import LOG_PROBES
+from tools.report import Report, Table
+
+__all__ = ["ARITHS", "SHAPES", "CODES", "BOARDS", "variants", "measure", "report"]
+
+ARITHS = ("ffp", "ieee32", "fixed")
+SHAPES = {"as written": {"factored": False, "trajectory_table": False},
+          "factored + ROM trajectory": {"factored": True, "trajectory_table": True}}
+# (label, code, range checks, the shapes it is run for)
+CODES = (("gcc", "gcc", False, tuple(SHAPES)),
+         ("pascal", "pascal", True, ("as written",)),
+         ("pascal, checks on", "pascal", True, ("factored + ROM trajectory",)),
+         ("pascal, checks off", "pascal", False, ("factored + ROM trajectory",)))
+# (label, wait states, interrupt, logged values)
+BOARDS = (("none", 0, False, 0), ("1 wait state", 1, False, 0),
+          (f"interrupt + logging {len(LOG_PROBES)}", 0, True, len(LOG_PROBES)),
+          (f"1 wait state, interrupt + logging {len(LOG_PROBES)}", 1, True, len(LOG_PROBES)))
+
+
+def variants(ariths=ARITHS, shapes=tuple(SHAPES), codes=None, boards=None) -> list:
+    """``[(arith, shape, code label, code, range checks, board label, ws, irq, log)]``."""
+    codes = [c for c in CODES if codes is None or c[0] in codes]
+    boards = [b for b in BOARDS if boards is None or b[0] in boards]
+    return [(a, s, cl, c, rc, *b) for a in ariths for s in shapes
+            for cl, c, rc, for_shapes in codes if s in for_shapes for b in boards]
+
+
+def _config(base, arith, shape, code, checks, ws, irq, log):
+    return replace(base, firmware=replace(base.firmware, **SHAPES[shape]),
+                   scenario=replace(base.scenario, arith=arith, code=code, range_checks=checks),
+                   board=replace(base.board, wait_states=ws, interrupt=irq, logging=log))
+
+
+def measure(base=None, rows=None, advance=None) -> list[dict]:
+    """One dict per variant of ``rows`` (default: :func:`variants`), each from a run of
+    ``base`` (hostsim.config.Config; default the paper's experiment) changed to it;
+    ``advance()`` after each run."""
+    from hostsim.config import Config
+    from tools.budget import budget_report
+
+    base = Config() if base is None else base
+    out = []
+    for arith, shape, code_label, code, checks, board_label, ws, irq, log in (
+            variants() if rows is None else rows):
+        cfg = _config(base, arith, shape, code, checks, ws, irq, log)
+        d = budget_report(cfg).data
+        wcet, clock, period = d["wcet_cycles"], d["clock_hz"], d["period_s"]
+        out.append({"arith": arith, "firmware": shape, "code": code_label,
+                    "code_profile": code, "range_checks": checks, "board": board_label,
+                    "wait_states": ws, "interrupt": irq, "logging": log,
+                    "wcet_cycles": wcet, "utilization": d["utilization"],
+                    "observed_mean": d["observed"]["mean"], "observed_max": d["observed"]["max"],
+                    "fits": d["fits"], "max_sample_rate_hz": clock / wcet,
+                    "min_clock_hz": wcet / period, "clock_hz": clock, "period_s": period,
+                    "assumed": d["overheads"]["assumed"]})
+        if advance is not None:
+            advance()
+    return out
+
+
+_NAMES = {"ffp": "FFP", "ieee32": "lb1sf68 (IEEE)", "fixed": "fixed point"}
+
+
+def report(rows: list[dict]) -> Report:
+    """The table of :func:`measure`'s rows."""
+    clock = rows[0]["clock_hz"] if rows else 8e6
+    period = rows[0]["period_s"] if rows else 0.015
+    cols = ["runtime", "firmware", "code", "board overheads", "worst case", "of period",
+            "observed mean", "fits", "rate (Hz)", "fits from (MHz)"]
+    table = Table(f"worst case and mean per assumption ({clock / 1e6:g} MHz, "
+                  f"{period * 1e3:g} ms)", cols,
+                  [[_NAMES.get(r["arith"], r["arith"]), r["firmware"], r["code"], r["board"],
+                    r["wcet_cycles"], f"{100 * r['utilization']:.1f} %", round(r["observed_mean"]),
+                    "yes" if r["fits"] else "**no**", round(r["max_sample_rate_hz"], 1),
+                    round(r["min_clock_hz"] / 1e6, 2)] for r in rows])
+    notes = [f"worst case: the static worst case of the step with the board overheads "
+             f"(smc68k budget); observed mean: a run of the experiment; rate: the clock over "
+             f"the worst case (the highest sample rate with no clock change); fits from: the "
+             f"worst case over the period (the slowest clock at which it fits "
+             f"{period * 1e3:g} ms, the memory's wait states the same).",
+             f"interrupt: exception entry 44(5/3), MOVEM.L of the registers the step uses, "
+             f"RTE; logging: {len(LOG_PROBES)} values ({', '.join(LOG_PROBES)}) to a RAM ring "
+             f"buffer per sample (emulator.overheads).",
+             "FFP: exact per run; its worst case with wait states bounds a routine's bus "
+             "cycles by its worst-case clocks / 4 (sound, not the exact worst path); ieee32: "
+             "clocks and bus cycles fitted per path class, worst case from the calibration's "
+             "search; fixed point: exact per statement."]
+    return Report("smc68k budget --sensitivity", {"rows": rows}, [table], notes)
