@@ -3,7 +3,7 @@ assumptions it is priced under.
 
 One row per (number format, firmware shape, code profile, board): the static worst case
 (:func:`tools.budget.budget_report`, the board overheads included) and the observed mean
-of a run of the configuration, whether the worst case fits the period, the highest
+and largest step of a run of the configuration, whether the worst case fits the period, the highest
 sample rate the worst case allows at the configuration's clock (clock / worst case) and
 the lowest clock at which it still fits the period (worst case / period: below it the
 step stops fitting).
@@ -87,15 +87,16 @@ def report(rows: list[dict]) -> Report:
     clock = rows[0]["clock_hz"] if rows else 8e6
     period = rows[0]["period_s"] if rows else 0.015
     cols = ["runtime", "firmware", "code", "board overheads", "worst case", "of period",
-            "observed mean", "fits", "rate (Hz)", "fits from (MHz)"]
+            "observed mean / max", "fits", "rate (Hz)", "fits from (MHz)"]
     table = Table(f"worst case and mean per assumption ({clock / 1e6:g} MHz, "
                   f"{period * 1e3:g} ms)", cols,
                   [[_NAMES.get(r["arith"], r["arith"]), r["firmware"], r["code"], r["board"],
-                    r["wcet_cycles"], f"{100 * r['utilization']:.1f} %", round(r["observed_mean"]),
-                    "yes" if r["fits"] else "**no**", round(r["max_sample_rate_hz"], 1),
+                    r["wcet_cycles"], f"{100 * r['utilization']:.1f} %",
+                    f"{round(r['observed_mean']):,} / {r['observed_max']:,}",
+                    "yes" if r["fits"] else "no", round(r["max_sample_rate_hz"], 1),
                     round(r["min_clock_hz"] / 1e6, 2)] for r in rows])
     notes = [f"worst case: the static worst case of the step with the board overheads "
-             f"(smc68k budget); observed mean: a run of the experiment; rate: the clock over "
+             f"(smc68k budget); observed: the steps of a run of the experiment; rate: the clock over "
              f"the worst case (the highest sample rate with no clock change); fits from: the "
              f"worst case over the period (the slowest clock at which it fits "
              f"{period * 1e3:g} ms, the memory's wait states the same).",
