@@ -30,6 +30,7 @@ from __future__ import annotations
 import numpy as np
 
 from emulator import ops
+from emulator.costs import bus_counts, inline, profiles
 from emulator.errors import ConfigError
 
 __all__ = ["ISR_ENTRY", "ISR_EXIT", "ISR_REGISTERS", "LOG_BYTES", "LOG_PROBES", "logging_text",
@@ -51,7 +52,6 @@ def logging_text(n: int) -> str:
 
 
 def _table() -> dict:
-    from emulator.costs import bus_counts
     return bus_counts.load()["overheads"]
 
 
@@ -80,18 +80,14 @@ def logging_cycles(n: int, ws: int = 0, wrap: bool = False) -> int:
 
 def step_overhead(board, steps: int | None = None) -> dict:
     """The board's overhead per step: ``worst`` and ``mean`` over ``steps`` samples
-    (the ring buffer wraps every ``LOG_BYTES // (4 n)`` samples) and its parts."""
-    ws, n = board.wait_states, board.logging
-    irq = interrupt_cycles(ws) if board.interrupt else 0
-    log_worst = logging_cycles(n, ws, wrap=True)
-    log_mean = float(log_worst)
-    if n:
-        depth = LOG_BYTES // (4 * n)
-        k = steps or depth
-        wraps = k // depth
-        log_mean = (wraps * log_worst + (k - wraps) * logging_cycles(n, ws)) / k
-    return {"interrupt": irq, "logging_worst": log_worst, "logging_mean": log_mean,
-            "worst": irq + log_worst, "mean": irq + log_mean, "in_cycles": True}
+    (default: one turn of the ring buffer, which wraps every ``LOG_BYTES // (4 n)``
+    samples) and its parts; ``in_cycles``: the loop adds them to a sample's cycles."""
+    entry, leave, log, wrap, depth = (int(v) for v in loop_overheads(board))
+    k = steps or depth or 1
+    log_mean = float(sample_overheads(board, k).mean()) - entry - leave
+    return {"interrupt": entry + leave, "logging_worst": log + wrap, "logging_mean": log_mean,
+            "worst": entry + leave + log + wrap, "mean": entry + leave + log_mean,
+            "in_cycles": True}
 
 
 def loop_overheads(board) -> tuple:
@@ -128,7 +124,6 @@ def describe(board) -> str:
 def _priced_inline(unit, program, wait_states: int) -> np.ndarray:
     """The inline table of ``program``'s profile with each path's bus cycles at
     ``wait_states``."""
-    from emulator.costs import bus_counts, profiles
     paths = unit.inline_cost(program)
     bus = bus_counts.inline_bus(profiles.of_program(program))
     return np.where(paths >= 0, paths + wait_states * bus, paths)
@@ -136,7 +131,6 @@ def _priced_inline(unit, program, wait_states: int) -> np.ndarray:
 
 def _frame_bus_cycles(program, wait_states: int) -> np.ndarray:
     """int64 clocks the wait states add to each operation's frame (pascal's procedures)."""
-    from emulator.costs import bus_counts, profiles
     code = profiles.of_program(program)
     if not code.structured:
         return np.zeros(program.n_ops, np.int64)
@@ -146,15 +140,15 @@ def _frame_bus_cycles(program, wait_states: int) -> np.ndarray:
 def _check_priced(unit, wait_states: int) -> None:
     """ConfigError unless ``unit``'s runtime has a bus-cycle model."""
     if getattr(unit, "with_wait_states", None) is None:
-        raise ConfigError("wait_states", f"0 with --arith {unit.name} (its runtime has no "
-                                         "bus-cycle model; ffp has one)", wait_states)
+        raise ConfigError("wait_states", f"0 with --arith {unit.name} (its unit has no "
+                                         "bus-cycle model, with_wait_states; ffp, ieee32 and "
+                                         "fixed have one)", wait_states)
 
 
 def op_wcet(unit, program, wait_states: int = 0) -> np.ndarray:
     """Static worst case per operation of ``program`` in ``unit`` at ``wait_states``."""
     if not wait_states or not unit.timed:
         return unit.op_wcet(program)
-    from emulator.costs import inline, profiles
     _check_priced(unit, wait_states)
     table = unit.with_wait_states(unit.prepare(program), wait_states, program)
     out = unit.op_wcet(program, table)          # the runtime rows, frames at 0 wait states
@@ -169,7 +163,6 @@ def apply_wait_states(m, wait_states: int) -> None:
     the runtime's table, the inline paths and (pascal) the frame column of its code."""
     if not wait_states or not m.unit.timed:
         return
-    from emulator.costs import profiles
     _check_priced(m.unit, wait_states)
     m.table = m.unit.with_wait_states(m.table, wait_states, m.program)
     m.inline_cost = _priced_inline(m.unit, m.program, wait_states)

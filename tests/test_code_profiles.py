@@ -247,3 +247,41 @@ def test_pascal_wait_states_price_the_frames_too():
              + profiles.frame_cycles(prog, PASCAL, bus_counts.frame_bus(PASCAL)))
     assert np.array_equal(one[rows], (inline.worst_paths(prog.code, priced) + frame)[rows])
     assert frame[rows].any()
+
+
+@needs_iss
+@pytest.mark.skipif(toolchain.missing(libgcc=True) is not None, reason="needs libgcc's lb1sf68")
+@pytest.mark.parametrize("code", ["gcc", "pascal"])
+def test_verify_step_ieee32_at_one_wait_state_is_within_its_fit(code):
+    from emulator.peripherals import BoardConfig
+    from tools import verify_step as V
+    cfg = replace(Config(), scenario=Scenario(arith="ieee32", code=code),
+                  board=BoardConfig(wait_states=1))
+    r = V.verify(V._long_enough(cfg, 2), samples=2)
+    assert r["ok"] and r["real_word_mismatches"] == r["int_word_mismatches"] == 0
+    assert r["inline_op_cycle_mismatches"] == 0
+    assert r["cycles"]["executor_rel_error_max"] <= V.FITTED_TOLERANCE
+
+
+@needs_iss
+@pytest.mark.skipif(toolchain.missing(libgcc=True) is not None, reason="needs libgcc's lb1sf68")
+def test_the_ieee32_bus_fit_holds_on_fresh_operands():
+    """Each routine's bus cycles on the ISS (clocks at 1 wait state less at 0) within the
+    stored fit's largest error of the model's, on operands the fit did not see."""
+    import json
+
+    from emulator.calibration import fit, measure as cal, sampling
+    from emulator.iss import target
+    from emulator.formats.ieee32.features import N_CLASSES, N_FEATURES
+    doc = json.loads(ieee32_costs.BUS_PATH.read_text())["ops"]
+    b0, b1 = cal.Bench(), cal.Bench()
+    b1.board = target.Board(b1.image, wait_states=1)
+    for name in ("add", "mul", "div", "i2f"):
+        op = O.BY_NAME[name]
+        a, b = sampling.operands(op, 40, seed=987)
+        bus = b1.run(op, a, b).routine - b0.run(op, a, b).routine
+        coef = np.zeros((N_CLASSES, 1 + N_FEATURES))
+        for cls in doc[name]["classes"]:
+            coef[cls["class"]] = cls["coef"]
+        err = np.abs(np.floor(fit.predict(op, coef, a, b) + 0.5) - bus)
+        assert err.max() <= doc[name]["model_max_error"] + 2, name

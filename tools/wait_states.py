@@ -12,8 +12,8 @@ and argument pushes excluded.
 
 Every case is also checked: clocks at ``K`` wait states = clocks at 0 + ``K (r + w)``;
 any case that differs is counted in the ``mismatches`` column (exit status 1).
-These figures price the board's wait states; the executor and the budget do not use
-them yet.
+The executor and the budget price wait states from the stored bus-cycle tables
+(emulator.overheads); this command measures what they stand for on the routines.
 """
 from __future__ import annotations
 
