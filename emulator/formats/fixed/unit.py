@@ -146,6 +146,8 @@ class FixedFormat(NumberFormat):
         The ROM sine table (default: 256 intervals over a quarter wave, 16-bit entries).
     """
     name = "fixed"
+    bus_model = ("wait states: each instruction form's bus cycles measured (exact, as its "
+                 "clocks)")
     exceptions = ("overflow", "divzero")
     capabilities = frozenset({"sincos"})
     exact_costs = True           # verify-step: every operation's clocks equal the ISS's
@@ -253,6 +255,17 @@ class FixedFormat(NumberFormat):
             t[k, OPC:OVF + 1] = (op, fa, fb, fo, fc, self.word_bits, rnd, ovf)
             t[k, COST:] = costs.cost_row(self.statement_of(op, fa, fb, fo, fc))
         return t
+
+    def with_wait_states(self, table, wait_states, program=None):
+        """``table`` for a board whose memory adds ``wait_states`` clocks to each bus cycle:
+        every statement's cost row plus ``wait_states`` times its bus row (each
+        instruction form's bus cycles, :func:`.costs.bus_row`); exact as the clocks are."""
+        out = np.array(table, copy=True)
+        for k in range(out.shape[0]):
+            if out[k, WO] != 0:
+                instrs = self.statement_of(int(out[k, OPC]), *out[k, FA:FC + 1])
+                out[k, COST:] += wait_states * costs.bus_row(instrs)
+        return out
 
     def statement_of(self, op, fa, fb, fo, fc=0):
         """The instructions of one operation in these formats (emulator.formats.fixed.code)."""
