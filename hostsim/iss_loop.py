@@ -113,7 +113,10 @@ def simulate_iss(config=None, *, dac_timing: str = "store", progress=None, **sce
         for i, a in enumerate(int_addr):
             w = iss.read_long(a)
             out.int_probes[n, i] = w - (1 << 32) if w & 0x80000000 else w
-        out.t[n], out.ticks[n], out.cycles[n] = t_k, tick, body
+        # the sample's cycles: the step's (the emulator's law) or the handler's, from the
+        # interrupt's acceptance to RTE (the emulator's loop with the interrupt on)
+        out.t[n], out.ticks[n] = t_k, tick
+        out.cycles[n] = body if dac_timing == "step-end" else r.end - r.taken
         out.x[n, :] = x
         op_sum += r.op
         np.minimum(op_min, r.op, out=op_min)
@@ -144,7 +147,7 @@ def simulate_iss(config=None, *, dac_timing: str = "store", progress=None, **sce
             status = loop.DIVERGED
             break
     wall = time.perf_counter() - t0
-    state.counters[:] = [tick, n, overruns, phase, 1]
+    state.counters[:] = [tick, n, overruns, phase, 1, iss.clock]
     m = SimpleNamespace(table=unit.prepare(prog), acc=SimpleNamespace(
         op_sum=op_sum, op_min=np.where(n > 0, op_min, 0), op_max=op_max, op_flags=None))
     tr = _trace(cfg, unit, prog, m, out, state, n, status, real_names, int_names, False,

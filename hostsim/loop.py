@@ -32,12 +32,16 @@ LoopBoard = namedtuple("LoopBoard", ["home", "counts_per_rad", "dac_mid", "dac_v
                                      "period_s", "budget_cycles", "clock_hz", "substeps",
                                      "encoder_bits", "dac_offset_lsb", "dac_gain_error",
                                      "irq_entry", "irq_exit", "log_cycles", "log_wrap",
-                                     "log_depth"])
+                                     "log_depth", "irq_first", "irq_clear", "dac1_after",
+                                     "dac2_after", "idle_bra", "idle_start"])
 LoopBoard.__doc__ = ("The board's scales and timing, the plant's RK4 substeps, the encoder "
                      "port's width and the D/A's offset (codes) and gain error; the board "
                      "overheads' clocks (emulator.overheads.loop_overheads: interrupt entry "
                      "and exit, logging per sample, the extra when its buffer wraps, every "
-                     "log_depth samples; 0 when off).")
+                     "log_depth samples; 0 when off), and the EPROM handler's timing: the entry of the "
+                     "first sample (its latches), the timer flag's clear, D/A1's store after "
+                     "the step, D/A2's after D/A1's, the idle loop's BRA.S (0: no interrupt) "
+                     "and the clock start-up reaches it (emulator.overheads.handler_cycles).")
 Outputs = namedtuple("Outputs", ["t", "ticks", "x", "counts", "codes", "cycles", "real_probes",
                                  "int_probes"])
 Outputs.__doc__ = "One row per sample."
@@ -47,7 +51,8 @@ Timing.__doc__ = ("Whose cycles delay the D/A write (loop_kernel OWN, DELAY_OF, 
                   "(DELAY_OF; otherwise the run's own machine and ports, unused).")
 LoopState = namedtuple("LoopState", ["x", "v", "x_prev", "counters"])
 LoopState.__doc__ = ("Plant state, held D/A voltages, the state at the last sample, and "
-                     "(tick, samples, overruns, phase, powered).")
+                     "(tick, samples, overruns, phase, powered, the clock the handler's RTE "
+                   "returned to the idle loop).")
 
 
 def loop_for(fmt, ranges: bool = False, timer=None):
@@ -76,4 +81,4 @@ def new_outputs(n_rows: int, n_real_probes: int, n_int_probes: int, word_dtype,
 
 def new_state(x0, volts0) -> LoopState:
     x = np.array(x0, dtype=np.float64)
-    return LoopState(x, np.array(volts0, dtype=np.float64), x.copy(), np.zeros(5, np.int64))
+    return LoopState(x, np.array(volts0, dtype=np.float64), x.copy(), np.zeros(6, np.int64))

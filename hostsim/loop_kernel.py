@@ -23,6 +23,15 @@ the step, so it delays the D/A write; the data logging and the handler's exit
 (restores, ``RTE``) come after the write, so they keep the processor busy (they count
 towards an overrun and towards the sample's ``cycles``) without moving the write.
 ``DELAY_FIXED`` replaces the whole time from the tick to the write, entry included.
+
+With the interrupt on (``idle_bra`` > 0) the handler is the EPROM's (emulator.handler) and
+the sample is timed as the ISS runs it (hostsim/iss_loop.py, store timing): the interrupt
+is taken at the first ``BRA.S`` boundary of the background loop at or after the tick,
+counted from the clock the previous ``RTE`` returned there (at once if the tick came
+before); D/A1 changes at the end of its store, D/A2 at the end of its own, so the plant's
+interval is integrated in three pieces; the next sample is the tick pending when ``RTE``
+returns (one after the timer's flag was cleared) or the next one.  ``cycles`` is the
+handler's time from the interrupt's acceptance to ``RTE``.
 """
 import math
 
@@ -40,7 +49,7 @@ OK, DIVERGED, FULL = 0, 1, 2      # FULL: the chunk's stop tick or the output ro
 DIVERGENCE_BOUND = 1e6   # |angle| (rad) or |speed| (rad/s) beyond which the plant has diverged
 OWN, DELAY_OF, DELAY_FIXED = 0, 1, 2   # Timing.mode: whose cycles delay the D/A write
 # LoopState.counters
-TICK, N, OVERRUNS, PHASE, POWERED = range(5)
+TICK, N, OVERRUNS, PHASE, POWERED, IDLE = range(6)
 
 
 @njit(cache=True)
@@ -85,15 +94,19 @@ def closed_loop(machine, ports, world, board, out, state, stop_tick, timing):
     period_s, budget_cycles, clock_hz = board.period_s, board.budget_cycles, board.clock_hz
     irq_entry, irq_exit = board.irq_entry, board.irq_exit
     log_cycles, log_wrap, log_depth = board.log_cycles, board.log_wrap, board.log_depth
+    irq_first, irq_clear, idle_bra = board.irq_first, board.irq_clear, board.idle_bra
+    dac1_after, dac2_after = board.dac1_after, board.dac2_after
     o_t, o_ticks, o_x, o_counts, o_codes, o_cycles, o_rp, o_ip = out
     tm, tp, timing_mode = timing.machine, timing.ports, timing.mode
     h = period_s / board.substeps
     c = state.counters
     x, v, x_prev = state.x, state.v, state.x_prev
     v_new = np.zeros(2)
+    v_one = np.zeros(2)
     # the counters live in locals while the loop runs (an array would be reloaded at every
     # use, since the kernel's other stores might alias it) and go back on every exit
     tick, n, overruns, phase, powered = c[TICK], c[N], c[OVERRUNS], c[PHASE], c[POWERED]
+    idle = c[IDLE]
     rows = o_t.shape[0]
     status = OK
     while tick < stop_tick:
@@ -108,6 +121,7 @@ def closed_loop(machine, ports, world, board, out, state, stop_tick, timing):
             o_counts[n, j] = encoder_port(x[j], home[j], counts_per_rad, encoder_bits)
             iv[enc_slot[j]] = o_counts[n, j]
         iv[tick_slot] = tick
+        first = powered == 0
         if timing_mode == DELAY_OF:                        # the other program, same readings
             for j in range(2):
                 tm.iv[tp.enc_slot[j]] = o_counts[n, j]
@@ -140,6 +154,42 @@ def closed_loop(machine, ports, world, board, out, state, stop_tick, timing):
             o_ip[n, i] = iv[int_probe[i]]
         o_t[n] = t_k
         o_ticks[n] = tick
+        if idle_bra > 0:                  # the EPROM's handler, as the ISS runs it
+            tc = tick * budget_cycles
+            if first:
+                idle = board.idle_start
+            taken = idle + (tc - idle + idle_bra - 1) // idle_bra * idle_bra if idle < tc else idle
+            body = delay - irq_entry
+            w1 = taken + (irq_first if first else irq_entry) + body + dac1_after
+            if timing_mode == DELAY_FIXED:
+                w1 = tc + timing.cycles
+            w2 = w1 + dac2_after
+            idle = w2 + after
+            o_cycles[n] = idle - taken
+            cleared = taken + irq_clear
+            nxt = idle // budget_cycles
+            if (cleared // budget_cycles + 1) * budget_cycles > idle:
+                nxt += 1                  # no tick pending at RTE: the next one
+            step = nxt - tick
+            if step > 1:
+                overruns += 1
+            t_next = nxt * period_s
+            t_1 = t_k + (w1 - tc) / clock_hz
+            t_2 = t_k + (w2 - tc) / clock_hz
+            o_x[n, :] = x
+            x_prev[:] = x
+            v_one[0], v_one[1] = v_new[0], v[1]
+            _advance(p, dist, x, v, t_k, min(t_1, t_next), h)
+            _advance(p, dist, x, v_one, t_1, min(t_2, t_next), h)
+            _advance(p, dist, x, v_new, t_2, t_next, h)
+            v[:] = v_new
+            n += 1
+            tick += step
+            if _diverged(x):
+                x[:] = x_prev
+                status = DIVERGED
+                break
+            continue
         o_cycles[n] = irq_entry + cycles + after
         o_x[n, :] = x
         step = next_tick(delay + after, budget_cycles)
@@ -158,4 +208,5 @@ def closed_loop(machine, ports, world, board, out, state, stop_tick, timing):
             status = DIVERGED
             break
     c[TICK], c[N], c[OVERRUNS], c[PHASE], c[POWERED] = tick, n, overruns, phase, powered
+    c[IDLE] = idle
     return status

@@ -138,7 +138,7 @@ def simulate(config: Config | None = None, *, firmware=None, log_ranges: bool = 
                             np.int64(board.budget_cycles), float(board.clock_hz),
                             np.int64(substeps), np.int64(board.encoder_bits),
                             float(board.dac_offset_lsb), float(board.dac_gain_error),
-                            *overheads.loop_overheads(board))
+                            *overheads.loop_overheads(board, prog))
     n_ticks = cfg.n_samples()
     x0 = [home[0] + sc.initial_offset[0], home[1] + sc.initial_offset[1], 0.0, 0.0]
     if cfg.drive.electrics:
@@ -172,7 +172,7 @@ def simulate(config: Config | None = None, *, firmware=None, log_ranges: bool = 
     tr.meta["delay_of"] = timer[0].name if timer[1] is not None else None
     tr.meta["delay_s"] = None if delay_s is None else float(delay_s)
     tr.meta["world"] = world_meta
-    tr.meta["overheads"] = {**overheads.step_overhead(board, n), "assumed": overheads.describe(board)}
+    tr.meta["overheads"] = {**overheads.step_overhead(board, n, prog), "assumed": overheads.describe(board)}
     return tr
 
 

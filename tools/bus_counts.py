@@ -128,7 +128,9 @@ def log_run(n: int, wrap: bool, wait_states: int = 0):
 
 
 def overheads() -> dict:
-    """Interrupt entry and exit (Table 8-14 and the handler's texts) and the logging pieces."""
+    """Interrupt entry and exit (Table 8-14 and the handler's texts), the pieces of the
+    EPROM's handler (emulator.handler) and the logging pieces."""
+    from emulator import handler
     from emulator import overheads as O
     from emulator.iss import timing
     out = {"exception": {"text": "interrupt exception processing (Table 8-14)",
@@ -143,6 +145,7 @@ def overheads() -> dict:
     out["log_value"] = piece(runs[1, False], head)
     out["log_nowrap"] = {"clocks": 0, "bus": 0}
     out["log_wrap"] = piece(runs[0, True], head)
+    out["handler"] = handler.measure()
     return out
 
 

@@ -28,6 +28,7 @@ import dataclasses
 import tempfile
 from pathlib import Path
 
+from emulator import handler as H
 from emulator.errors import ConfigError
 
 from . import memory_map as M
@@ -80,17 +81,6 @@ class RomImage:
                        header="smc68k firmware")
 
 
-def _latch_lines(program, int_label) -> list[str]:
-    """The power-up latches: state slot = input slot (sign-extended from ``bits``)."""
-    out = []
-    for dst, (src, bits) in program.latches.items():
-        out.append(f"move.l {int_label(src)},d0")
-        if bits:
-            out += [f"moveq #{32 - bits},d1", "lsl.l d1,d0", "asr.l d1,d0"]
-        out.append(f"move.l d0,{int_label(dst)}")
-    return out
-
-
 def rom_source(program, profile, board) -> str:
     """``rom.s``: vectors, start-up, the timer handler and the fault stubs (GNU as)."""
     from emulator import overheads
@@ -128,26 +118,27 @@ def rom_source(program, profile, board) -> str:
               "3:\tcmpa.l a2,a1", "\tbcc.s 4f", "\tclr.l (a1)+", "\tbra.s 3b",
               f"4:\tmove.l #{period},timer_tpr\t| the sample period in clocks",
               "\tmove.b #1,timer_tcr\t| start the timer: the first tick one period on",
-              "\tmove.w #0x2000,sr\t| supervisor, interrupts enabled",
-              "rom_idle:", "\tbra.s rom_idle", "",
+              f"\t{H.STARTUP_TAIL}\t| supervisor, interrupts enabled",
+              "rom_idle:", f"\t{H.IDLE}", "",
               "rom_timer_isr:"]
     lines += ["\t" + s for s in split_statement(overheads.ISR_ENTRY)]
     if profile.structured:
-        lines += ["\tmove.l a5,-(sp)", "\tlea step_slots_end,a5\t| the globals' base"]
+        lines += ["\t" + s for s in H.A5_SAVE]
     for name, port in (("encoder1", "enc1"), ("encoder2", "enc2")):
         if name in ins:
-            lines += ["\tmoveq #0,d0", f"\tmove.w {port},d0", f"\tmove.l d0,{int_label(ins[name])}"]
+            lines += ["\t" + s for s in H.encoder_read(port, int_label(ins[name]))]
     if "tick" in ins:
-        lines += [f"\tmove.l timer_tcnt,{int_label(ins['tick'])}"]
+        lines += ["\t" + s for s in H.tick_read(int_label(ins["tick"]))]
     if program.latches:
-        lines += ["\ttst.b rom_powered", "\tbne.s 5f"]
-        lines += ["\t" + s for s in _latch_lines(program, int_label)]
-        lines += ["\tst rom_powered", "5:"]
-    lines += ["\tjsr step"]
+        lines += ["\t" + s for s in H.LATCH_TEST]
+        for dst, (src, bits) in program.latches.items():
+            lines += ["\t" + s for s in H.latch_lines(int_label(src), int_label(dst), bits)]
+        lines += [("\t" if s[-1] != ":" else "") + s for s in H.LATCH_DONE]
+    lines += ["\t" + H.CALL]
     for name, port in (("dac1", "dac1"), ("dac2", "dac2")):
-        lines.append(f"\tmove.w {int_label(program.outputs[name])}+2,{port}")
+        lines += ["\t" + s for s in H.dac_store(int_label(program.outputs[name]), port)]
     if profile.structured:
-        lines += ["\tmove.l (sp)+,a5"]
+        lines += ["\t" + s for s in H.A5_RESTORE]
     lines += ["\t" + s for s in split_statement(overheads.ISR_EXIT)]
     lines += ["", "rom_fault:\t| d0: the vector; motors to 0 V, the vector on the LED, stop",
               "\tmove.w #0x2700,sr", f"\tmove.w #{mid},dac1", f"\tmove.w #{mid},dac2",
