@@ -12,9 +12,10 @@ is the tick the board's timer raises next.
 ``dac_timing="step-end"`` applies the emulator's law instead: both codes at the end of the
 step body (t_k + body clocks / f_clk) and the next sample ``next_tick(body)`` ticks on; with
 it the ISS run and the emulator's are the same computation in the same loop, so they can
-be compared bit for bit.  The difference between the two laws (the interrupt entry, the
-handler's port reads and writes, the JSR/RTS of the step, the background loop's phase)
-is what the emulator does not charge; ``trace.meta["iss"]`` gives it per sample.
+be compared bit for bit.  The emulator's loop with the interrupt on (``--interrupt on``)
+times the EPROM's handler itself (emulator.handler: the interrupt entry, the port reads,
+JSR/RTS, each D/A store at its own clock, the background loop's phase): its run equals
+the ``"store"`` run bit for bit; ``trace.meta["iss"]`` gives the clocks per sample.
 """
 from __future__ import annotations
 
@@ -44,8 +45,10 @@ def simulate_iss(config=None, *, dac_timing: str = "store", progress=None, **sce
 
     ``dac_timing``: ``"store"`` (each D/A register changes at the clock of its store) or
     ``"step-end"`` (the emulator's law, for comparison).  ``trace.meta["iss"]`` holds per
-    sample the interrupt's clock, the step's start, the D/A stores' clocks (from the tick)
-    and the wall time.
+    sample the interrupt's clock, the step's start and body, the D/A stores' clocks (from
+    the tick) and the wall time.  A sample's ``cycles``: the step body's (``"step-end"``)
+    or the handler's from the interrupt's acceptance to ``RTE`` (``"store"``, as the
+    emulator's loop with the interrupt on).
     """
     from emulator.rom import build_rom
     from emulator.rom.board import RomBoard
@@ -84,7 +87,7 @@ def simulate_iss(config=None, *, dac_timing: str = "store", progress=None, **sce
     n_ops = prog.n_ops
     op_sum, op_min = np.zeros(n_ops, np.int64), np.full(n_ops, np.iinfo(np.int64).max)
     op_max = np.zeros(n_ops, np.int64)
-    log = {"taken": [], "step_start": [], "dac": [], "end": []}
+    log = {"taken": [], "step_start": [], "body": [], "dac": [], "end": []}
     tick, n, overruns, phase, status = 0, 0, 0, 0, loop.OK
     while tick < n_ticks:
         while phase + 1 < len(phase_tick) and phase_tick[phase + 1] <= tick:
@@ -123,6 +126,7 @@ def simulate_iss(config=None, *, dac_timing: str = "store", progress=None, **sce
         np.maximum(op_max, r.op, out=op_max)
         log["taken"].append(r.taken - tick * P)
         log["step_start"].append(r.step_start - tick * P)
+        log["body"].append(body)
         log["dac"].append([c - tick * P for c, _, _ in r.dac])
         log["end"].append(r.end - tick * P)
         if nxt - tick > 1:
@@ -159,6 +163,7 @@ def simulate_iss(config=None, *, dac_timing: str = "store", progress=None, **sce
                       "rom_intact": iss.rom_intact(),
                       "taken": np.array(log["taken"], np.int64),
                       "step_start": np.array(log["step_start"], np.int64),
+                      "body": np.array(log["body"], np.int64),
                       "dac_stores": np.array(log["dac"], np.int64),
                       "end": np.array(log["end"], np.int64)}
     return tr

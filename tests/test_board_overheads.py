@@ -92,7 +92,16 @@ def _board(**kw):
     return Config(board=BoardConfig(**kw))
 
 
-def test_the_interrupt_entry_delays_the_write_and_the_exit_and_logging_do_not():
+def _program(cfg):
+    from emulator import formats
+    from emulator.costs import profiles
+    from hostsim.simulate import program_for
+    unit = formats.get(cfg.scenario.arith)
+    return profiles.attach(program_for(cfg.firmware, cfg.board, unit.capabilities),
+                           cfg.scenario.code_profile)
+
+
+def test_the_handler_delays_the_writes_and_the_exit_and_logging_do_not():
     from dataclasses import replace
 
     from emulator import overheads
@@ -100,23 +109,32 @@ def test_the_interrupt_entry_delays_the_write_and_the_exit_and_logging_do_not():
     base = simulate(duration_s=0.1)
     cfg = _board(interrupt=True, logging=6)
     run = simulate(cfg, duration_s=0.1)
-    entry, leave, log, wrap, depth = (int(v) for v in overheads.loop_overheads(cfg.board))
-    assert entry == 44 + 60 and leave == 64 and depth == overheads.LOG_BYTES // 24
+    h = overheads.handler_cycles(cfg.board, _program(cfg))
+    entry, leave, log, wrap, depth, first, *_ = (
+        int(v) for v in overheads.loop_overheads(cfg.board, _program(cfg)))
+    # Table 8-14's entry and ISR_ENTRY up to the flag's clear; the ports, JSR after it
+    assert h["clear"] == 44 + 60 and h["exit"] == leave == 64
+    assert h["pre"] == entry > h["clear"] and first == h["pre_first"] > entry
+    assert depth == overheads.LOG_BYTES // 24
     # the first step reads the same ports: its cycles are the step's plus every overhead
-    assert run.cycles[0] == base.cycles[0] + entry + leave + log
-    # a run delayed by the entry alone has the D/A write at the same instant, so the plant
-    # (hence the next readings) matches: the exit and the logging do not move the write
+    assert run.cycles[0] == base.cycles[0] + first + h["dac1"] + h["dac2"] + leave + log
+    # the first D/A1 store: the interrupt at the idle loop's first BRA.S boundary after
+    # tick 0, the handler's prologue, the step, RTS and the store.  A run with its write
+    # fixed there has the plant (hence the next readings) of the handler's run: logging
+    # and exit do not move the writes
+    taken = h["idle_start"] + -(h["idle_start"] // h["idle"]) * h["idle"]
+    d1 = (taken + first + base.cycles[0] + h["dac1"]) / cfg.board.clock_hz
     only_entry = simulate(replace(cfg, board=replace(cfg.board, logging=0)), duration_s=0.1,
-                          delay_s=(base.cycles[0] + entry) / cfg.board.clock_hz)
-    fixed = simulate(cfg, duration_s=0.1, delay_s=(base.cycles[0] + entry) / cfg.board.clock_hz)
+                          delay_s=d1)
+    fixed = simulate(cfg, duration_s=0.1, delay_s=d1)
     assert np.array_equal(only_entry.counts, fixed.counts)
     assert np.array_equal(run.counts[:2], fixed.counts[:2])
 
 
 def test_the_log_buffer_wraps_once_per_depth():
     from emulator import overheads
-    board = _board(logging=6).board
-    per = overheads.sample_overheads(board, 3 * overheads.LOG_BYTES // 24)
+    cfg = _board(logging=6)
+    per = overheads.sample_overheads(cfg.board, 3 * overheads.LOG_BYTES // 24, _program(cfg))
     depth = overheads.LOG_BYTES // 24
     assert per[depth - 1] - per[0] == overheads.logging_cycles(6, 0, True) - overheads.logging_cycles(6)
     assert (np.flatnonzero(per != per[0]) == np.arange(depth - 1, 3 * depth, depth)).all()

@@ -169,8 +169,68 @@ def test_dac_stores_land_after_the_step_by_the_handlers_constant_clocks():
     pro = m["step_start"][1:] - m["taken"][1:]
     assert (pro == pro[0]).all() and pro[0] > timing.INTERRUPT.clocks
     assert m["step_start"][0] - m["taken"][0] > pro[0]
-    after = m["dac_stores"] - (m["step_start"] + i.cycles)[:, None]
+    after = m["dac_stores"] - (m["step_start"] + m["body"])[:, None]
     assert (after == after[0]).all() and 0 < after[0, 0] < after[0, 1]
+
+
+def _with_interrupt(cfg):
+    return replace(cfg, board=replace(cfg.board, interrupt=True))
+
+
+@needs_iss
+@pytest.mark.parametrize("payload_kg", [2.0, 0.0])
+def test_emulator_with_the_interrupt_is_the_iss_run_at_the_store_clocks(payload_kg):
+    """The paper's 4-s run, FFP: the emulator's loop timing the EPROM's handler (--interrupt
+    on) and the EPROM on the ISS with each D/A register changing at its store: the same
+    codes, cycles, trace, bit for bit."""
+    from hostsim.iss_loop import simulate_iss
+    from hostsim.simulate import simulate
+    cfg = _with_interrupt(_config(payload_kg=payload_kg))
+    i = simulate_iss(cfg, dac_timing="store")
+    _same(simulate(cfg), i)
+    # not the step-end law's run: the handler's clocks move the writes
+    assert not np.array_equal(i.counts, simulate_iss(cfg, dac_timing="step-end").counts)
+
+
+@needs_iss
+def test_emulator_with_the_interrupt_is_the_iss_run_pascal_profile():
+    from hostsim.iss_loop import simulate_iss
+    from hostsim.simulate import simulate
+    cfg = _with_interrupt(_config(code="pascal", duration_s=0.5))
+    _same(simulate(cfg), simulate_iss(cfg, dac_timing="store"))
+
+
+@needs_iss
+def test_emulators_handler_clocks_are_the_iss_clocks_per_sample():
+    """emulator.overheads.handler_cycles against the ISS's clocks: prologue (later samples
+    and the first), each store after the step, RTE after D/A2, the idle loop's phase."""
+    from emulator import overheads
+    from hostsim.iss_loop import simulate_iss
+    cfg = _with_interrupt(_config(duration_s=0.3))
+    i = simulate_iss(cfg, dac_timing="store")
+    m = i.meta["iss"]
+    rom = _rom()
+    h = overheads.handler_cycles(cfg.board, rom.step.program)
+    pro = m["step_start"] - m["taken"]
+    assert pro[0] == h["pre_first"] and (pro[1:] == h["pre"]).all()
+    stores = m["dac_stores"] - (m["step_start"] + m["body"])[:, None]
+    assert (stores[:, 0] == h["dac1"]).all() and (stores[:, 1] == h["dac1"] + h["dac2"]).all()
+    assert (m["end"] - m["dac_stores"][:, 1] == h["exit"]).all()
+    assert (i.cycles == m["end"] - m["taken"]).all()
+    first = -(-(0 - h["idle_start"]) // h["idle"]) * h["idle"] + h["idle_start"]
+    assert m["taken"][0] == first
+
+
+@needs_toolchain
+def test_stored_handler_prices_are_the_timing_models():
+    """bus_counts.json's handler pieces (python3 -m tools.bus_counts) are what the timing
+    model gives their texts today, and the texts are the EPROM's (emulator.handler)."""
+    from emulator import handler
+    from emulator.costs import bus_counts
+    assert bus_counts.load()["overheads"]["handler"] == handler.measure()
+    src = _rom().sources["rom.s"]
+    for line in (handler.IDLE, handler.STARTUP_TAIL, handler.CALL, *handler.LATCH_TEST):
+        assert f"\t{line}" in src
 
 
 @needs_iss

@@ -8,11 +8,13 @@ are those of ``smc68k run``.
 
 ``--compare``: also run the options' experiment (``--duration``, default the paper's 4 s)
 on both engines, the emulator's and the image on the ISS (hostsim.iss_loop) under both
-D/A timings, and print what differs (D/A codes, cycles, trace) and each engine's wall time
-per simulated second, measured in this one run (the emulator's after a warm-up run, so
-without its compilation).  Exit 0 on success (with ``--compare``: when the ISS under the
-emulator's D/A law equals the emulator's run), 1 when it does not, 2 on a bad option or a
-missing cross toolchain.
+D/A timings: the ISS under the emulator's D/A law (``step-end``) against the emulator's
+run without the interrupt, the ISS at the store clocks against the emulator's run with the
+interrupt on (``--interrupt on``: the loop times the EPROM's handler, emulator.handler);
+print what differs (D/A codes, cycles, trace) and each engine's wall time per simulated
+second, measured in this one run (the emulator's after a warm-up run, so without its
+compilation).  Exit 0 on success (with ``--compare``: when both ISS runs equal their
+emulator runs), 1 when they do not, 2 on a bad option or a missing cross toolchain.
 """
 from __future__ import annotations
 
@@ -81,7 +83,7 @@ def main(argv=None) -> int:
     if args.compare:
         table, data["compare"] = compare(cfg)
         tables.append(table)
-        status = 0 if data["compare"]["step-end"]["identical"] else 1
+        status = 0 if all(data["compare"][m]["identical"] for m in ("step-end", "store")) else 1
     print(Report(title, data, tables, notes).render(args.format))
     return status
 
@@ -105,24 +107,28 @@ def _differences(e, i) -> dict:
 
 def compare(cfg):
     """``(Table, data)``: the emulator's run of ``cfg`` against the ISS engine's, under the
-    emulator's D/A law and at the store clocks; wall times measured here."""
+    emulator's D/A law (the emulator without the interrupt) and at the store clocks (the
+    emulator with it); wall times measured here."""
     import time
+    from dataclasses import replace
 
     from hostsim.iss_loop import simulate_iss
     from hostsim.simulate import simulate
     from tools.report import Table
 
-    simulate(cfg)                                   # warm-up: the loop's compilation
+    cfg_of = {mode: replace(cfg, board=replace(cfg.board, interrupt=mode == "store"))
+              for mode in ("step-end", "store")}
+    simulate(cfg_of["store"])                       # warm-up: the loop's compilation
     t0 = time.perf_counter()
-    e = simulate(cfg)
-    emulator_s = time.perf_counter() - t0
+    e = {mode: simulate(c) for mode, c in cfg_of.items()}
+    emulator_s = (time.perf_counter() - t0) / 2
     sim_s = cfg.n_samples() * cfg.board.period_s
     out = {"simulated_s": sim_s, "emulator_wall_s": emulator_s}
     for mode in ("step-end", "store"):
-        i = simulate_iss(cfg, dac_timing=mode)
-        out[mode] = _differences(e, i)
+        i = simulate_iss(cfg_of[mode], dac_timing=mode)
+        out[mode] = _differences(e[mode], i)
         m = i.meta["iss"]
-        lat = m["dac_stores"] - i.cycles[:, None]
+        lat = m["dac_stores"] - m["body"][:, None]
         out[mode]["store_minus_body_clocks"] = [[int(lat[1:, j].min()), int(lat[1:, j].max())]
                                                 for j in range(2)] if len(lat) > 1 else []
     iss_s = out["store"]["wall_s"]
@@ -133,15 +139,17 @@ def compare(cfg):
         d = out[mode]
         lat = d["store_minus_body_clocks"]
         rows.append([f"ISS, D/A {'at the step end (the emulator law)' if mode == 'step-end' else 'at its store'}",
+                     "interrupt off" if mode == "step-end" else "--interrupt on",
                      "yes" if d["identical"] else "no", d["code_mismatches"],
                      d["cycle_mismatches"], f"{d['max_abs_dq_rad']:.3g}",
                      " / ".join(f"{a}..{b}" for a, b in lat), f"{d['wall_s'] / sim_s:.3f}"])
-    rows.append(["emulator (default engine)", "-", "-", "-", "-", "0 / 0",
+    rows.append(["emulator (default engine)", "-", "-", "-", "-", "-", "-",
                  f"{emulator_s / sim_s:.5f}"])
     title = (f"the image on the ISS vs the emulator, {sim_s:g} s simulated "
-             f"({len(e.t)} samples): ISS {out['wall_per_simulated_s']['ratio']:.0f}x the "
+             f"({len(e['store'].t)} samples): ISS {out['wall_per_simulated_s']['ratio']:.0f}x the "
              f"emulator's wall time")
-    return Table(title, ["engine", "trace identical", "code mismatches", "cycle mismatches",
+    return Table(title, ["engine", "against the emulator's run", "trace identical",
+                         "code mismatches", "cycle mismatches",
                          "max |dq| (rad)", "D/A1 / D/A2 after tick - body (clocks)",
                          "wall s per simulated s"], rows), out
 

@@ -239,7 +239,7 @@ def compare(program: Program, fmt, exe: dict, iss: dict, trace=None, strict=Fals
     code_bad = int((iss_codes != exe_codes).sum())
     rerun_bad = 0
     if trace is not None:       # the executor re-run here must be the closed loop's
-        loop_cycles = trace.cycles[:n] - _overheads_of(trace, n)
+        loop_cycles = trace.cycles[:n] - _overheads_of(trace, n, program)
         rerun_bad = int((exe_codes != trace.codes[:n]).sum() + (exe["total"] != loop_cycles).sum())
 
     op_bad = exe["op_cycles"] != iss["op_cycles"]
@@ -295,16 +295,17 @@ def compare(program: Program, fmt, exe: dict, iss: dict, trace=None, strict=Fals
     return result
 
 
-def _overheads_of(trace, n: int) -> np.ndarray:
+def _overheads_of(trace, n: int, program) -> np.ndarray:
     """The board overheads the closed loop added to each of ``trace``'s first ``n``
-    samples' cycles (the interrupt entry and exit, the logging: not in the compiled step)."""
+    samples' cycles (the interrupt's handler around ``program``'s step, the logging: not
+    in the compiled step)."""
     from emulator import overheads
     from emulator.peripherals import BoardConfig
     b = trace.meta.get("board") or {}
     board = BoardConfig(interrupt=bool(b.get("interrupt", False)),
                         logging=int(b.get("logging", 0)),
                         wait_states=int(b.get("wait_states", 0)))
-    return overheads.sample_overheads(board, n)
+    return overheads.sample_overheads(board, n, program)
 
 
 def _ok(r: dict) -> bool:
