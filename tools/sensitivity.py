@@ -100,8 +100,10 @@ def report(rows: list[dict]) -> Report:
              f"the worst case (the highest sample rate with no clock change); fits from: the "
              f"worst case over the period (the slowest clock at which it fits "
              f"{period * 1e3:g} ms, the memory's wait states the same).",
-             f"interrupt: exception entry 44(5/3), MOVEM.L of the registers the step uses, "
-             f"RTE; logging: {len(LOG_PROBES)} values ({', '.join(LOG_PROBES)}) to a RAM ring "
+             f"interrupt: the EPROM's timer handler (emulator.handler): exception entry "
+             f"44(5/3), MOVEM.L of the registers the step uses, the port reads, the first "
+             f"sample's latches, JSR/RTS, the D/A stores, RTE, and the worst wait for the "
+             f"idle loop's BRA.S; logging: {len(LOG_PROBES)} values ({', '.join(LOG_PROBES)}) to a RAM ring "
              f"buffer per sample (emulator.overheads).",
              "FFP: exact per run; its worst case with wait states bounds a routine's bus "
              "cycles by its worst-case clocks / 4 (sound, not the exact worst path); ieee32: "
