@@ -44,6 +44,7 @@ def encoder_read(port: str, slot: str) -> list[str]:
 
 
 def tick_read(slot: str) -> list[str]:
+    """The timer's tick count into the tick slot."""
     return [f"move.l timer_tcnt,{slot}"]
 
 

@@ -6,7 +6,8 @@ routine; in each code profile, and the pascal step's frame), runs each on the
 instruction-level 68000 and writes their bus read + write cycles (the stub's final
 ``RTS``, 16(4/0), and for a call the routine's own cycles taken off) to
 ``emulator/costs/bus_counts.json``; and the bus cycles of each fixed-point instruction
-form (its clocks at one wait state less at none).
+form (its clocks at one wait state less at none); and the clocks and bus cycles of the board
+overheads' texts, the EPROM timer handler's pieces among them (emulator.handler).
 """
 from __future__ import annotations
 
