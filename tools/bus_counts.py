@@ -6,7 +6,8 @@ routine; in each code profile, and the pascal step's frame), runs each on the
 instruction-level 68000 and writes their bus read + write cycles (the stub's final
 ``RTS``, 16(4/0), and for a call the routine's own cycles taken off) to
 ``emulator/costs/bus_counts.json``; and the bus cycles of each fixed-point instruction
-form (its clocks at one wait state less at none).
+form (its clocks at one wait state less at none); and the clocks and bus cycles of the board
+overheads' texts, the EPROM timer handler's pieces among them (emulator.handler).
 """
 from __future__ import annotations
 
@@ -128,7 +129,9 @@ def log_run(n: int, wrap: bool, wait_states: int = 0):
 
 
 def overheads() -> dict:
-    """Interrupt entry and exit (Table 8-14 and the handler's texts) and the logging pieces."""
+    """Interrupt entry and exit (Table 8-14 and the handler's texts), the pieces of the
+    EPROM's handler (emulator.handler) and the logging pieces."""
+    from emulator import handler
     from emulator import overheads as O
     from emulator.iss import timing
     out = {"exception": {"text": "interrupt exception processing (Table 8-14)",
@@ -143,6 +146,7 @@ def overheads() -> dict:
     out["log_value"] = piece(runs[1, False], head)
     out["log_nowrap"] = {"clocks": 0, "bus": 0}
     out["log_wrap"] = piece(runs[0, True], head)
+    out["handler"] = handler.measure()
     return out
 
 
