@@ -3,7 +3,7 @@
 One source for both engines: emulator/rom/build.py writes these texts into ``rom.s``, and
 the emulator's loop (emulator.overheads, hostsim/loop_kernel.py) times each D/A write by
 their clocks, which ``python3 -m tools.bus_counts`` prices with the timing model
-(emulator.iss.timing, :func:`price`) into ``emulator/costs/bus_counts.json``.
+(emulator.iss.timing, :func:`tools.bus_counts.price`) into ``emulator/costs/bus_counts.json``.
 
 The handler, after the interrupt's exception processing (Table 8-14, 44(5/3)):
 
@@ -27,7 +27,7 @@ from __future__ import annotations
 
 __all__ = ["IDLE", "STARTUP_TAIL", "CALL", "RETURN", "A5_SAVE", "A5_RESTORE", "latch_lines",
            "encoder_read", "tick_read", "dac_store", "LATCH_TEST", "LATCH_DONE", "PIECES",
-           "price", "measure"]
+           "SIGN_BITS"]
 
 IDLE = "bra.s rom_idle"
 STARTUP_TAIL = "move.w #0x2000,sr"          # supervisor, interrupts enabled
@@ -77,50 +77,3 @@ PIECES = {
     "startup_tail": ([STARTUP_TAIL], None),
 }
 SIGN_BITS = range(1, 32)                 # latch_sign_<bits>: the shifts' clocks depend on D1
-
-
-class _State:
-    """timing.State for a piece's dynamic instructions: the Z flag and D1 given."""
-
-    def __init__(self, z: int, d1: int):
-        self._z, self._d1 = z, d1
-
-    def reg(self, n):
-        return self._d1 if n == 1 else 0
-
-    def sr(self):
-        return 0x2700 | (4 if self._z else 0)
-
-
-def price(lines, z: int = 0, d1: int = 0) -> dict:
-    """Clocks and bus cycles of ``lines`` run once from the first, by the timing model
-    (needs the cross assembler), with the Z flag ``z`` and D1 ``d1`` before them; a taken
-    branch ends the run (the pieces branch to their end)."""
-    from emulator.iss import timing, toolchain
-    from emulator.rom import memory_map as M
-
-    equs = "".join(f"\t.equ {n},{a:#x}\n" for n, a in (
-        ("enc1", M.ENC[0]), ("dac1", M.DAC[0]), ("timer_tcnt", M.TCNT)))
-    src = (equs + "\t.text\n\t.globl t, step\nt:\n" + "".join(f"\t{ln}\n" for ln in lines)
-           + "\t.globl t_end\nt_end:\n\tnop\nstep:\trts\n\t.data\n\t.balign 4\n"
-           + "slot_a:\t.long 0\nslot_b:\t.long 0\nrom_powered:\t.long 0\n"
-           + "step_slots_end:\t.long 0\n")
-    img = toolchain.assemble([("t.s", src)])
-    read16 = lambda a: int.from_bytes(img.data[a - img.base:a - img.base + 2], "big")  # noqa: E731
-    state = _State(z, d1)
-    pc, end, clocks, bus = img.address("t"), img.address("t_end"), 0, 0
-    while pc < end:
-        t = timing.decode(read16, pc)
-        clocks += t.clocks(state)
-        bus += sum(t.bus(state))
-        # the pieces' one conditional branch is BNE: taken on Z clear, to the piece's end
-        pc = end if t.name.startswith("BNE") and not z else pc + t.length
-    return {"text": "; ".join(lines), "clocks": clocks, "bus": bus}
-
-
-def measure() -> dict:
-    """Every piece's price (tools.bus_counts stores them under ``overheads``)."""
-    out = {name: price(lines, *(flags or (0, 0))) for name, (lines, flags) in PIECES.items()}
-    for bits in SIGN_BITS:
-        out[f"latch_sign_{bits}"] = price(latch_lines("slot_a", "slot_b", bits), 0, 32 - bits)
-    return out

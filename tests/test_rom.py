@@ -227,7 +227,8 @@ def test_stored_handler_prices_are_the_timing_models():
     model gives their texts today, and the texts are the EPROM's (emulator.handler)."""
     from emulator import handler
     from emulator.costs import bus_counts
-    assert bus_counts.load()["overheads"]["handler"] == handler.measure()
+    from tools.bus_counts import measure_handler
+    assert bus_counts.load()["overheads"]["handler"] == measure_handler()
     src = _rom().sources["rom.s"]
     for line in (handler.IDLE, handler.STARTUP_TAIL, handler.CALL, *handler.LATCH_TEST):
         assert f"\t{line}" in src

@@ -15,7 +15,7 @@ import datetime
 import json
 import sys
 
-__all__ = ["measure", "main"]
+__all__ = ["measure", "measure_handler", "price", "main"]
 
 _RTS_BUS = 4
 
@@ -131,7 +131,6 @@ def log_run(n: int, wrap: bool, wait_states: int = 0):
 def overheads() -> dict:
     """Interrupt entry and exit (Table 8-14 and the handler's texts), the pieces of the
     EPROM's handler (emulator.handler) and the logging pieces."""
-    from emulator import handler
     from emulator import overheads as O
     from emulator.iss import timing
     out = {"exception": {"text": "interrupt exception processing (Table 8-14)",
@@ -146,7 +145,56 @@ def overheads() -> dict:
     out["log_value"] = piece(runs[1, False], head)
     out["log_nowrap"] = {"clocks": 0, "bus": 0}
     out["log_wrap"] = piece(runs[0, True], head)
-    out["handler"] = handler.measure()
+    out["handler"] = measure_handler()
+    return out
+
+
+class _State:
+    """timing.State for a piece's dynamic instructions: the Z flag and D1 given."""
+
+    def __init__(self, z: int, d1: int):
+        self._z, self._d1 = z, d1
+
+    def reg(self, n):
+        return self._d1 if n == 1 else 0
+
+    def sr(self):
+        return 0x2700 | (4 if self._z else 0)
+
+
+def price(lines, z: int = 0, d1: int = 0) -> dict:
+    """Clocks and bus cycles of ``lines`` run once from the first, by the timing model
+    (needs the cross assembler), with the Z flag ``z`` and D1 ``d1`` before them; a taken
+    branch ends the run (the pieces branch to their end)."""
+    from emulator.iss import timing, toolchain
+    from emulator.rom import memory_map as M
+
+    equs = "".join(f"\t.equ {n},{a:#x}\n" for n, a in (
+        ("enc1", M.ENC[0]), ("dac1", M.DAC[0]), ("timer_tcnt", M.TCNT)))
+    src = (equs + "\t.text\n\t.globl t, step\nt:\n" + "".join(f"\t{ln}\n" for ln in lines)
+           + "\t.globl t_end\nt_end:\n\tnop\nstep:\trts\n\t.data\n\t.balign 4\n"
+           + "slot_a:\t.long 0\nslot_b:\t.long 0\nrom_powered:\t.long 0\n"
+           + "step_slots_end:\t.long 0\n")
+    img = toolchain.assemble([("t.s", src)])
+    read16 = lambda a: int.from_bytes(img.data[a - img.base:a - img.base + 2], "big")  # noqa: E731
+    state = _State(z, d1)
+    pc, end, clocks, bus = img.address("t"), img.address("t_end"), 0, 0
+    while pc < end:
+        t = timing.decode(read16, pc)
+        clocks += t.clocks(state)
+        bus += sum(t.bus(state))
+        # the pieces' one conditional branch is BNE: taken on Z clear, to the piece's end
+        pc = end if t.name.startswith("BNE") and not z else pc + t.length
+    return {"text": "; ".join(lines), "clocks": clocks, "bus": bus}
+
+
+def measure_handler() -> dict:
+    """Every piece of the EPROM's handler (emulator.handler) priced (stored under
+    ``overheads.handler``)."""
+    from emulator.handler import PIECES, SIGN_BITS, latch_lines
+    out = {name: price(lines, *(flags or (0, 0))) for name, (lines, flags) in PIECES.items()}
+    for bits in SIGN_BITS:
+        out[f"latch_sign_{bits}"] = price(latch_lines("slot_a", "slot_b", bits), 0, 32 - bits)
     return out
 
 
