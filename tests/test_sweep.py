@@ -1,6 +1,7 @@
 """smc68k sweep: SPEC validation, failed runs as rows, and an interrupted sweep resumed on a
 local Dask cluster of 2 worker processes equal to an uninterrupted one."""
 import json
+import sys
 import math
 
 import pytest
@@ -158,3 +159,15 @@ def test_report_draws_a_plot_per_factor(tmp_path, scheduler):
     meta = json.loads((tmp_path / "s" / "sweep.json").read_text())
     assert meta["scales"]["board.counts_per_turn"] == "log"
     assert any(line.startswith("board.dac_bits") for line in lines)
+
+
+@pytest.mark.parametrize("module", ["pyarrow", "distributed"])
+def test_without_the_sweep_extra_the_commands_name_it(tmp_path, capsys, monkeypatch, module):
+    """No traceback when Dask or pyarrow is missing: one line naming the extra, exit 2."""
+    spec = tmp_path / "s.toml"
+    spec.write_text('[sweep]\nname = "x"\n[[grid]]\nboard.dac_bits = [8, 12]\n')
+    monkeypatch.setitem(sys.modules, module, None)
+    if module == "pyarrow":
+        monkeypatch.setitem(sys.modules, "pyarrow.parquet", None)
+    _one_line_error(capsys, ["sweep", str(spec), "--out", str(tmp_path / "out")],
+                    "pip install -e '.[sweep]'")

@@ -108,6 +108,13 @@ def run_sweep(spec, out_dir, *, scheduler=None, workers: int = 2, resume: bool =
     if stop_after_parts is not None:
         integer_within("stop_after_parts", stop_after_parts, 1, 10**9)
     base = Config() if base is None else base
+    tables.arrow()                    # the sweep extra: pyarrow for the table, Dask for the runs
+    try:
+        from distributed import as_completed
+        from tools.sweep_cluster import WarmUp, client_for
+    except ImportError as exc:
+        raise ConfigError("sweep", "run with the sweep extra installed: pip install -e '.[sweep]'",
+                          str(exc)) from None
     done = _prepare_dir(out_dir, study, resume)
     todo = [(k, s) for k, s in zip(study.keys, study.runs) if k not in done]
     result = {"runs": len(study.runs), "done_before": len(study.runs) - len(todo), "ran": 0,
@@ -115,12 +122,6 @@ def run_sweep(spec, out_dir, *, scheduler=None, workers: int = 2, resume: bool =
               "batch": batch, "stopped": 0}
     if not todo:
         return result
-    try:
-        from tools.sweep_cluster import WarmUp, client_for
-        from distributed import as_completed
-    except ImportError as exc:
-        raise ConfigError("sweep", "run with Dask installed: pip install -e '.[sweep]'",
-                          str(exc)) from None
     sch = tables.schema(study)
     t0 = time.perf_counter()
     with client_for(scheduler, workers) as client:

@@ -14,15 +14,26 @@ import os
 from emulator.errors import ConfigError
 from tools.sweep_run import METRICS
 
-__all__ = ["schema", "rows_table", "write_part", "read_table", "done_keys", "next_part",
+__all__ = ["arrow", "schema", "rows_table", "write_part", "read_table", "done_keys", "next_part",
            "write_meta", "read_meta", "META", "PART_GLOB"]
 
 META = "sweep.json"
 PART_GLOB = "part-*.parquet"
 
 
+def arrow():
+    """``(pyarrow, pyarrow.parquet)``, or a ConfigError naming the extra that brings them."""
+    try:
+        import pyarrow as pa
+        import pyarrow.parquet as pq
+    except ImportError as exc:
+        raise ConfigError("sweep", "run with the sweep extra installed: pip install -e "
+                                   "'.[sweep]'", str(exc)) from None
+    return pa, pq
+
+
 def _column_type(values):
-    import pyarrow as pa
+    pa, _ = arrow()
     seen = [v for v in values if v is not None]
     if seen and all(isinstance(v, bool) for v in seen):
         return pa.bool_()
@@ -38,7 +49,7 @@ def _column_type(values):
 def schema(study):
     """The table's columns: the factors (types from every run's values), ``key``, the
     metrics, ``status`` and ``message``."""
-    import pyarrow as pa
+    pa, _ = arrow()
     cols = [pa.field("key", pa.string())]
     for c in study.columns:
         t = _column_type([study.values(s)[c] for s in study.runs])
@@ -52,7 +63,7 @@ def schema(study):
 
 def rows_table(study, sch, results):
     """A table of ``results`` (``[(key, metrics row)]``) with each run's factor values."""
-    import pyarrow as pa
+    pa, _ = arrow()
     settings = dict(zip(study.keys, study.runs))
     rows = []
     for key, metrics in results:
@@ -73,7 +84,7 @@ def next_part(out_dir) -> int:
 
 def write_part(out_dir, number: int, table) -> str:
     """Write ``table`` as part ``number``, atomically (a temporary name, then a rename)."""
-    import pyarrow.parquet as pq
+    _, pq = arrow()
     path = os.path.join(out_dir, f"part-{number:04d}.parquet")
     tmp = path + ".tmp"
     pq.write_table(table, tmp)
@@ -84,8 +95,7 @@ def write_part(out_dir, number: int, table) -> str:
 def read_table(out_dir):
     """Every part in ``out_dir`` as one table, its rows sorted by key (so the same SPEC gives
     the same table however its runs were split into parts)."""
-    import pyarrow as pa
-    import pyarrow.parquet as pq
+    pa, pq = arrow()
     parts = sorted(glob.glob(os.path.join(out_dir, PART_GLOB)))
     if not parts:
         raise ConfigError("DIR", "a folder written by smc68k sweep (part-*.parquet)", out_dir)
@@ -95,7 +105,7 @@ def read_table(out_dir):
 
 def done_keys(out_dir) -> set:
     """The keys of the runs the parts in ``out_dir`` hold."""
-    import pyarrow.parquet as pq
+    _, pq = arrow()
     keys = set()
     for p in glob.glob(os.path.join(out_dir, PART_GLOB)):
         keys.update(pq.read_table(p, columns=["key"]).column("key").to_pylist())
