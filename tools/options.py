@@ -23,7 +23,7 @@ from hostsim.arm_params import ArmParams
 from hostsim.config import DEFAULT_ARITH, Config, Scenario
 from hostsim.drive import DriveParams
 
-__all__ = ["OneLineParser", "add_arith_arg", "add_code_args", "add_payload_args", "add_scenario_args", "add_board_args",
+__all__ = ["OneLineParser", "integer_range", "add_arith_arg", "add_code_args", "add_payload_args", "add_scenario_args", "add_board_args",
            "add_firmware_args", "add_world_args", "world_from_args", "add_config_args", "add_delay_args", "delay_from_args", "refuse",
            "config_from_args",
            "join_negative_values", "option_name", "for_the_command_line", "FIRMWARE_RANGES"]
@@ -75,6 +75,20 @@ _six.__name__ = "list of six comma-separated numbers (O1,A1,W1,O2,A2,W2)"
 _change.__name__ = "T:KG pair"
 
 _VALUE = re.compile(r"-(\d|\.\d|inf|nan)", re.IGNORECASE)
+
+
+def integer_range(lo: int, hi: int):
+    """An argparse type: an integer from ``lo`` to ``hi``, else the one-line error naming both."""
+    def parse(text):
+        try:
+            n = int(text)
+        except ValueError:
+            n = None
+        if n is None or not lo <= n <= hi:
+            raise argparse.ArgumentTypeError(f"must be an integer from {lo:,} to {hi:,} "
+                                             f"(got {text!r})")
+        return n
+    return parse
 
 
 def join_negative_values(argv):

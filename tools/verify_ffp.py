@@ -367,23 +367,13 @@ def _routines(text):
     return names
 
 
-def _samples(text):
-    try:
-        n = int(text)
-    except ValueError:
-        n = None
-    if n is None or not 1 <= n <= MAX_SAMPLES:
-        raise argparse.ArgumentTypeError(f"must be an integer from 1 to {MAX_SAMPLES:,} "
-                                         f"(got {text!r})")
-    return n
-
 
 def main(argv=None) -> int:
-    from tools.options import OneLineParser, join_negative_values
+    from tools.options import OneLineParser, integer_range, join_negative_values
     from tools.progress import progress_bar
 
     p = OneLineParser(prog="smc68k verify-ffp", description=__doc__.split("\n")[0])
-    p.add_argument("--samples", type=_samples, default=2000,
+    p.add_argument("--samples", type=integer_range(1, MAX_SAMPLES), default=2000,
                    help=f"typical operands per routine (1 to {MAX_SAMPLES:,}; default %(default)s)")
     p.add_argument("--seed", type=int, default=1)
     p.add_argument("--routines", type=_routines, default=list(ROUTINES),

@@ -17,7 +17,6 @@ The executor and the budget price wait states from the stored bus-cycle tables
 """
 from __future__ import annotations
 
-import argparse
 import random
 import sys
 
@@ -105,27 +104,16 @@ def report(rows: list[dict], samples: int, seed: int, wait_states: int) -> Repor
     return Report("Wait states on the REAL runtimes (ISS)", data, [table], notes)
 
 
-def _positive_int(hi):
-    def parse(text):
-        try:
-            n = int(text)
-        except ValueError:
-            n = None
-        if n is None or not 1 <= n <= hi:
-            raise argparse.ArgumentTypeError(f"must be an integer from 1 to {hi:,} (got {text!r})")
-        return n
-    return parse
-
 
 def main(argv=None) -> int:
     from emulator.iss import target, toolchain
-    from tools.options import OneLineParser
+    from tools.options import OneLineParser, integer_range
 
     p = OneLineParser(prog="python3 -m tools.wait_states", description=__doc__.split("\n")[0])
-    p.add_argument("--samples", type=_positive_int(100_000), default=300,
+    p.add_argument("--samples", type=integer_range(1, 100_000), default=300,
                    help="operands per routine (1 to 100,000; default %(default)s)")
     p.add_argument("--seed", type=int, default=1)
-    p.add_argument("--wait-states", type=_positive_int(target.MAX_WAIT_STATES), default=1,
+    p.add_argument("--wait-states", type=integer_range(1, target.MAX_WAIT_STATES), default=1,
                    help=f"wait states of the slow board (1 to {target.MAX_WAIT_STATES}; "
                         "default %(default)s)")
     p.add_argument("--format", choices=FORMATS, default="text")
