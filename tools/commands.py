@@ -396,13 +396,19 @@ def _sweep_report(args) -> int:
     return sweep_report.main(args)
 
 
-def _quantization_args(p):
+def _preset_args(p, out: str, quick: str):
+    """A packaged study's options: ``--out`` (default ``out``), ``--quick`` (``quick`` says
+    what it cuts after the run length) and the sweep's own."""
     from tools import sweep, sweep_report
-    p.add_argument("--out", metavar="DIR", default="quantization",
+    p.add_argument("--out", metavar="DIR", default=out,
                    help="folder of the results and plots (default %(default)s)")
     p.add_argument("--quick", action="store_true",
-                   help=f"{sweep_report.QUICK_DURATION_S:g} s runs instead of the paper's 4 s")
+                   help=f"{sweep_report.QUICK_DURATION_S:g} s runs {quick}")
     sweep.add_args(p)
+
+
+def _quantization_args(p):
+    _preset_args(p, "quantization", "instead of the paper's 4 s")
 
 
 def _quantization(args) -> int:
@@ -411,12 +417,7 @@ def _quantization(args) -> int:
 
 
 def _reproduces_args(p):
-    from tools import sweep, sweep_report
-    p.add_argument("--out", metavar="DIR", default="reproduces",
-                   help="folder of the results and plots (default %(default)s)")
-    p.add_argument("--quick", action="store_true",
-                   help=f"{sweep_report.QUICK_DURATION_S:g} s runs of a smaller grid")
-    sweep.add_args(p)
+    _preset_args(p, "reproduces", "of a smaller grid")
 
 
 def _reproduces(args) -> int:

@@ -20,12 +20,11 @@ from __future__ import annotations
 
 import math
 import os
-from argparse import Namespace
 
 from emulator.errors import ConfigError
 from hostsim.verdict import Thresholds
 from tools import sweep_table as tables
-from tools.sweep_report import _preset, read_rows
+from tools.sweep_report import read_rows, run_preset, show
 
 __all__ = ["CHATTER_FREE_V", "PRESET", "QUICK_SAMPLES", "chatter_free", "chatter_map", "shrink",
            "report", "main", "reproduces"]
@@ -271,20 +270,13 @@ def report(in_dir, out_dir=None) -> tuple[list, list]:
 
 def main(args) -> int:
     """``smc68k reproduces-report DIR``: the figures of a finished sweep."""
-    if not os.path.isdir(args.dir):
-        raise ConfigError("DIR", "a folder written by smc68k reproduces", args.dir)
-    paths, lines = report(args.dir, args.out)
-    print("\n".join(lines))
-    print("wrote " + ", ".join(paths))
-    return 0
+    return show(args.dir, args.out, report, _MADE_BY)
 
 
 def reproduces(args) -> int:
     """``smc68k reproduces``: the packaged study, then its report, into ``--out``."""
-    from tools.sweep import report_line, run_sweep
-    study = _preset(args.quick, PRESET, shrink)
-    result = run_sweep(study, args.out, scheduler=args.scheduler, workers=args.workers,
-                       resume=args.resume, batch=args.batch)
-    print(report_line(study.name, args.out, result))
-    return main(Namespace(dir=args.out, out=None))
+    return run_preset(args, PRESET, shrink, report, _MADE_BY)
+
+
+_MADE_BY = "smc68k reproduces"
 

@@ -17,14 +17,13 @@ from __future__ import annotations
 import json
 import math
 import os
-from argparse import Namespace
 from importlib import resources
 
 from emulator.errors import ConfigError
 from tools import sweep_table as tables
 from tools.sweep_spec import field_default, parse_spec
 
-__all__ = ["main", "quantization", "factor_rows", "report", "read_rows", "QUICK_DURATION_S",
+__all__ = ["main", "show", "run_preset", "quantization", "factor_rows", "report", "read_rows", "QUICK_DURATION_S",
            "PRESET"]
 
 QUICK_DURATION_S = 1.0
@@ -237,14 +236,20 @@ def report(in_dir, out_dir=None) -> tuple[list, list]:
     return [path] + paths, lines
 
 
-def main(args) -> int:
-    """``smc68k sweep-report``."""
-    if not os.path.isdir(args.dir):
-        raise ConfigError("DIR", "a folder written by smc68k sweep", args.dir)
-    paths, lines = report(args.dir, args.out)
+def show(out_dir, plots_dir=None, draw=None, made_by: str = "smc68k sweep") -> int:
+    """Draw and print ``draw(out_dir, plots_dir) -> (paths, lines)`` (default :func:`report`)
+    of a finished sweep's folder; a folder that is not one is a ConfigError naming ``made_by``."""
+    if not os.path.isdir(out_dir):
+        raise ConfigError("DIR", f"a folder written by {made_by}", out_dir)
+    paths, lines = (draw or report)(out_dir, plots_dir)
     print("\n".join(lines))
     print("wrote " + ", ".join(paths))
     return 0
+
+
+def main(args) -> int:
+    """``smc68k sweep-report``."""
+    return show(args.dir, args.out)
 
 
 def _preset(quick: bool, preset: str = PRESET, shrink=None):
@@ -260,11 +265,18 @@ def _preset(quick: bool, preset: str = PRESET, shrink=None):
     return parse_spec(doc)
 
 
-def quantization(args) -> int:
-    """``smc68k quantization``: the packaged study, then its report, into ``--out``."""
+def run_preset(args, preset: str = PRESET, shrink=None, draw=None,
+               made_by: str = "smc68k sweep") -> int:
+    """A packaged study (``tools/<preset>``, :func:`_preset`) swept into ``args.out`` with the
+    sweep options of ``args``, then its report (:func:`show` with ``draw``)."""
     from tools.sweep import report_line, run_sweep
-    study = _preset(args.quick)
+    study = _preset(args.quick, preset, shrink)
     result = run_sweep(study, args.out, scheduler=args.scheduler, workers=args.workers,
                        resume=args.resume, batch=args.batch)
     print(report_line(study.name, args.out, result))
-    return main(Namespace(dir=args.out, out=None))
+    return show(args.out, None, draw, made_by)
+
+
+def quantization(args) -> int:
+    """``smc68k quantization``: the packaged study, then its report, into ``--out``."""
+    return run_preset(args)
