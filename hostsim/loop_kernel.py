@@ -171,35 +171,24 @@ def closed_loop(machine, ports, world, board, out, state, stop_tick, timing):
             if (cleared // budget_cycles + 1) * budget_cycles > idle:
                 nxt += 1                  # no tick pending at RTE: the next one
             step = nxt - tick
-            if step > 1:
-                overruns += 1
             t_next = nxt * period_s
             t_1 = t_k + (w1 - tc) / clock_hz
             t_2 = t_k + (w2 - tc) / clock_hz
-            o_x[n, :] = x
-            x_prev[:] = x
-            v_one[0], v_one[1] = v_new[0], v[1]
-            _advance(p, dist, x, v, t_k, min(t_1, t_next), h)
-            _advance(p, dist, x, v_one, t_1, min(t_2, t_next), h)
-            _advance(p, dist, x, v_new, t_2, t_next, h)
-            v[:] = v_new
-            n += 1
-            tick += step
-            if _diverged(x):
-                x[:] = x_prev
-                status = DIVERGED
-                break
-            continue
-        o_cycles[n] = irq_entry + cycles + after
-        o_x[n, :] = x
-        step = next_tick(delay + after, budget_cycles)
+        else:                             # both D/A codes at once, when the step ends
+            o_cycles[n] = irq_entry + cycles + after
+            step = next_tick(delay + after, budget_cycles)
+            t_next = (tick + step) * period_s
+            t_1 = t_2 = t_k + delay / clock_hz
         if step > 1:
             overruns += 1
-        t_write = t_k + delay / clock_hz
-        t_next = (tick + step) * period_s
+        o_x[n, :] = x
         x_prev[:] = x
-        _advance(p, dist, x, v, t_k, min(t_write, t_next), h)
-        _advance(p, dist, x, v_new, t_write, t_next, h)
+        # the old volts until D/A1 lands, D/A1's new one with D/A2's old until D/A2 lands
+        # (an empty interval when both land together), then both new ones
+        v_one[0], v_one[1] = v_new[0], v[1]
+        _advance(p, dist, x, v, t_k, min(t_1, t_next), h)
+        _advance(p, dist, x, v_one, t_1, min(t_2, t_next), h)
+        _advance(p, dist, x, v_new, t_2, t_next, h)
         v[:] = v_new
         n += 1
         tick += step
