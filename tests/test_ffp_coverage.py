@@ -1,4 +1,4 @@
-"""verify-ffp reaches every reachable instruction of the FFP runtime (issue: no unverified path)."""
+"""verify-ffp reaches every instruction of the FFP runtime (issue: no unverified path)."""
 from __future__ import annotations
 
 import pytest
@@ -16,14 +16,14 @@ def board():
 
 
 @needs_iss
-def test_every_reachable_instruction_runs_with_few_samples(board):
+def test_every_instruction_runs_with_few_samples(board):
     results = verify_ffp.verify(samples=1, board=board)
     assert verify_ffp.mismatches(results) == 0
     for routine, st in results.items():
         cov = st["coverage"]
         assert cov["missed"] == 0, (routine, cov["missed_at"])
+        assert cov["reached"] == cov["instructions"] > 0
         assert cov["percent"] == 100.0
-    assert results["sincos"]["coverage"]["proved_unreachable"] > 0
 
 
 @needs_iss
@@ -64,6 +64,17 @@ def test_directed_operands_reach_their_conditions():
 
 
 def test_sincos_reduction_never_leaves_the_top_long_zero():
-    """The proof behind UNREACHABLE: the least top long is well above the truncation's 1."""
+    """Why .Lnorm has no 32-bit step: over every word that reaches it (e = 53..127) the
+    least top long is well above the 1 the partial products' truncation can take off."""
     least, e, m = ffp_paths.least_reduced_top_long()
     assert least >= 2, (least, e, hex(m))
+    assert e >= 64                                          # the reduction's, not .Lsmall's
+
+
+def test_sincos_small_arguments_reach_norm_with_a_large_top_long():
+    """.Lsmall (e < 64) branches to .Lnorm with Q itself: Q >= 2^31 * W0 / 2^32 - 3,
+    the bound of the least mantissa, which the exhaustive run attains."""
+    from emulator.formats.ffp.trig import W0
+    least, e, m = ffp_paths.least_reduced_top_long(exponents=range(53, 64))
+    assert least == ((1 << 31) * W0 >> 64) > 1 << 30
+    assert m == 1 << 23

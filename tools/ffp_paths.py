@@ -1,4 +1,4 @@
-"""Operands aimed at the FFP runtime's rare paths, and the one path no operand reaches.
+"""Operands aimed at the FFP runtime's rare paths, and the proof that sincos needs no 32-bit step.
 
 Random operands leave some blocks of ``firmware/runtime/ffp`` unexecuted, so
 ``smc68k verify-ffp`` would not check them against the model.  Each generator below
@@ -15,15 +15,16 @@ operands that take such a block:
   case in 2^16 at random.  The digit is then 0xFFFF, or 0xFFFE when
   V < (V − R1)·2^16: both outcomes are generated.
 
-``UNREACHABLE`` names the block no FFP word can reach, with the proof:
-``ffp_sincos`` ``.Ln32`` normalises a reduced argument whose top long is zero,
-|u| < 2^-32 after the reduction x·2/π mod 1.  :func:`least_reduced_top_long` runs
-that reduction as the routine does (Q = Mw·W / 2^32, shifted by s) for every
-mantissa and every exponent that reaches it (64..127, the sign does not matter):
-the top long is never below 5, while the truncation of the routine's partial
-products moves Q by less than 3 units, at most 1 in the top long.  The block is
-kept as the routine's guard (it costs nothing on the paths that run) and
-reported as proved unreachable.
+``ffp_sincos`` normalises |u| = [D1 : D2] at ``.Lnorm`` with a 16-bit step and a
+bit loop, and no 32-bit step for a zero top long D1 (the loop would not end on
+|u| = 0): :func:`least_reduced_top_long` shows, for every mantissa and every
+exponent that reaches ``.Lnorm`` (53..127, the sign does not matter), that D1 is
+never below 5.  It runs the routine's steps 2-3 as the routine does: Q =
+Mw·W / 2^32, for e >= 64 shifted left by s and complemented when the fraction is
+1/2 or more, for e < 64 (``.Lsmall``) Q itself, above 2^62; the truncation of
+the routine's partial products moves Q by less than 3 units, at most 1 in D1.
+The block that once handled a zero D1 was never run by any FFP word and is gone,
+so ``verify-ffp`` runs every instruction of every routine.
 """
 from __future__ import annotations
 
@@ -32,16 +33,12 @@ from pathlib import Path
 
 import numpy as np
 
-__all__ = ["directed", "UNREACHABLE", "least_reduced_top_long", "SINCOS_SOURCE"]
+__all__ = ["directed", "least_reduced_top_long", "SINCOS_SOURCE", "NORM_EXPONENTS"]
 
 SINCOS_SOURCE = Path(__file__).resolve().parents[1] / "firmware" / "runtime" / "ffp" / "sincos.s"
 
-# routine -> ((first label, label after the block, why), ...)
-UNREACHABLE = {
-    "sincos": ((".Ln32", ".Ln16",
-                "|u| < 2^-32 after the reduction: no FFP word gets there "
-                "(tools.ffp_paths.least_reduced_top_long: the top long is >= 5)"),),
-}
+# the exponents whose sincos reaches .Lnorm: e <= 52 returns x and 1 at once
+NORM_EXPONENTS = range(53, 128)
 
 _MANTISSAS = np.arange(1 << 23, 1 << 24, dtype=np.uint64)
 _EXP = 64          # FFP exponent bias: x = m * 2^(e - 64 - 24)
@@ -109,27 +106,39 @@ def _windows(source: Path) -> tuple[int, list[int]]:
     return w0, table
 
 
-def least_reduced_top_long(source: Path = SINCOS_SOURCE) -> tuple[int, int, int]:
-    """(least top long of |u|, its exponent, its mantissa) over every reduced FFP argument.
+def least_reduced_top_long(source: Path = SINCOS_SOURCE,
+                           exponents=NORM_EXPONENTS) -> tuple[int, int, int]:
+    """(least top long of |u|, its exponent, its mantissa) over every FFP argument.
 
-    The reduction of ``ffp_sincos`` steps 2-3: Q = floor(Mw·W / 2^32) mod 2^64 with
-    Mw = m·2^8, shifted left by s (e − 64 for e ≤ 72, else 26); the fraction's top
-    long, complemented when its bit 31 is set (|u| = 1 − frac).  Exhaustive over
-    2^23 mantissas × 64 exponents, in uint64 arithmetic (Mw·W_low fits 64 bits; the
-    high part wraps as the routine's 64-bit Q does).
+    Parameters
+    ----------
+    source : Path
+        The routine, whose ``.LW0`` and ``.Ltab`` words are the 2/π windows W.
+    exponents : iterable of int
+        FFP exponents to run (53..127 by default: every one that reaches ``.Lnorm``).
+
+    Notes
+    -----
+    ``ffp_sincos`` steps 2-3: Q = floor(Mw·W / 2^32) mod 2^64 with Mw = m·2^8; for
+    e >= 64 shifted left by s (e − 64 for e <= 72, else 26), the fraction's top long,
+    complemented when its bit 31 is set (|u| = 1 − frac); for e < 64 Q's top long
+    (|u| = t, no reduction).  Exhaustive over 2^23 mantissas per exponent, in uint64
+    arithmetic (Mw·W_low fits 64 bits; the high part wraps as the routine's 64-bit Q
+    does).
     """
     w0, table = _windows(source)
     best = (1 << 32, 0, 0)
     chunk = 1 << 21
-    for e in range(_EXP, 128):
+    for e in exponents:
         w = w0 if e <= 72 else table[e - 73]
-        s = np.uint64(e - _EXP if e <= 72 else 26)
+        s = np.uint64(max(0, e - _EXP) if e <= 72 else 26)
         wh, wl = np.uint64(w >> 32), np.uint64(w & 0xFFFFFFFF)
         for lo in range(0, len(_MANTISSAS), chunk):
             mw = _MANTISSAS[lo:lo + chunk] << np.uint64(8)
             q = mw * wh + ((mw * wl) >> np.uint64(32))
             top = (q << s) >> np.uint64(32)
-            top = np.where(top >> np.uint64(31) == 1, ~top & np.uint64(0xFFFFFFFF), top)
+            if e >= _EXP:
+                top = np.where(top >> np.uint64(31) == 1, ~top & np.uint64(0xFFFFFFFF), top)
             i = int(np.argmin(top))
             if int(top[i]) < best[0]:
                 best = (int(top[i]), e, int(_MANTISSAS[lo + i]))

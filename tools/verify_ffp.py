@@ -15,9 +15,10 @@ operands of :mod:`tools.ffp_paths` that reach the paths random operands almost n
 take (mul's rounding carry, div's overflowing second quotient digit).
 
 Instruction coverage: every instruction of each routine that some case executed
-(:mod:`emulator.iss.coverage`); a block proved unreachable (``ffp_paths.UNREACHABLE``)
-is reported as such, and any other instruction no case reached is a failure, so no
-path of the runtime goes unverified.
+(:mod:`emulator.iss.coverage`); an instruction no case reached is a failure, so no
+path of the runtime goes unverified (the runtime has no dead code: the block sincos
+once kept for a zero top long after its reduction, which no FFP word reaches, is
+removed, :func:`tools.ffp_paths.least_reduced_top_long` the proof).
 
 Exit status 0 only if there is no mismatch of any kind; 2 if the toolchain or
 machine68k is missing (the message says how to install them).
@@ -229,7 +230,7 @@ def _board():
 
 
 def routine_coverage(board, routines=ROUTINES) -> dict:
-    """Per routine: instructions, reached, proved unreachable, and the missed addresses.
+    """Per routine: instructions, reached, and the missed addresses.
 
     ``board`` is the one :func:`verify` ran the cases on (its image assembled with the
     local labels kept); a routine's code is its global label's block
@@ -242,16 +243,11 @@ def routine_coverage(board, routines=ROUTINES) -> dict:
     out = {}
     for routine in routines:
         pcs = code[SYMBOLS[routine]]
-        proved = set()
-        for first, after, _why in ffp_paths.UNREACHABLE.get(routine, ()):
-            lo, hi = img.address(first), img.address(after)
-            proved |= {pc for pc in pcs if lo <= pc < hi}
-        missed = [pc for pc in pcs if pc not in ran and pc not in proved]
-        reached = sum(pc in ran for pc in pcs)
-        out[routine] = {"instructions": len(pcs), "reached": reached,
-                        "proved_unreachable": len(proved), "missed": len(missed),
+        missed = [pc for pc in pcs if pc not in ran]
+        reached = len(pcs) - len(missed)
+        out[routine] = {"instructions": len(pcs), "reached": reached, "missed": len(missed),
                         "missed_at": [img.symbol_at(pc) for pc in missed[:5]],
-                        "percent": 100.0 * reached / max(1, len(pcs) - len(proved))}
+                        "percent": 100.0 * reached / max(1, len(pcs))}
     return out
 
 
@@ -347,14 +343,11 @@ def report(results: dict, samples: int, seed: int) -> Report:
     cov_rows = []
     for routine, st in results.items():
         c = st["coverage"]
-        cov_rows.append([routine, c["instructions"], c["reached"], c["proved_unreachable"],
-                         c["missed"], f"{c['percent']:.1f} %",
-                         ", ".join(c["missed_at"]) or "-"])
-        for first, after, why in ffp_paths.UNREACHABLE.get(routine, ()):
-            notes.append(f"{routine}: {first} .. {after} proved unreachable: {why}")
-    cover = Table("instruction coverage (of the reachable instructions)",
-                  ["routine", "instructions", "reached", "proved unreachable", "missed",
-                   "coverage", "first missed"], cov_rows)
+        cov_rows.append([routine, c["instructions"], c["reached"], c["missed"],
+                         f"{c['percent']:.1f} %", ", ".join(c["missed_at"]) or "-"])
+    cover = Table("instruction coverage (of every instruction)",
+                  ["routine", "instructions", "reached", "missed", "coverage",
+                   "first missed"], cov_rows)
     data = {"seed": seed, "samples": samples, "mismatches": total, "routines": results}
     return Report(title, data, [table, cover, typical], notes)
 

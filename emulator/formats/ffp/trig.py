@@ -15,8 +15,7 @@ from .m68k import BCC_S_NOT, BCC_S_TAKEN, MOVEQ, MULU_MAX, mulu
 __all__ = ["M32", "M64", "two_over_pi_bits", "W0", "reduction_windows", "WORDS",
            "COEFFICIENTS", "TINY", "GEN", "W0_SELECT", "TABLE_SELECT", "PRODUCT", "OCT_HEAD",
            "SMALL", "SMALL_NORMED", "SMALL_TO_NORM", "SHIFT_HEAD", "SHIFT", "FRAC_LOW",
-           "FRAC_HIGH", "NORM_COMMON", "NORM_TO32", "N32", "N32_NORMED", "N32_TO_LOOP",
-           "N32_TO_16", "NORM_TO16", "N16", "N16_NORMED", "N16_TO_LOOP", "NLOOP_TURN",
+           "FRAC_HIGH", "NORM_COMMON", "NORM_TO16", "N16", "N16_NORMED", "N16_TO_LOOP", "NLOOP_TURN",
            "NORMED", "ZSQ", "Z_SHIFT", "Z_ZERO", "ZOK", "MULHI", "SIN1", "HORNER", "UM",
            "COS1", "PACK_SIN", "PACK_COS", "PACK_MSB", "PACK_SHIFT", "PACK_NO_CARRY",
            "PACK_CARRY", "OCTANT", "KEEP", "SWAP", "sincos_core", "sincos", "cycles_sincos",
@@ -97,13 +96,9 @@ SHIFT = 90                          # move.l, rol, lsl, move.l, rol, lsl, moveq,
 #                                     and.l, or.l, and.l, add.b, tst.l  (+ 2s for each of 5 shifts)
 FRAC_LOW = 10 + 4                   # bpl.s taken, moveq #0,d7
 FRAC_HIGH = 8 + 4 + 6 + 6 + 4       # bpl.s not, addq.b, not.l, not.l, moveq #0,d7
-NORM_COMMON = 4 + 12 + 14 + 12      # tst.l, beq.w not, cmp.l #0xffff, bls.w not
-NORM_TO32 = 4 + 10                  # tst.l, beq.w taken
-N32 = 4 + 4 + 8 + 4                 # move.l, moveq #0, add.w #32, tst.l  (+ bne.s 10 | 8 + moveq 4)
-N32_NORMED = 10                     # bmi.w taken
-N32_TO_LOOP = 12 + 14 + 10          # bmi.w not, cmp.l, bhi.w taken
-N32_TO_16 = 12 + 14 + 12            # bmi.w not, cmp.l, bhi.w not
-NORM_TO16 = 4 + 12 + 14 + 10        # tst.l, beq.w not, cmp.l, bls.w taken
+# .Lnorm has no 32-bit step: the top long is never zero (tools.ffp_paths.least_reduced_top_long)
+NORM_COMMON = 14 + 12               # cmp.l #0xffff, bls.w not
+NORM_TO16 = 14 + 10                 # cmp.l, bls.w taken
 N16 = 4 + 4 + 4 + 4 + 8 + 4         # swap, swap, move.w, clr.w, add.w #16, tst.l
 N16_NORMED = 10                     # bmi.w taken
 N16_TO_LOOP = 12 + 10               # bmi.w not, bra.w
@@ -160,28 +155,12 @@ def _pack(h, e, c):
 
 @njit(cache=True)
 def _norm_steps(f1, f0, n, c):
-    """.Lnorm up to the bit loop: the 32- and 16-bit steps (|u| = 0 becomes tiny).
+    """.Lnorm up to the bit loop: the 16-bit step (f1 is never 0, see sincos.s).
 
     Returns (f1, f0, n, clocks, normalised already)."""
-    if f1 == 0:
-        c += NORM_TO32
-        f1, f0 = f0, 0
-        if f1 == 0:
-            f1 = 1
-            c += BCC_S_NOT + MOVEQ
-        else:
-            c += BCC_S_TAKEN
-        n += 32
-        c += N32
-        if f1 & 0x80000000:
-            return f1, f0, n, c + N32_NORMED, True
-        if f1 > 0xFFFF:
-            return f1, f0, n, c + N32_TO_LOOP, False
-        c += N32_TO_16
-    elif f1 <= 0xFFFF:
-        c += NORM_TO16
-    else:
+    if f1 > 0xFFFF:
         return f1, f0, n, c + NORM_COMMON, False
+    c += NORM_TO16
     f1, f0 = ((f1 << 16) | (f0 >> 16)) & M32, (f0 << 16) & M32
     n += 16
     c += N16
@@ -331,13 +310,13 @@ def _mulu_const(src):
 
 def _wcet_sincos():
     """Longest path: table window (e >= 73, s = 26), every MULU at its bound, the
-    normalisation through the 32- and 16-bit steps and then at most 15 bit turns
+    normalisation through the 16-bit step and then at most 15 bit turns
     (after them the top half is nonzero, so at most 15 more), n <= 63 so the Z shift is
     either skipped or at most 31, both packs through the one-bit shift and the carry."""
     mul8 = 38 + 2 * 8                       # ml' has at most 8 ones
     prod = PRODUCT + 3 * mul8 + 4 * MULU_MAX
     reduce_ = OCT_HEAD + SHIFT_HEAD + 8 + 4 + SHIFT + 10 * 26 + FRAC_HIGH
-    norm = NORM_TO32 + 8 + 4 + N32 + N32_TO_16 + N16 + N16_TO_LOOP + 15 * NLOOP_TURN - 2
+    norm = NORM_TO16 + N16 + N16_TO_LOOP + 15 * NLOOP_TURN - 2
     zsq = ZSQ + 2 * MULU_MAX + max(Z_ZERO, Z_SHIFT + 2 * 30) + ZOK   # 2n - 2 is even
     mulhi = MULHI + 3 * MULU_MAX
     sin_ = SIN1 + _mulu_const(A3) + 4 + 2 * (mulhi + HORNER) + UM + mulhi

@@ -138,10 +138,12 @@ ffp_sincos:
         not.l   %d1                     | 6   |u| = 1 - frac (less 2^-64)
         not.l   %d2                     | 6
 2:      moveq   #0,%d7                  | 4   n
-| ---- normalise |u| = [D1 : D2] * 2^(-64-n), D1 bit 31 clear
+| ---- normalise |u| = [D1 : D2] * 2^(-64-n), D1 bit 31 clear.  D1 is never zero, so there
+| is no 32-bit step: over every FFP word it is at least 5 after the reduction (e >= 64)
+| and above 2^30 for e < 64 (Q >= Mw * W0 / 2^32 with Mw >= 2^31), by an exhaustive run
+| of steps 2-3 (tools.ffp_paths.least_reduced_top_long; the truncated partial products
+| move it by at most 1).  So .Ln16 leaves D1 >= 2^16 and the bit loop ends.
 .Lnorm:
-        tst.l   %d1                     | 4
-        beq.w   .Ln32                   | 10/12
         cmp.l   #0xffff,%d1             | 14
         bls.w   .Ln16                   | 10/12
 .Lnloop:
@@ -266,17 +268,7 @@ ffp_sincos:
         move.w  %d3,%d7                 | 4   n = 64 - e so far
         tst.l   %d1                     | 4
         bmi.w   .Lnormed                | 10/12
-        bra.w   .Lnorm                  | 10  (through the zero checks: never loops forever)
-.Ln32:                                  | top long zero: shift by 32
-        move.l  %d2,%d1                 | 4
-        bne.s   1f                      | 10/8
-        moveq   #1,%d1                  | 4   |u| = 0: take it as 2^-(96+n)
-1:      moveq   #0,%d2                  | 4
-        add.w   #32,%d7                 | 8
-        tst.l   %d1                     | 4
-        bmi.w   .Lnormed                | 10/12
-        cmp.l   #0xffff,%d1             | 14
-        bhi.w   .Lnloop                 | 10/12
+        bra.w   .Lnorm                  | 10
 .Ln16:                                  | top 16 bits zero: shift by 16
         swap    %d1                     | 4
         swap    %d2                     | 4
