@@ -16,8 +16,8 @@ __all__ = ["M32", "M64", "two_over_pi_bits", "W0", "reduction_windows", "WORDS",
            "COEFFICIENTS", "TINY", "GEN", "W0_SELECT", "TABLE_SELECT", "PRODUCT", "OCT_HEAD",
            "SMALL", "SMALL_NORMED", "SMALL_TO_NORM", "SHIFT_HEAD", "SHIFT", "FRAC_LOW",
            "FRAC_HIGH", "NORM_COMMON", "NORM_TO16", "N16", "N16_NORMED", "N16_TO_LOOP",
-           "NLOOP_TURN", "NORMED", "ZSQ", "Z_SHIFT", "Z_ZERO", "ZOK", "MULHI", "SIN1", "HORNER", "UM",
-           "COS1", "PACK_SIN", "PACK_COS", "PACK_MSB", "PACK_SHIFT", "PACK_NO_CARRY",
+           "NLOOP_TURN", "NORMED", "ZSQ", "Z_SHIFT", "Z_ZERO", "ZOK", "MULHI", "SIN1", "HORNER",
+           "UM", "COS1", "PACK_SIN", "PACK_COS", "PACK_MSB", "PACK_SHIFT", "PACK_NO_CARRY",
            "PACK_CARRY", "OCTANT", "KEEP", "SWAP", "sincos_core", "sincos", "cycles_sincos",
            "WCET_SINCOS", "wcet_sincos"]
 
