@@ -105,8 +105,10 @@ def report(rows: list[dict]) -> Report:
              f"sample's latches, JSR/RTS, the D/A stores, RTE, and the worst wait for the "
              f"idle loop's BRA.S; logging: {len(LOG_PROBES)} values ({', '.join(LOG_PROBES)}) to a RAM ring "
              f"buffer per sample (emulator.overheads).",
-             "FFP: exact per run; its worst case with wait states bounds a routine's bus "
-             "cycles by its worst-case clocks / 4 (sound, not the exact worst path); ieee32: "
+             "FFP: exact per run; its worst case with wait states is each routine's worst "
+             "path chosen and priced with its own bus cycles at those wait states (attained "
+             "for cmp, neg, abs, f2i; for the others the models' bound, as at 0 wait "
+             "states); ieee32: "
              "clocks and bus cycles fitted per path class, worst case from the calibration's "
              "search; fixed point: exact per statement."]
     return Report("smc68k budget --sensitivity", {"rows": rows}, [table], notes)

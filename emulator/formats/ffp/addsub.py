@@ -212,23 +212,29 @@ def cycles_sub(a, b):
     return (add_core(a, b ^ 0x80, SUB_ENTRY)[2]) & CLOCK_MASK
 
 
-def _wcet_add():
-    """Longest path of ffp_add, from the block costs and loop bounds.
+def _wcet_add(pick=max):
+    """Longest path of ffp_add, from the block costs and loop bounds; ``pick`` chooses
+    among alternatives (``max``: by clocks; ffp/worst.py: by clocks + N x bus cycles).
 
     Candidates: a like-sign sum with d = 25 that carries (LSR by 25) and overflows;
     the far unlike path with d = 25; and the near-unlike normalisation, at most 24
     loop steps (d = 1: r >= 2^7, so k <= 24; d = 0 reaches it only with k <= 23).
+    The loop's exit pairs DBMI's expiry with the pack, which no operand does (2 clocks
+    over the longest path taken; ffp/worst.py).
     """
-    like = ENTRY + LT + ORDERED + LIKE + LIKE_ADD + 2 * 25 + CARRY + max(OVERFLOW, CARRY_OK)
-    like_eq = ENTRY + EQ + EQ_LIKE + CARRY + max(OVERFLOW, CARRY_OK)
-    far = ENTRY + LT + ORDERED + UNLIKE + FAR + FAR_SUB + 2 * 24 + FAR1 + max(FAR1_OK, FAR1_CARRY)
+    order = pick(GT, LT)
+    like = ENTRY + order + ORDERED + LIKE + LIKE_ADD + 2 * 25 + CARRY + pick(OVERFLOW, CARRY_OK)
+    like_eq = ENTRY + EQ + EQ_LIKE + CARRY + pick(OVERFLOW, CARRY_OK)
+    far = ENTRY + order + ORDERED + UNLIKE + FAR + FAR_SUB + 2 * 24 + FAR1 \
+        + pick(FAR1_OK, FAR1_CARRY)
     k = 24
-    loop = k * NORM_STEP + (k - 1) * 10 + max(12, 14)
-    near1 = ENTRY + LT + ORDERED + UNLIKE + NEAR1 + FAR_TO_NORM + NORM + NORM_GO + loop \
-        + NORM_TEST + max(NORM_PACK, NORM_UNDER)
-    near0 = ENTRY + EQ + EQ_UNLIKE + EQ_ORDER_SWAP + EQ_SUB + EQ_TO_NORM + NORM + NORM_GO \
-        + (23 * NORM_STEP + 22 * 10 + 14) + NORM_TEST + max(NORM_PACK, NORM_UNDER)
-    return max(like, like_eq, far, near1, near0)
+    loop = k * NORM_STEP + (k - 1) * DB_LOOP + pick(DB_TRUE, DB_EXPIRED)
+    near1 = ENTRY + order + ORDERED + UNLIKE + NEAR1 + FAR_TO_NORM + NORM + NORM_GO + loop \
+        + NORM_TEST + pick(NORM_PACK, NORM_UNDER)
+    near0 = ENTRY + EQ + EQ_UNLIKE + pick(EQ_ORDER_SWAP, EQ_ORDER_KEEP) + EQ_SUB + EQ_TO_NORM \
+        + NORM + NORM_GO + (23 * NORM_STEP + 22 * DB_LOOP + DB_EXPIRED) + NORM_TEST \
+        + pick(NORM_PACK, NORM_UNDER)
+    return pick(like, like_eq, far, near1, near0)
 
 
 WCET_ADD = _wcet_add()

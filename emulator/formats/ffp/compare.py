@@ -68,9 +68,15 @@ def cycles_cmp(a, b):
     return (cmp_core(a, b)[1]) & CLOCK_MASK
 
 
-WCET_CMP = max(BYTE_BELOW + max(BELOW_GT, BELOW_LT), BYTE_ABOVE + max(ABOVE_GT, ABOVE_LT),
-               MANT_BELOW + max(BELOW_GT, BELOW_LT), MANT_ABOVE + max(ABOVE_GT, ABOVE_LT),
-               MANT_EQUAL) + RET
+def _wcet_cmp(pick=max):
+    """Longest path of ffp_cmp; ``pick`` chooses among alternatives (``max``: by clocks;
+    ffp/worst.py: by clocks + N x bus cycles)."""
+    return pick(BYTE_BELOW + pick(BELOW_GT, BELOW_LT), BYTE_ABOVE + pick(ABOVE_GT, ABOVE_LT),
+                MANT_BELOW + pick(BELOW_GT, BELOW_LT), MANT_ABOVE + pick(ABOVE_GT, ABOVE_LT),
+                MANT_EQUAL) + RET
+
+
+WCET_CMP = _wcet_cmp()
 
 
 @njit(cache=True)
@@ -114,6 +120,14 @@ def cycles_neg(a):
 @njit(cache=True)
 def cycles_abs(a):
     return cost_abs(a) & CLOCK_MASK
+
+
+def _wcet_neg(pick=max):
+    return pick(NEG_NONZERO, NEG_ZERO)
+
+
+def _wcet_abs(pick=max):
+    return ABS
 
 
 @njit(cache=True)

@@ -96,8 +96,14 @@ def cycles_from_int(i):
 
 # 16- and 8-bit steps and seven single bits (i = 1) and no rounding carry, or the
 # carry path; the longest is taken from each alternative.
-WCET_FROM_INT = FI_HEAD + FI_NEG + FI_16 + FI_8 + FI_TEST_GO + 7 * FI_BIT - 2 + FI_ROUND \
-    + max(FI_CARRY, FI_NO_CARRY) + FI_PACK
+def _wcet_from_int(pick=max):
+    """``pick`` chooses among alternatives (``max``: by clocks; ffp/worst.py: clocks + N x bus)."""
+    return FI_HEAD + pick(FI_NEG, FI_POS) + pick(FI_16, FI_16_SKIP) + pick(FI_8, FI_8_SKIP) \
+        + pick(FI_TEST_GO + 7 * FI_BIT - 2, FI_TEST_DONE) + FI_ROUND \
+        + pick(FI_CARRY, FI_NO_CARRY) + FI_PACK
+
+
+WCET_FROM_INT = _wcet_from_int()
 
 
 @njit(cache=True)
@@ -166,9 +172,15 @@ def cycles_to_int(a):
     return (to_int_core(a)[2]) & CLOCK_MASK
 
 
-WCET_TO_INT = TI_HEAD + max(TI_SMALL + max(TI_ZERO, TI_NEG + 2 * 31, TI_POS + 2 * 31),
-                            TI_BIG + TI_OVF_ENTRY + 10 + TI_SAT,
-                            TI_BIG + TI_E96 + TI_E96_NEG + max(TI_MIN, TI_MIN_OVF + TI_SAT))
+def _wcet_to_int(pick=max):
+    """``pick`` chooses among alternatives (``max``: by clocks; ffp/worst.py: clocks + N x bus)."""
+    return TI_HEAD + pick(TI_SMALL + pick(TI_ZERO, TI_NEG + 2 * 31, TI_POS + 2 * 31),
+                          TI_BIG + TI_OVF_ENTRY + pick(BCC_S_TAKEN, BCC_S_NOT) + TI_SAT,
+                          TI_BIG + TI_E96 + TI_E96_POS + TI_SAT,
+                          TI_BIG + TI_E96 + TI_E96_NEG + pick(TI_MIN, TI_MIN_OVF + TI_SAT))
+
+
+WCET_TO_INT = _wcet_to_int()
 
 
 @njit(cache=True)

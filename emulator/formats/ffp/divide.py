@@ -133,14 +133,17 @@ def cycles_div(a, b):
     return (div_core(a, b)[2]) & CLOCK_MASK
 
 
-def _wcet_div():
+def _wcet_div(pick=max):
     """Both DIVU at 136, both MULU (source vl, at most 8 ones) at 54, both corrections
-    two turns (Knuth: q^ - q <= 2); the second step's DIVU overflow path is shorter."""
+    two turns (Knuth: q^ - q <= 2); the second step's DIVU overflow path is shorter.
+    ``pick`` chooses among alternatives (``max``: by clocks; ffp/worst.py: clocks + N x bus)."""
     fix2 = FIX_ENTER + FIX_TURN + FIX_LAST
-    step2 = max(STEP2 + DIVU_MAX + 54 + fix2, OVF2 + 8 + 4 + 10)
-    body = HEAD + TEST_B + TEST_A + SETUP + LARGER + HALVE + STEP1 + DIVU_MAX + 54 + fix2 \
-        + step2 + QUOT + max(PACK, RANGE + UNDER, RANGE + OVER)
-    return max(body, HEAD + TEST_B + DIV0 + DIV0_Z + BIG)
+    step2 = pick(STEP2 + DIVU_MAX + 54 + fix2,
+                 OVF2 + pick(BCC_S_NOT + MOVEQ + BCC_S_TAKEN, BCC_S_TAKEN))
+    body = HEAD + TEST_B + TEST_A + SETUP + pick(LARGER, SMALLER) + HALVE + STEP1 + DIVU_MAX \
+        + 54 + fix2 + step2 + QUOT + pick(PACK, RANGE + UNDER, RANGE + OVER)
+    return pick(body, HEAD + TEST_B + DIV0 + pick(DIV0_Z, DIV0_A) + BIG,
+                HEAD + TEST_B + ZERO_A)
 
 
 WCET_DIV = _wcet_div()

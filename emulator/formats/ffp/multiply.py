@@ -85,10 +85,15 @@ def cycles_mul(a, b):
     return (mul_core(a, b)[2]) & CLOCK_MASK
 
 
-# Longest path: every MULU at its bound for its source (mlb', mla' have at most 8
-# ones; mhb 16), one bit of normalisation, the rounding carry, then overflow.
-WCET_MUL = HEAD + PRODUCTS + 3 * (38 + 2 * 8) + MULU_MAX + SHIFTED + ROUND + RCARRY \
-    + max(PACK, RANGE + UNDER, RANGE + OVER)
+def _wcet_mul(pick=max):
+    """Longest path: every MULU at its bound for its source (mlb', mla' have at most 8
+    ones; mhb 16), one bit of normalisation, the rounding carry, then overflow; ``pick``
+    chooses among alternatives (``max``: by clocks; ffp/worst.py: clocks + N x bus)."""
+    return HEAD + PRODUCTS + 3 * (38 + 2 * 8) + MULU_MAX + pick(SHIFTED, NORMALISED) + ROUND \
+        + pick(RCARRY, NO_RCARRY) + pick(PACK, RANGE + UNDER, RANGE + OVER)
+
+
+WCET_MUL = _wcet_mul()
 
 
 @njit(cache=True)

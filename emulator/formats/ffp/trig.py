@@ -329,16 +329,18 @@ def _mulu_const(src):
     return 38 + 2 * bin(src & 0xFFFF).count("1")
 
 
-def _wcet_sincos():
+def _wcet_sincos(pick=max):
     """Longest path: table window (e >= 73, s = 26), every MULU at its bound, the
     normalisation through the 32- and 16-bit steps and then at most 15 bit turns
     (after them the top half is nonzero, so at most 15 more), n <= 63 so the Z shift is
-    either skipped or at most 31, both packs through the one-bit shift and the carry."""
+    either skipped or at most 31, both packs through the one-bit shift and the carry.
+    ``pick`` chooses among alternatives (``max``: by clocks; ffp/worst.py: clocks + N x bus)."""
     mul8 = 38 + 2 * 8                       # ml' has at most 8 ones
     prod = PRODUCT + 3 * mul8 + 4 * MULU_MAX
-    reduce_ = OCT_HEAD + SHIFT_HEAD + 8 + 4 + SHIFT + 10 * 26 + FRAC_HIGH
-    norm = NORM_TO32 + 8 + 4 + N32 + N32_TO_16 + N16 + N16_TO_LOOP + 15 * NLOOP_TURN - 2
-    zsq = ZSQ + 2 * MULU_MAX + max(Z_ZERO, Z_SHIFT + 2 * 30) + ZOK   # 2n - 2 is even
+    reduce_ = OCT_HEAD + SHIFT_HEAD + BCC_S_NOT + MOVEQ + SHIFT + 10 * 26 + FRAC_HIGH
+    norm = NORM_TO32 + BCC_S_NOT + MOVEQ + N32 + N32_TO_16 + N16 + N16_TO_LOOP \
+        + 15 * NLOOP_TURN - 2
+    zsq = ZSQ + 2 * MULU_MAX + pick(Z_ZERO, Z_SHIFT + 2 * 30) + ZOK   # 2n - 2 is even
     mulhi = MULHI + 3 * MULU_MAX
     sin_ = SIN1 + _mulu_const(A3) + 4 + 2 * (mulhi + HORNER) + UM + mulhi
     cos_ = COS1 + _mulu_const(B4) + 4 + 3 * (mulhi + HORNER)

@@ -116,8 +116,10 @@ class FFP(WordFormat):
     codec = codec
     costs = costs
     bus_model = ("wait states: the statements' and routines' bus cycles measured per block "
-                 "(exact per run); the static worst case bounds a routine's bus cycles by its "
-                 "worst-case clocks / 4 (sound, not the exact worst path)")
+                 "(exact per run); the static worst case prices each routine's worst path with "
+                 "its own bus cycles, the path chosen again for the wait states (ffp/worst.py: "
+                 "attained by an operand for cmp, neg, abs, f2i; for the others the models' "
+                 "bound over alternatives no single operand takes together)")
 
     def prepare(self, program=None):
         """The call statements' clocks per opcode in ``program``'s code profile, then the
@@ -137,10 +139,11 @@ class FFP(WordFormat):
         return out
 
     def wcet(self, table, op):
-        """The statement's and the routine's worst case; with wait states the routine's bus
-        cycles are bounded by its worst-case clocks / 4 (every bus cycle takes 4 clocks)."""
-        from . import kernels
-        return int(costs.wcet(table, op)) + int(table[WAIT_STATES]) * (int(kernels.wcet_op(op)) // 4)
+        """The statement's and the routine's worst case: with wait states the routine's
+        worst path at that many wait states, priced with its bus cycles (ffp/worst.py)."""
+        from . import worst
+        ws = int(table[WAIT_STATES])
+        return int(np.int64(table[op])) + worst.wcet(op, ws)
 
     def call_statements(self, profile=None):
         return {op: seq for op, (_, seq) in costs.calls(profile).items()}
