@@ -62,11 +62,11 @@ def test_pascal_costs_more_than_gcc_in_every_call_and_every_step():
     for op in ffp_costs.CALLS:
         assert pas_ffp[op] > gcc_ffp[op], O.NAMES[op]
     gcc_ie, pas_ie = ieee32_costs.load_table(), ieee32_costs.load_table(profile=PASCAL)
-    meta = ieee32_costs.META
+    meta, W = ieee32_costs.meta, ieee32_costs.WRAPPER
     for op in (O.ADD, O.SUB, O.MUL, O.DIV, O.CMP, O.I2F, O.F2I):
-        assert pas_ie[op, meta, ieee32_costs.WRAPPER] > gcc_ie[op, meta, ieee32_costs.WRAPPER]
-        assert (pas_ie[op, meta, ieee32_costs.WCET] - gcc_ie[op, meta, ieee32_costs.WCET]
-                == pas_ie[op, meta, ieee32_costs.WRAPPER] - gcc_ie[op, meta, ieee32_costs.WRAPPER])
+        assert meta(pas_ie, op, W) > meta(gcc_ie, op, W)
+        assert (meta(pas_ie, op, ieee32_costs.WCET) - meta(gcc_ie, op, ieee32_costs.WCET)
+                == meta(pas_ie, op, W) - meta(gcc_ie, op, W))
     for arith in ("ffp", "ieee32", "fixed"):
         unit, gcc = _program(arith)
         _, pas = _program(arith, PASCAL)
@@ -252,36 +252,35 @@ def test_pascal_wait_states_price_the_frames_too():
 @needs_iss
 @pytest.mark.skipif(toolchain.missing(libgcc=True) is not None, reason="needs libgcc's lb1sf68")
 @pytest.mark.parametrize("code", ["gcc", "pascal"])
-def test_verify_step_ieee32_at_one_wait_state_is_within_its_fit(code):
+def test_verify_step_ieee32_at_one_wait_state_is_exact(code):
     from emulator.peripherals import BoardConfig
     from tools import verify_step as V
     cfg = replace(Config(), scenario=Scenario(arith="ieee32", code=code),
                   board=BoardConfig(wait_states=1))
     r = V.verify(V._long_enough(cfg, 2), samples=2)
     assert r["ok"] and r["real_word_mismatches"] == r["int_word_mismatches"] == 0
-    assert r["inline_op_cycle_mismatches"] == 0
-    assert r["cycles"]["executor_rel_error_max"] <= V.FITTED_TOLERANCE
+    assert r["exact_costs"] and r["op_cycle_mismatches"] == 0
+    assert r["cycles"]["executor_rel_error_max"] == 0
 
 
 @needs_iss
 @pytest.mark.skipif(toolchain.missing(libgcc=True) is not None, reason="needs libgcc's lb1sf68")
-def test_the_ieee32_bus_fit_holds_on_fresh_operands():
-    """Each routine's bus cycles on the ISS (clocks at 1 wait state less at 0) within the
-    stored fit's largest error of the model's, on operands the fit did not see."""
+def test_the_ieee32_bus_counts_hold_on_fresh_operands():
+    """Each routine's bus cycles on the ISS (clocks at 1 wait state less at 0) are the
+    replay's, on operands the calibration did not see."""
     import json
 
-    from emulator.calibration import fit, measure as cal, sampling
+    from emulator.calibration import measure as cal, sampling
     from emulator.iss import target
-    from emulator.formats.ieee32.features import N_CLASSES, N_FEATURES
     doc = json.loads(ieee32_costs.BUS_PATH.read_text())["ops"]
+    table = ieee32_costs.load_table()
     b0, b1 = cal.Bench(), cal.Bench()
     b1.board = target.Board(b1.image, wait_states=1)
     for name in ("add", "mul", "div", "i2f"):
         op = O.BY_NAME[name]
         a, b = sampling.operands(op, 40, seed=987)
         bus = b1.run(op, a, b).routine - b0.run(op, a, b).routine
-        coef = np.zeros((N_CLASSES, 1 + N_FEATURES))
-        for cls in doc[name]["classes"]:
-            coef[cls["class"]] = cls["coef"]
-        err = np.abs(np.floor(fit.predict(op, coef, a, b) + 0.5) - bus)
-        assert err.max() <= doc[name]["model_max_error"] + 2, name
+        replayed = np.array([sum(ieee32_costs.routine(table, op, int(x), int(y))[2:])
+                             for x, y in zip(a, b)])
+        assert np.array_equal(replayed, bus), name
+        assert doc[name]["model_max_error"] == 0

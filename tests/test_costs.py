@@ -4,8 +4,9 @@ Without the ISS: the stored tables carry their provenance, their worst cases
 cover every measurement they record, and the jitted model stays inside them.
 With the ISS (machine68k + the m68k toolchain): a fresh operand sample, drawn
 with a seed the calibration did not use, is measured instruction by instruction
-and the model is held to a mean absolute error of at most 2 % per operation and
-to a worst case never below the measured maximum; and lb1sf68 on the 68000
+and the ieee32 model (lb1sf68's code replayed, emulator.formats.ieee32.replay)
+is held to it exactly (result, clocks and bus cycles, at 0 and 2 wait states),
+with a worst case never below the measured maximum; and lb1sf68 on the 68000
 computes what emulator.formats.ieee32 computes, bit for bit.
 """
 import numpy as np
@@ -13,7 +14,7 @@ import pytest
 from numba import njit
 
 from emulator import ops
-from emulator.calibration import fit, sampling
+from emulator.calibration import sampling
 from emulator.costs import inline
 from emulator.formats.ieee32 import costs as ieee32_model
 from emulator.errors import ConfigError
@@ -21,9 +22,18 @@ from emulator.iss import toolchain
 
 REASON = toolchain.missing()
 needs_iss = pytest.mark.skipif(REASON is not None, reason=REASON or "")
+# the ieee32 model runs lb1sf68's own code: it needs the cross toolchain's libgcc
+needs_libgcc = pytest.mark.skipif(toolchain.missing(machine=False) is not None,
+                                  reason=toolchain.missing(machine=False) or "")
 
 DOC = ieee32_model.load_json()
-TABLE = ieee32_model.load_table()
+
+
+@pytest.fixture(scope="module")
+def TABLE():
+    if toolchain.missing(machine=False):
+        pytest.skip(toolchain.missing(machine=False))
+    return ieee32_model.load_table()
 MODELLED = (ops.ADD, ops.SUB, ops.MUL, ops.DIV, ops.NEG, ops.ABS, ops.CMP, ops.I2F, ops.F2I)
 FRESH_SEED = 20240917
 ROUTINES = {"add": "__addsf3", "sub": "__subsf3", "mul": "__mulsf3", "div": "__divsf3",
@@ -61,15 +71,17 @@ def test_wcet_covers_every_recorded_measurement(name):
     m = e["measured"]
     assert m["min"] <= m["mean"] <= m["max"] <= e["wcet"]
     assert e["worst_case"]["cycles"] <= e["wcet"]
-    for cls in e["classes"]:
-        assert cls["max"] + e["wrapper"]["cycles"] <= e["wcet"]
-        assert cls["min"] + e["wrapper"]["cycles"] >= m["min"]
-    assert ieee32_model.py_wcet(name) == e["wcet"]
-    assert e["model_mae_relative"] <= 0.02
+    assert e["model_max_error"] == 0          # the replay equalled the ISS on every sample
 
 
-def test_table_and_kernels():
-    assert TABLE.shape == (ops.N_OPCODES, 9, 11)
+@needs_libgcc
+@pytest.mark.parametrize("name", sorted(DOC["ops"]))
+def test_python_wcet_is_the_tables(name):
+    assert ieee32_model.py_wcet(name) == DOC["ops"][name]["wcet"]
+
+
+def test_table_and_kernels(TABLE):
+    assert TABLE.dtype == np.int64
     assert ieee32_model.cycles(TABLE, ops.SINCOS, 0, 0) == -1
     assert ieee32_model.wcet(TABLE, ops.SINCOS) == -1
     assert ieee32_model.cycles(TABLE, ops.IADD, 0, 0) == -1
@@ -82,18 +94,18 @@ def test_table_and_kernels():
 
 
 @pytest.mark.parametrize("op", MODELLED, ids=[ops.NAMES[o] for o in MODELLED])
-def test_model_stays_within_its_table(op):
+def test_model_stays_within_its_table(TABLE, op):
     a, b = sampling.operands(op, 400, 3)
     da, db = sampling.directed(op)
     a, b = np.concatenate([a, da]), np.concatenate([b, db])
     e = DOC["ops"][ops.NAMES[op]]
     got = np.array([ieee32_model.cycles(TABLE, op, int(x), int(y)) for x, y in zip(a, b)])
     assert got.min() >= e["measured"]["min"] and got.max() <= e["wcet"]
-    # the kernel is the fitted model plus the call statement, rounded and clamped
-    coef = TABLE[op, :8]
-    want = np.floor(fit.predict(op, coef, a, b) + e["wrapper"]["cycles"] + 0.5)
-    want = np.clip(want, e["measured"]["min"], e["wcet"])
-    assert np.array_equal(got, want)
+    # the kernel is the call statement plus the routine's replayed clocks
+    routine = np.array([max(int(ieee32_model.routine(TABLE, op, int(x), int(y))[1]), 0)
+                        for x, y in zip(a, b)])
+    assert np.array_equal(got, routine + e["wrapper"]["cycles"])
+    assert (routine > 0).all() == (e["routine"] is not None)
 
 
 @njit(cache=True)
@@ -104,17 +116,17 @@ def _step_cost(table, opcodes, a, b):
     return total
 
 
-def test_kernel_runs_inside_numba_with_the_table_as_argument():
+def test_kernel_runs_inside_numba_with_the_table_as_argument(TABLE):
     opcodes = np.array([ops.ADD, ops.MUL, ops.DIV, ops.CMP, ops.F2I], np.int64)
     a = np.full(5, 0x3FC00000, np.int64)
     b = np.full(5, 0x40200000, np.int64)
     want = sum(ieee32_model.py_cycles(int(o), 0x3FC00000, 0x40200000) for o in opcodes)
     assert _step_cost(TABLE, opcodes, a, b) == want
     # a table passed in is the one used (nothing cached from an earlier table)
-    other = TABLE.copy()
-    other[:, ieee32_model.META, ieee32_model.WRAPPER] += 1000
-    other[:, ieee32_model.META, ieee32_model.WCET] += 1000
-    assert _step_cost(other, opcodes, a, b) == want + 5000
+    other = ieee32_model.with_wait_states(TABLE, 0)
+    assert _step_cost(other, opcodes, a, b) == want
+    two = ieee32_model.with_wait_states(TABLE, 2)
+    assert _step_cost(two, opcodes, a, b) > want
 
 
 def test_inline_table():
@@ -143,19 +155,40 @@ def bench():
 
 @needs_iss
 @pytest.mark.parametrize("op", MODELLED, ids=[ops.NAMES[o] for o in MODELLED])
-def test_model_against_a_fresh_iss_sample(bench, op):
+def test_model_against_a_fresh_iss_sample(bench, TABLE, op):
     e = DOC["ops"][ops.NAMES[op]]
     a, b = sampling.operands(op, 300, FRESH_SEED)
+    da, db = sampling.directed(op)
+    a, b = np.concatenate([a, da]), np.concatenate([b, db])
     m = bench.run(op, a, b)
     assert set(m.wrapper.tolist()) == {e["wrapper"]["cycles"]}
     model = np.array([ieee32_model.cycles(TABLE, op, int(x), int(y)) for x, y in zip(a, b)])
-    mae = np.abs(model - m.total).mean()
-    assert mae <= 0.02 * m.total.mean(), f"MAE {mae:.1f} of mean {m.total.mean():.1f}"
+    bad = np.flatnonzero(model != m.total)
+    assert bad.size == 0, [(hex(a[i]), hex(b[i]), int(model[i]), int(m.total[i])) for i in bad[:5]]
     assert m.total.max() <= e["wcet"]
 
 
 @needs_iss
-def test_worst_cases_reproduce(bench):
+@pytest.mark.parametrize("wait_states", [0, 2])
+@pytest.mark.parametrize("op", MODELLED[:4] + MODELLED[6:],
+                         ids=[ops.NAMES[o] for o in MODELLED[:4] + MODELLED[6:]])
+def test_replay_is_the_routine_on_the_68000(TABLE, op, wait_states):
+    """Result, clocks and bus cycles of the replayed routine equal machine68k's run."""
+    from emulator.iss import lb1sf68, target
+    board = target.Board(lb1sf68.image(), wait_states=wait_states)
+    table = ieee32_model.with_wait_states(TABLE, wait_states)
+    a, b = sampling.operands(op, 150, FRESH_SEED + 2)
+    da, db = sampling.directed(op)
+    nargs = 1 if op in (ops.I2F, ops.F2I) else 2
+    for x, y in zip(np.concatenate([a, da]).tolist(), np.concatenate([b, db]).tolist()):
+        r = board.call(ieee32_model.ROUTINES[op], stack=[x, y][:nargs])
+        d0, clocks, reads, writes = ieee32_model.routine(table, op, x, y)
+        assert (d0 & 0xFFFFFFFF, clocks, reads, writes) == (r.d0, r.cycles, r.reads, r.writes), \
+            (ops.NAMES[op], hex(x), hex(y))
+
+
+@needs_iss
+def test_worst_cases_reproduce(bench, TABLE):
     for name, e in DOC["ops"].items():
         w = e["worst_case"]
         _, routine, wrapper, _ = bench.one(ops.BY_NAME[name], w["a"], w["b"])

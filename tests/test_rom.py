@@ -149,6 +149,20 @@ def test_iss_engine_is_the_emulators_run_under_the_emulators_dac_law(payload_kg)
 
 
 @needs_iss
+@pytest.mark.parametrize("payload_kg", [2.0, 0.0])
+def test_iss_engine_is_the_emulators_run_in_ieee32(payload_kg):
+    """The paper's 4-s run in ieee32 (lb1sf68 in the EPROM): the emulator's clocks are the
+    routines' own code's, so codes, cycles and trace are the ISS's, bit for bit, at the
+    step end and (with the interrupt) at the store clocks."""
+    from hostsim.iss_loop import simulate_iss
+    from hostsim.simulate import simulate
+    cfg = _config(payload_kg=payload_kg, arith="ieee32")
+    _same(simulate(cfg), simulate_iss(cfg, dac_timing="step-end"))
+    cfg = _with_interrupt(cfg)
+    _same(simulate(cfg), simulate_iss(cfg, dac_timing="store"))
+
+
+@needs_iss
 def test_iss_engine_pascal_profile():
     from hostsim.iss_loop import simulate_iss
     from hostsim.simulate import simulate

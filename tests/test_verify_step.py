@@ -160,7 +160,8 @@ def test_ieee32_step_on_the_68000():
     assert r["samples"] == 5
     assert r["code_mismatches"] == r["real_word_mismatches"] == r["int_word_mismatches"] == 0
     assert r["executor_rerun_mismatches"] == 0 and r["inline_op_cycle_mismatches"] == 0
-    assert r["cycles"]["executor_rel_error_max"] <= V.FITTED_TOLERANCE
+    assert r["exact_costs"] and r["op_cycle_mismatches"] == 0      # the routines replayed
+    assert r["cycles"]["executor_rel_error_max"] == 0
     assert r["cycles"]["wcet_bounds_every_step"] and r["ok"]
     assert r["cycles"]["musashi_over_exact"] < 1.0
 

@@ -11,10 +11,10 @@ cross-toolchain and machine68k versions, the date).
 
 - ``lb1sf68.json`` (package: emulator/formats/ieee32/): the ieee32 REAL operations as compiled code
   calls GCC's lb1sf68 (rewritten for the 68000, see emulator/iss/lb1sf68.py).
-  Per operation: the call statement and its clocks, the fitted per-class model
-  (emulator/formats/ieee32/costs.py), measured mean/min/max, Musashi's total
-  beside the exact one, the worst case found, and the model's error on the
-  calibration sample.  Samples: ``--samples`` seeded operand pairs
+  Per operation: the call statement and its clocks, measured mean/min/max,
+  Musashi's total beside the exact one, the worst case found, and the error of
+  the routines' replay (emulator/formats/ieee32/replay.py, which gives the
+  routines' clocks) on the calibration sample: 0.  Samples: ``--samples`` seeded operand pairs
   (emulator/calibration/sampling.py) plus the directed boundary cases, plus a seeded
   worst-case search (``--search`` bit-flip steps from the slowest cases found).
 - ``m68000_inline.json`` (package: emulator/costs/): the inline integer opcodes
@@ -34,7 +34,7 @@ the gcc ones: ``m68000_inline.pascal.json`` and ``m68000_inline.pascal-unchecked
 step's ``frame``: the step's and a procedure's entry and exit), ``ffp_calls.pascal.json``
 (the statements and the runtime's Pascal entries around each FFP routine) and
 ``lb1sf68.pascal.json`` (the same for lb1sf68: the statement's clocks, the routine
-apart; the routine's fitted model is the gcc table's).
+apart; the routine's clocks are its code's in both).
 
 It also checks that emulator.formats.ieee32 equals the runtime bit for bit on
 every sample (NaN results: NaN-ness only; CMP: lb1sf68's __cmpsf2 gives 1 where
@@ -166,14 +166,19 @@ def _search(bench, opcode: int, a: np.ndarray, b: np.ndarray, total: np.ndarray,
 
 
 def calibrate_ieee32(samples: int, seed: int, search: int, log=print) -> dict:
-    """Measure, fit and search every REAL opcode of the ieee32 runtime; the table as a dict."""
-    from emulator.calibration import fit, measure, sampling
+    """Measure, check and search every REAL opcode of the ieee32 runtime; the table as a dict.
+
+    The routines' clocks are their code's (:mod:`emulator.formats.ieee32.replay`); the
+    measurement checks the replay against the ISS on every sample (``model_max_error``)."""
+    from emulator.calibration import measure, sampling
+    from emulator.formats.ieee32 import costs
 
     bench = measure.Bench()
+    table = costs.load_table()
     doc = {"format": "ieee32",
            "library": "libgcc lb1sf68 (GCC soft-float for m68k), rewritten for the MC68000",
-           "model": "emulator.formats.ieee32.costs (classes and features: "
-                    "emulator.formats.ieee32.features)",
+           "model": "emulator.formats.ieee32.costs (the routines' code run for its clocks: "
+                    "emulator.formats.ieee32.replay)",
            "provenance": _provenance(samples, seed, search), "ops": {}}
     for op in MEASURED_OPS:
         t0 = time.perf_counter()
@@ -185,19 +190,16 @@ def calibrate_ieee32(samples: int, seed: int, search: int, log=print) -> dict:
         wrappers = np.unique(m.wrapper)
         if len(wrappers) != 1:
             raise RuntimeError(f"{ops.NAMES[op]}: call statement clocks vary: {wrappers}")
-        coef, classes = fit.fit_classes(op, a, b, m.routine)
-        pred = np.floor(fit.predict(op, coef, ra, rb) + 0.5)
-        err = np.abs(pred - m.routine[:samples])
+        model = np.array([max(int(costs.routine(table, op, int(x), int(y))[1]), 0)
+                          for x, y in zip(a, b)])
+        err = np.abs(model - m.routine)         # the replay against the ISS: 0 expected
         worst, wa, wb = _search(bench, op, a, b, m.total, search, seed)
         worst = max(worst, int(m.total.max()))
         total = m.total
-        for cls in classes:
-            cls["coef"] = coef[cls["class"]].tolist()
         entry = {
             "opcode": op,
             "routine": measure.ROUTINES[op],
             "wrapper": {"text": bench.wrapper_text(op), "cycles": int(wrappers[0])},
-            "classes": classes,
             "measured": {"n": int(len(a)), "mean": round(float(total.mean()), 3),
                          "min": int(total.min()), "max": int(total.max()),
                          "routine_mean": round(float(m.routine.mean()), 3),
@@ -208,13 +210,13 @@ def calibrate_ieee32(samples: int, seed: int, search: int, log=print) -> dict:
             "worst_case": {"a": wa, "b": wb, "cycles": worst},
             "wcet": worst,
             "model_mae": round(float(err.mean()), 3),
-            "model_mae_relative": round(float(err.mean() / total[:samples].mean()), 5),
+            "model_mae_relative": round(float(err.mean() / total.mean()), 5),
             "model_max_error": int(err.max()),
         }
         doc["ops"][ops.NAMES[op]] = entry
         log(f"{ops.NAMES[op]:4s} {m.routine.size:6d} runs  total mean {total.mean():8.1f}  "
             f"min {total.min():5d}  max {total.max():5d}  wcet {worst:5d}  "
-            f"MAE {entry['model_mae_relative'] * 100:5.2f} %  "
+            f"model max error {entry['model_max_error']}  "
             f"Musashi/exact {entry['measured']['musashi_over_exact']:.4f}  "
             f"ieee32 mismatches {mismatches}  ({time.perf_counter() - t0:.1f} s)")
     return doc

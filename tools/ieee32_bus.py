@@ -5,11 +5,11 @@ ieee32 format on the operands ``smc68k calibrate`` samples (seeded, plus the dir
 boundary pairs and the clock search's worst-case pair of ``lb1sf68.json``) on two
 boards, one with zero-wait-state memory and one with one wait state; a wait state adds
 one clock per bus cycle, so the difference of the two clocks is the bus read + write
-count (the manual's ``r + w``) of the routine and of the statement around it.  The
-routine's count is fitted per path class on the same features as its clocks
-(emulator.formats.ieee32.features, emulator.calibration.fit) and stored with the fit's
-largest error, the count's range and mean, and the statements' counts in both code
-profiles, in ``emulator/formats/ieee32/lb1sf68_bus.json``.
+count (the manual's ``r + w``) of the routine and of the statement around it.  A run
+counts the routine's bus cycles as its code runs (emulator.formats.ieee32.replay); the
+file keeps the statements' counts in both code profiles and the routines' measured
+range and mean (the static worst case's bound), with the replay's largest error
+against the ISS (0), in ``emulator/formats/ieee32/lb1sf68_bus.json``.
 """
 from __future__ import annotations
 
@@ -60,7 +60,7 @@ def _pascal_wrappers(bench0, bench1) -> dict:
 def measure(samples: int = 1000, seed: int = 1, log=print) -> dict:
     """The table :mod:`emulator.formats.ieee32.costs` reads for wait states (a dict)."""
     from emulator import ops
-    from emulator.calibration import fit, measure as cal, sampling
+    from emulator.calibration import measure as cal, sampling
     from emulator.formats.ieee32 import costs
     from emulator.iss import target
     from tools import calibrate
@@ -68,6 +68,7 @@ def measure(samples: int = 1000, seed: int = 1, log=print) -> dict:
     bench0, bench1 = cal.Bench(), cal.Bench()
     bench1.board = target.Board(bench1.image, wait_states=1)
     clocks = costs.load_json()["ops"]
+    table = costs.load_table()
     doc = {"source": "bus read + write cycles (r + w) of lb1sf68's routines and their "
                      "statements: clocks at 1 wait state less clocks at 0, on the ISS",
            "provenance": {"command": f"python3 -m tools.ieee32_bus --samples {samples} "
@@ -87,19 +88,18 @@ def measure(samples: int = 1000, seed: int = 1, log=print) -> dict:
         wrappers = np.unique(m1.wrapper - m0.wrapper)
         if len(wrappers) != 1:
             raise RuntimeError(f"{name}: statement bus cycles vary: {wrappers}")
-        coef, classes = fit.fit_classes(op, a, b, routine)
-        err = np.abs(np.floor(fit.predict(op, coef, a, b) + 0.5) - routine)
-        for cls in classes:
-            cls["coef"] = coef[cls["class"]].tolist()
+        replayed = np.array([sum(costs.routine(table, op, int(x), int(y))[2:])
+                             for x, y in zip(a, b)])
+        err = np.abs(replayed - routine)
         doc["ops"][name] = {"opcode": op, "wrapper_bus": {"gcc": int(wrappers[0]),
                                                           "pascal": int(pascal[name])},
-                            "classes": classes, "n": int(len(a)),
+                            "n": int(len(a)),
                             "routine_min": int(routine.min()), "routine_max": int(routine.max()),
                             "routine_mean": round(float(routine.mean()), 3),
                             "model_max_error": int(err.max()),
                             "model_mae": round(float(err.mean()), 3)}
         log(f"ieee32 {name:4s} bus: statement {int(wrappers[0])} (pascal {pascal[name]}), routine "
-            f"{routine.min()}..{routine.max()} mean {routine.mean():.1f}, fit max error "
+            f"{routine.min()}..{routine.max()} mean {routine.mean():.1f}, replay max error "
             f"{int(err.max())}")
     return doc
 

@@ -1,8 +1,7 @@
 """Measuring the cost models on the instruction-level 68000 (what ``smc68k calibrate`` runs).
 
 - ``sampling``: seeded operand samples and directed boundary cases per opcode;
-- ``measure``: lb1sf68's routines and their call statements run on the ISS (emulator.iss);
-- ``fit``: the per-path-class least-squares fit of the ieee32 cost model's coefficients.
+- ``measure``: lb1sf68's routines and their call statements run on the ISS (emulator.iss).
 
 It sits above the formats and the ISS: nothing below imports it.
 """

@@ -29,7 +29,7 @@ STUBS = {ops.ADD: "call_add", ops.SUB: "call_sub", ops.MUL: "call_mul", ops.DIV:
 ROUTINES = {ops.ADD: "__addsf3", ops.SUB: "__subsf3", ops.MUL: "__mulsf3", ops.DIV: "__divsf3",
             ops.NEG: None, ops.ABS: None, ops.CMP: "__cmpsf2", ops.I2F: "__floatsisf",
             ops.F2I: "__fixsfsi"}
-_RTS = 16
+_RTS, _RTS_BUS = 16, 4          # the stub's own RTS: 16(4/0)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -84,8 +84,9 @@ class Bench:
         for pc, c in r.trace:
             if start <= pc < end:
                 wrapper += c
-        wrapper -= _RTS
-        routine = r.cycles - _RTS - wrapper
+        rts = _RTS + self.board.wait_states * _RTS_BUS
+        wrapper -= rts
+        routine = r.cycles - rts - wrapper
         return self.board.r32(self._r), routine, wrapper, r.musashi_cycles - _RTS
 
     def run(self, opcode: int, a, b=None) -> Measurement:

@@ -67,13 +67,14 @@ def get(name) -> NumberFormat:
 
 
 def available() -> tuple:
-    """The formats whose cost tables load here (a missing table leaves a format out)."""
+    """The formats whose cost tables load here (a missing table, or the cross toolchain
+    ieee32's costs are run on, leaves a format out)."""
     out = []
     for name in names():
         try:
             unit = get(name)
             unit.prepare(None)
             out.append(name)
-        except (ImportError, FileNotFoundError):
+        except (ImportError, FileNotFoundError, ConfigError):
             pass
     return tuple(out)

@@ -6,26 +6,34 @@ emulator/iss/sfcalls.s) plus the routine itself, first instruction through
 ``RTS``.  (The ``pascal`` code profile's statements, :data:`PASCAL_CALLS`, push the
 operands left to right and call the routine's Pascal entry in
 emulator/costs/pascal/ieee32_entries.s; their clocks, the routine apart, are in
-``lb1sf68.pascal.json``, and replace the gcc statement's in :func:`load_table`.)  The routine's part is ``coef[class, 0] + Σ coef[class, 1 + i] · f_i``
-with the path class and loop counts of :mod:`.features`, fitted on the
-instruction-level 68000 by ``smc68k calibrate`` and stored in ``lb1sf68.json``
-beside this file (with its provenance).  NEG and ABS are inline
-(``add.l #$80000000`` / ``bclr #31``): a constant.  SINCOS has no lb1sf68
-routine: it is unsupported here (-1).
+``lb1sf68.pascal.json``, and replace the gcc statement's in :func:`load_table`.)
+
+The routine's part is exact: the routine's own code is run on the operands by
+:mod:`.replay` (the linked lb1sf68 image decoded once, each instruction timed by
+the manual's tables), so every path, loop count and bus cycle is the one the
+68000 takes.  NEG and ABS are inline (``add.l #$80000000`` / ``bclr #31``): a
+constant.  SINCOS has no lb1sf68 routine: it is unsupported here (-1).  The
+statements' clocks, the measured statistics and the worst case found by
+``smc68k calibrate``'s search are in ``lb1sf68.json`` beside this file (with its
+provenance).
 
 The executor uses the jitted pair
 
 - ``cycles(table, opcode, a, b) -> int64``: the clocks of one operation on the
-  words ``a``, ``b``, clamped to the measured range [min, wcet];
+  words ``a``, ``b``;
 - ``wcet(table, opcode) -> int64``: the worst case (the largest total found by
   the calibration's worst-case search, never below any measured sample);
 
 with ``table = load_table()`` passed as an argument (not a global, so numba's
-cache never holds a stale table).  :func:`py_cycles` is the checked Python form.
+cache never holds a stale table): one int64 array holding the statements'
+clocks, the routines' entry points and the decoded image (:func:`load_table`
+builds it from the cross toolchain's libgcc, once per process).
+:func:`py_cycles` is the checked Python form.
 """
 from __future__ import annotations
 
 import functools
+import json
 from pathlib import Path
 
 import numpy as np
@@ -37,23 +45,30 @@ from emulator import ops
 from emulator.costs import tables
 from emulator.errors import ConfigError
 
-from .features import N_CLASSES, N_FEATURES, features
+from . import replay
 
-__all__ = ["TABLE_PATH", "BUS_PATH", "with_wait_states", "SFCALLS", "PASCAL_CALLS", "table_path", "call_statements", "load_table", "load_json", "cycles", "wcet", "py_cycles", "py_wcet",
-           "META", "SUPPORTED", "WRAPPER", "WCET", "MIN", "MEAN"]
+__all__ = ["TABLE_PATH", "BUS_PATH", "with_wait_states", "SFCALLS", "PASCAL_CALLS", "ROUTINES",
+           "table_path", "call_statements", "load_table", "load_json", "cycles", "routine",
+           "wcet", "meta", "py_cycles", "py_wcet", "SUPPORTED", "WRAPPER", "WCET", "MIN"]
 
 TABLE_PATH = Path(__file__).resolve().parent / "lb1sf68.json"
-# the bus cycles of the routines (fitted per class) and statements: python3 -m tools.ieee32_bus
+# the bus cycles of the statements and the routines' largest: python3 -m tools.ieee32_bus
 BUS_PATH = TABLE_PATH.with_name("lb1sf68_bus.json")
 # the statements around each call, as the measurement harness runs them (call_<op> stubs)
 SFCALLS = Path(__file__).resolve().parents[2] / "iss" / "sfcalls.s"
 
-# Row N_CLASSES of each opcode's block holds these (column index):
-META = N_CLASSES
-SUPPORTED, WRAPPER, WCET, MIN, MEAN = range(5)
+# per opcode in the table's meta block (column index)
+SUPPORTED, WRAPPER, WCET, MIN = range(4)
+_N_META = 4
+# header slots of the packed table
+(_H_BASE, _H_WRITABLE, _H_WAIT, _H_NROWS, _H_ROWS, _H_NPC, _H_PC, _H_NDYN, _H_DYN, _H_NDATA,
+ _H_DATA, _H_META, _H_ENTRY) = range(13)
+_HEADER = 16
+_MAX_STEPS = 100_000        # far above any routine's longest path (about 1,500 instructions)
 
-_ROUTINES = {ops.ADD: "addsf3", ops.SUB: "subsf3", ops.MUL: "mulsf3", ops.DIV: "divsf3",
-             ops.CMP: "cmpsf2", ops.I2F: "floatsisf", ops.F2I: "fixsfsi"}
+ROUTINES = {ops.ADD: "__addsf3", ops.SUB: "__subsf3", ops.MUL: "__mulsf3", ops.DIV: "__divsf3",
+            ops.CMP: "__cmpsf2", ops.I2F: "__floatsisf", ops.F2I: "__fixsfsi"}
+_ROUTINES = {op: r[2:] for op, r in ROUTINES.items()}
 # The pascal profile's statements (emulator/costs/profiles.py has the provenance): REAL
 # arguments pushed left to right, the routine's Pascal entry, the caller's clean-up; NEG
 # and ABS inline on the sign bit as in gcc's.
@@ -68,105 +83,140 @@ PASCAL_CALLS = {
 
 
 def table_path(profile=None) -> Path:
-    """The package's table of code ``profile``: the fitted model (gcc) or the pascal
+    """The package's table of code ``profile``: gcc's (``lb1sf68.json``) or the pascal
     statements' clocks (``lb1sf68.pascal.json``)."""
     return TABLE_PATH if profile is None else TABLE_PATH.with_name(
         profile.table_name(TABLE_PATH.name))
 
 
 def load_json(path: str | None = None, profile=None) -> dict:
-    """The cost table as stored (provenance, per-op classes, statistics); with a pascal
-    ``profile``, that profile's statement table."""
+    """The cost table as stored (provenance, statements, statistics, worst cases); with a
+    pascal ``profile``, that profile's statement table."""
     return tables.load(Path(path) if path else table_path(profile), "ieee32 (lb1sf68) cost")
 
 
+@functools.lru_cache(maxsize=1)
+def _program() -> tuple:
+    """The linked lb1sf68 image decoded for :mod:`.replay` (needs the cross toolchain)."""
+    from emulator.iss import lb1sf68, toolchain
+    reason = toolchain.missing(machine=False)
+    if reason:
+        raise ConfigError("arith", "a format whose runtime is installed here (ieee32 runs "
+                          f"libgcc's lb1sf68 for its clocks: {reason})", "ieee32")
+    img = lb1sf68.image()
+    rows, dyn, pcs = replay.build(img)
+    pcidx = -np.ones((img.writable - img.base) // 2 + 1, np.int64)
+    pcidx[(pcs - img.base) >> 1] = np.arange(len(pcs))
+    data = np.frombuffer(img.data[img.writable - img.base:], np.uint8).astype(np.int64)
+    entries = np.full(ops.N_OPCODES, -1, np.int64)
+    for op, name in ROUTINES.items():
+        entries[op] = img.address(name)
+    return img.base, img.writable, rows, pcidx, dyn, data, entries
+
+
 def load_table(path: str | None = None, profile=None) -> np.ndarray:
-    """The table as a float64 array ``(ops.N_OPCODES, N_CLASSES + 1, 1 + N_FEATURES)``;
-    a non-gcc ``profile``: its statement's clocks in place of gcc's (the totals' bounds
-    moved by the difference, the routine's model the same)."""
-    table = _load_table(path)
-    if profile is None or profile.name == "gcc":
-        return table
-    for name, entry in load_json(profile=profile)["ops"].items():
-        op = ops.BY_NAME[name]
-        delta = entry["wrapper"]["cycles"] - table[op, META, WRAPPER]
-        table[op, META, WRAPPER] += delta
-        for col in (WCET, MIN, MEAN):
-            table[op, META, col] += delta
-    return table
+    """The packed int64 table: the statements' clocks of code ``profile`` (none: gcc),
+    each opcode's worst case and least measured total, its routine's entry, and the
+    decoded image.
 
-
-def with_wait_states(table: np.ndarray, wait_states: int, profile=None) -> np.ndarray:
-    """``table`` (:func:`load_table`) for a board whose memory adds ``wait_states`` clocks to
-    each bus cycle: each class's coefficients plus ``wait_states`` times its bus-cycle fit
-    (``lb1sf68_bus.json``, fitted on the same features; its largest error per opcode is
-    stored there as ``model_max_error``), the statement's clocks plus its bus cycles in
-    code ``profile``, the bounds moved by their bus counts (the worst case by the largest
-    routine bus count measured, on the same operands as its clocks' search)."""
-    import json
-    doc = json.loads(BUS_PATH.read_text())["ops"]
-    code = "gcc" if profile is None or profile.name == "gcc" else "pascal"
-    out = np.array(table, copy=True)
-    for name, e in doc.items():
-        op = ops.BY_NAME[name]
-        for cls in e["classes"]:
-            out[op, cls["class"], :] += wait_states * np.asarray(cls["coef"])
-        w = e["wrapper_bus"][code]
-        out[op, META, WRAPPER] += wait_states * w
-        out[op, META, WCET] += wait_states * (w + e["routine_max"])
-        out[op, META, MIN] += wait_states * (w + e["routine_min"])
-        out[op, META, MEAN] += wait_states * (w + e["routine_mean"])
-    return out
-
-
-def _load_table(path: str | None = None) -> np.ndarray:
+    Raises :class:`~emulator.errors.ConfigError` (saying what to install) where the m68k
+    cross binutils or libgcc are missing: the routines' clocks are their code's.
+    """
     doc = load_json(str(path) if path else None)
-    table = np.zeros((ops.N_OPCODES, N_CLASSES + 1, 1 + N_FEATURES), np.float64)
+    base, writable, rows, pcidx, dyn, data, entries = _program()
+    parts = [rows.ravel(), pcidx, dyn.ravel(), data]
+    meta = np.zeros((ops.N_OPCODES, _N_META), np.int64)
     for name, entry in doc["ops"].items():
         op = entry["opcode"]
         if ops.NAMES.get(op) != name:
             raise ValueError(f"cost table: opcode {op} is not {name!r} in emulator.ops")
-        for cls in entry["classes"]:
-            table[op, cls["class"], :] = cls["coef"]
-        table[op, META, SUPPORTED] = 1.0
-        table[op, META, WRAPPER] = entry["wrapper"]["cycles"]
-        table[op, META, WCET] = entry["wcet"]
-        table[op, META, MIN] = entry["measured"]["min"]
-        table[op, META, MEAN] = entry["measured"]["mean"]
-    return table
+        meta[op] = (1, entry["wrapper"]["cycles"], entry["wcet"], entry["measured"]["min"])
+    if profile is not None and profile.name != "gcc":
+        for name, entry in load_json(profile=profile)["ops"].items():
+            op = ops.BY_NAME[name]
+            delta = entry["wrapper"]["cycles"] - meta[op, WRAPPER]
+            meta[op, WRAPPER:] += delta                 # the totals' bounds move with it
+    header = np.zeros(_HEADER, np.int64)
+    header[_H_BASE], header[_H_WRITABLE] = base, writable
+    off = _HEADER
+    for (n_slot, o_slot), part, count in zip(
+            ((_H_NROWS, _H_ROWS), (_H_NPC, _H_PC), (_H_NDYN, _H_DYN), (_H_NDATA, _H_DATA)),
+            parts, (len(rows), len(pcidx), len(dyn), len(data))):
+        header[n_slot], header[o_slot] = count, off
+        off += part.size
+    header[_H_META] = off
+    header[_H_ENTRY] = off + meta.size
+    return np.concatenate([header, *parts, meta.ravel(), entries])
 
 
-@njit(cache=True, inline="always")
+def meta(table: np.ndarray, opcode: int, field: int) -> int:
+    """One of ``SUPPORTED, WRAPPER, WCET, MIN`` of ``opcode`` in ``table``."""
+    return int(table[table[_H_META] + opcode * _N_META + field])
+
+
+def with_wait_states(table: np.ndarray, wait_states: int, profile=None) -> np.ndarray:
+    """``table`` (:func:`load_table`) for a board whose memory adds ``wait_states`` clocks to
+    each bus cycle: the routines' bus cycles are their code's (counted as they run), the
+    statements' clocks plus their bus cycles in code ``profile`` (``lb1sf68_bus.json``),
+    the worst case and least total moved by the statement's and by the largest and least
+    routine bus counts measured (a bound: the slowest path and the busiest need not be one)."""
+    doc = json.loads(BUS_PATH.read_text())["ops"]
+    code = "gcc" if profile is None or profile.name == "gcc" else "pascal"
+    out = np.array(table, copy=True)
+    out[_H_WAIT] = wait_states
+    m = out[out[_H_META]:out[_H_META] + ops.N_OPCODES * _N_META].reshape(ops.N_OPCODES, _N_META)
+    for name, e in doc.items():
+        op = ops.BY_NAME[name]
+        w = e["wrapper_bus"][code]
+        m[op, WRAPPER] += wait_states * w
+        m[op, WCET] += wait_states * (w + e["routine_max"])
+        m[op, MIN] += wait_states * (w + e["routine_min"])
+    return out
+
+
+@njit(cache=True)
+def routine(table, opcode, a, b):
+    """(D0, clocks, bus reads, bus writes) of ``opcode``'s lb1sf68 routine on ``a``, ``b``
+    (clocks -1 if it has none), the table's wait states included in the clocks."""
+    entry = table[table[_H_ENTRY] + opcode]
+    if entry < 0:
+        return np.int64(0), np.int64(-1), np.int64(0), np.int64(0)
+    nr, o = table[_H_NROWS], table[_H_ROWS]
+    rows = table[o:o + nr * replay.NF].reshape((nr, replay.NF))
+    pcidx = table[table[_H_PC]:table[_H_PC] + table[_H_NPC]]
+    nd, o = table[_H_NDYN], table[_H_DYN]
+    dyn = table[o:o + nd * (1 + 3 * replay.DYN_KEYS)].reshape((nd, 1 + 3 * replay.DYN_KEYS))
+    data = table[table[_H_DATA]:table[_H_DATA] + table[_H_NDATA]]
+    nargs = 1 if (opcode == ops.I2F or opcode == ops.F2I) else 2
+    return replay.run(rows, pcidx, dyn, table[_H_BASE], data, table[_H_WRITABLE], entry,
+                      a, b, nargs, table[_H_WAIT], _MAX_STEPS)
+
+
+@njit(cache=True)
 def cycles(table, opcode, a, b):
     """Clocks of REAL ``opcode`` on binary32 words ``a``, ``b`` (-1 for an opcode without a
-    routine: a program holding one is refused before it runs, so no run asks).
-
-    Inlined where it is called: as a separate call inside the format's kernel it cost
-    the executor a quarter of its time.
-    """
-    f = features(opcode, a, b)
-    cls = f[0]
-    if cls < 0:
+    routine: a program holding one is refused before it runs, so no run asks)."""
+    m = table[_H_META] + opcode * _N_META
+    if opcode < 0 or opcode >= ops.N_OPCODES or table[m + SUPPORTED] == 0:
         return np.int64(-1)
-    row = table[opcode, cls]
-    c = (table[opcode, META, WRAPPER] + row[0] + row[1] * f[1] + row[2] * f[2] + row[3] * f[3]
-         + row[4] * f[4] + row[5] * f[5] + row[6] * f[6] + row[7] * f[7] + row[8] * f[8]
-         + row[9] * f[9] + row[10] * f[10])
-    lo = table[opcode, META, MIN]
-    hi = table[opcode, META, WCET]
-    if c < lo:
-        c = lo
-    if c > hi:
-        c = hi
-    return np.int64(np.floor(c + 0.5))
+    wrapper = table[m + WRAPPER]
+    if table[table[_H_ENTRY] + opcode] < 0:          # NEG, ABS: inline
+        return np.int64(wrapper)
+    c = routine(table, opcode, a, b)[1]
+    if c < 0:
+        return np.int64(-1)
+    return np.int64(wrapper + c)
 
 
 @njit(cache=True)
 def wcet(table, opcode):
     """Worst-case clocks of REAL ``opcode`` (-1 if unsupported)."""
-    if opcode < 0 or opcode >= table.shape[0] or table[opcode, META, SUPPORTED] == 0.0:
+    if opcode < 0 or opcode >= ops.N_OPCODES:
         return np.int64(-1)
-    return np.int64(table[opcode, META, WCET])
+    m = table[_H_META] + opcode * _N_META
+    if table[m + SUPPORTED] == 0:
+        return np.int64(-1)
+    return np.int64(table[m + WCET])
 
 
 def call_statements(path: Path = SFCALLS, profile=None) -> dict[int, str]:

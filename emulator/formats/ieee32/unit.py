@@ -1,4 +1,4 @@
-"""The ieee32 format as a unit: binary32 as libgcc's lb1sf68 computes it, and its fitted costs.
+"""The ieee32 format as a unit: binary32 as libgcc's lb1sf68 computes it, and its exact costs.
 
 Exception events, read from the operands and the result (lb1sf68 keeps no
 sticky flags a caller could test, so these are what IEEE 754 would have raised):
@@ -47,7 +47,7 @@ def events(op, x, y, r):
 
 @njit(cache=True, inline="always")
 def real_op(table, k, op, x, y, n):
-    """One REAL operation: lb1sf68's result, the fitted clocks of statement and routine."""
+    """One REAL operation: lb1sf68's result, the clocks of statement and routine."""
     z = np.int64(0)
     flags = z
     word, integer = z, z
@@ -94,14 +94,14 @@ def value(w):
 
 class IEEE32(WordFormat):
     name = "ieee32"
-    bus_model = ("wait states: the routines' bus cycles fitted per path class like their "
-                 "clocks (lb1sf68_bus.json: largest fit error per operation), the worst case "
-                 "with the largest bus count measured")
+    bus_model = ("wait states: the routines' bus cycles counted as their code runs (exact per "
+                 "run), the statements' measured (lb1sf68_bus.json); the static worst case "
+                 "adds the largest routine bus count measured (a bound)")
     description = ("IEEE 754 binary32 as libgcc's 68000 soft-float (lb1sf68) computes it, "
-                   "costs fitted on the instruction-level 68000")
+                   "costs exact: the routines' own code run for its clocks")
     opcodes = frozenset(O.RUNTIME_OPS) - {O.SINCOS}
     exceptions = ("overflow", "underflow", "invalid", "divzero")
-    exact_costs = False          # fitted per path class (costs.py)
+    exact_costs = True           # the routines' code run for its clocks (replay.py)
     runtime_needs = ("libgcc",)
     real_op = real_op
     value = value
@@ -109,8 +109,8 @@ class IEEE32(WordFormat):
     costs = costs
 
     def with_wait_states(self, table, wait_states, program=None):
-        """``table`` for a board with ``wait_states`` (costs.with_wait_states: the bus
-        cycles fitted per class like the clocks)."""
+        """``table`` for a board with ``wait_states`` (costs.with_wait_states: the routines'
+        bus cycles counted as they run)."""
         from emulator.costs import profiles
         profile = profiles.of_program(program) if program is not None else None
         return costs.with_wait_states(table, wait_states, profile)

@@ -1,0 +1,703 @@
+"""lb1sf68's own code run for its clocks: a jitted interpreter of the 68000 instructions it uses.
+
+The clocks of a soft-float routine follow from the path its code takes through
+the operands, and every branch of that path is a test on values the code itself
+computes.  So instead of a model *of* the routine, the emulator runs the
+routine: :func:`build` decodes the linked image (``emulator.iss.lb1sf68.image``:
+the rewritten lb1sf68 plus our ``sfconv.s``) from its ``objdump`` listing into
+rows of integers, and :func:`run` interprets those rows on the operands, from
+the routine's first instruction to the ``RTS`` that returns to the caller,
+adding each instruction's clocks and bus cycles as the timing model
+(:mod:`emulator.iss.timing`, the MC68000 manual's tables) gives them:
+
+- an instruction whose timing is static: its clocks and ``n(r/w)`` as decoded;
+- a data-dependent one (``Bcc``, ``DBF``, ``BSET Dn,Dn``, ``LSL/LSR.L Dn,Dn`` in
+  this image): the timing model is asked once per value of what it depends on
+  (the condition codes; the counter's low word being 0; the bit number; the shift
+  count) and the answers are tabulated, so no timing rule is written twice.
+
+It is not a second 68000: it knows the ~45 operations (and their condition
+codes) that this image contains, refuses to build from an image holding any
+other (:class:`UnsupportedInstruction`), and is held to machine68k result for
+result, clock for clock and bus cycle for bus cycle (tests/test_ieee32_replay.py,
+``smc68k verify-step --arith ieee32``).
+
+Everything :func:`run` needs is packed into one float64 array (the format's cost
+``table``, see :mod:`.costs`), so the executor passes it as an argument like every
+other format's table.
+"""
+from __future__ import annotations
+
+import re
+
+import numpy as np
+from numba import njit
+
+__all__ = ["UnsupportedInstruction", "build", "run", "entry_of", "NF", "STACK_BYTES",
+           "K_NAMES"]
+
+
+class UnsupportedInstruction(ValueError):
+    """The image holds an instruction the interpreter does not implement."""
+
+
+# ---- row layout -----------------------------------------------------------------------
+# kind, size, src mode, src reg, src value, dst mode, dst reg, dst value, clocks, reads,
+# writes, dynamic-table row (-1: static), next pc, condition
+NF = 14
+(F_KIND, F_SIZE, F_SM, F_SR, F_SV, F_DM, F_DR, F_DV, F_CYC, F_RD, F_WR, F_DYN, F_NEXT,
+ F_COND) = range(NF)
+
+# operand modes
+M_NONE, M_D, M_A, M_IND, M_POST, M_PRE, M_DISP, M_ABS, M_IMM, M_LIST = range(10)
+
+K_NAMES = ("move", "moveq", "movea", "movem", "add", "sub", "and", "or", "eor", "cmp",
+           "addx", "subx", "neg", "negx", "not", "clr", "tst", "swap", "exg", "ext",
+           "lsl", "lsr", "asl", "asr", "rol", "ror", "roxl", "roxr",
+           "btst", "bset", "bclr", "bchg", "bcc", "dbcc", "jmp", "jsr", "rts", "lea", "pea",
+           "link", "unlk", "trap", "adda", "suba", "cmpa")
+K = {n: i for i, n in enumerate(K_NAMES)}
+(K_MOVE, K_MOVEQ, K_MOVEA, K_MOVEM, K_ADD, K_SUB, K_AND, K_OR, K_EOR, K_CMP, K_ADDX,
+ K_SUBX, K_NEG, K_NEGX, K_NOT, K_CLR, K_TST, K_SWAP, K_EXG, K_EXT, K_LSL, K_LSR, K_ASL,
+ K_ASR, K_ROL, K_ROR, K_ROXL, K_ROXR, K_BTST, K_BSET, K_BCLR, K_BCHG, K_BCC, K_DBCC,
+ K_JMP, K_JSR, K_RTS, K_LEA, K_PEA, K_LINK, K_UNLK, K_TRAP, K_ADDA, K_SUBA,
+ K_CMPA) = range(len(K_NAMES))
+
+CONDS = ("t", "f", "hi", "ls", "cc", "cs", "ne", "eq", "vc", "vs", "pl", "mi", "ge", "lt",
+         "gt", "le")
+_ALIASES = {"andi": "and", "ori": "or", "eori": "eor", "addi": "add", "subi": "sub",
+            "cmpi": "cmp", "addq": "add", "subq": "sub", "bra": "bt", "dbra": "dbf"}
+
+# dynamic timing: what the clocks depend on (the key is 0..63)
+D_FLAGS, D_COUNTER, D_BIT, D_COUNT = range(4)
+DYN_KEYS = 64
+
+STACK_BYTES = 256           # the deepest call here (__cmpsf2 -> __cmpsf2_internal) uses ~100
+RETURN = 0x00FFFFF0        # the caller's return address: the RTS that pops it ends the run
+
+
+def _reg(name: str) -> tuple[int, int]:
+    if name in ("%fp", "%sp"):
+        return M_A, 6 if name == "%fp" else 7
+    m = re.fullmatch(r"%([da])([0-7])", name)
+    if not m:
+        raise UnsupportedInstruction(f"register {name!r}")
+    return (M_D if m.group(1) == "d" else M_A), int(m.group(2))
+
+
+def _int(s: str) -> int:
+    return int(s, 16) if s.lower().startswith(("0x", "-0x")) else int(s)
+
+
+def _operand(text: str) -> tuple[int, int, int]:
+    """(mode, register, value) of one operand in objdump's MIT syntax."""
+    s = text.strip()
+    if s.startswith("#"):
+        return M_IMM, 0, _int(s[1:])
+    m = re.fullmatch(r"(%\w+)@(\+|-|\((-?\d+)\))?", s)
+    if m and m.group(1) != "%pc":
+        _, r = _reg(m.group(1))
+        tail = m.group(2)
+        if tail is None:
+            return M_IND, r, 0
+        if tail == "+":
+            return M_POST, r, 0
+        if tail == "-":
+            return M_PRE, r, 0
+        return M_DISP, r, int(m.group(3))
+    m = re.fullmatch(r"%pc@\(([0-9a-f]+)( <[^>]*>)?\)", s)
+    if m:
+        return M_ABS, 0, int(m.group(1), 16)
+    m = re.fullmatch(r"(0x)?([0-9a-f]+)( <[^>]*>)?", s)
+    if m:
+        return M_ABS, 0, int(m.group(2), 16)
+    if "-" in s or "/" in s:
+        mask = 0
+        for part in s.split("/"):
+            lo, _, hi = part.partition("-")
+            (m0, r0), (m1, r1) = _reg(lo), _reg(hi or lo)
+            for k in range(r0 + (8 if m0 == M_A else 0), r1 + (8 if m1 == M_A else 0) + 1):
+                mask |= 1 << k
+        return M_LIST, 0, mask
+    if s.startswith("%"):
+        mode, r = _reg(s)
+        return mode, r, 0
+    raise UnsupportedInstruction(f"operand {text!r}")
+
+
+def _split_operands(text: str) -> list[str]:
+    out, depth, cur = [], 0, ""
+    for ch in text:
+        if ch == "," and depth == 0:
+            out.append(cur)
+            cur = ""
+            continue
+        depth += ch == "("
+        depth -= ch == ")"
+        cur += ch
+    if cur:
+        out.append(cur)
+    return out
+
+
+def _mnemonic(word: str) -> tuple[int, int, int]:
+    """(kind, size in bytes, condition) of an objdump mnemonic such as ``addql`` or ``beqw``."""
+    for c in sorted(CONDS, key=len, reverse=True):
+        for stem, kind in (("db", K_DBCC), ("b", K_BCC)):
+            for suffix in ("", "s", "w", "b", "l"):
+                if word == stem + c + suffix and not (stem == "b" and c in ("t", "f") and
+                                                      suffix == ""):
+                    return kind, 2, CONDS.index(c)
+    if word in ("bras", "braw", "bra"):
+        return K_BCC, 2, 0
+    if word in ("dbf", "dbra"):
+        return K_DBCC, 2, 1
+    for name in ("btst", "bset", "bclr", "bchg", "swap", "exg", "rts", "jmp", "jsr", "lea",
+                 "pea", "unlk", "trap", "moveq"):
+        if word == name:
+            return K[name], 4, 0
+    base, size = word[:-1], {"b": 1, "w": 2, "l": 4}.get(word[-1])
+    if size is not None:
+        base = _ALIASES.get(base, base)
+        if base == "link":
+            return K_LINK, 2, 0
+        if base in ("movea", "movem", "cmpa", "adda", "suba") or base in K:
+            if base in K:
+                return K[base], size, 0
+    raise UnsupportedInstruction(f"mnemonic {word!r}")
+
+
+class _Probe:
+    """A machine state for asking the timing model about one data-dependent instruction."""
+
+    def __init__(self, sr: int = 0, regs: dict | None = None):
+        self._sr, self._regs = sr, regs or {}
+
+    def reg(self, n):
+        return self._regs.get(n, 0)
+
+    def sr(self):
+        return 0x2700 | self._sr
+
+
+def _dyn_rows(t, kind: int, row: list) -> tuple[int, np.ndarray]:
+    """(what the clocks depend on, (DYN_KEYS, 3) clocks/reads/writes) of decoded ``t``."""
+    out = np.zeros((DYN_KEYS, 3), np.int64)
+    if kind == K_BCC:
+        what = D_FLAGS
+        probes = [_Probe(sr=k & 31) for k in range(DYN_KEYS)]
+    elif kind == K_DBCC:
+        what = D_COUNTER                 # key 0: the counter's low word is 0 (it expires)
+        probes = [_Probe(regs={row[F_SR]: 0 if k == 0 else 1}) for k in range(DYN_KEYS)]
+    elif kind in (K_BSET, K_BCLR, K_BCHG, K_BTST) and row[F_SM] == M_D:
+        what = D_BIT
+        probes = [_Probe(regs={row[F_SR]: k}) for k in range(DYN_KEYS)]
+    elif kind in (K_LSL, K_LSR, K_ASL, K_ASR, K_ROL, K_ROR, K_ROXL, K_ROXR) and row[F_SM] == M_D:
+        what = D_COUNT
+        probes = [_Probe(regs={row[F_SR]: k}) for k in range(DYN_KEYS)]
+    else:
+        raise UnsupportedInstruction(f"{t.name}: data-dependent timing of a kind not tabulated")
+    for k, p in enumerate(probes):
+        out[k] = (t.clocks(p), *t.bus(p))
+    return what, out
+
+
+def build(image, stop: int | None = None):
+    """Decode ``image`` (code below ``stop``, default its ``writable`` address) into rows.
+
+    Returns ``(rows, dyn, pcs)``: int64 rows (n, NF) in address order, the tabulated
+    data-dependent timings (n_dyn, 1 + DYN_KEYS * 3: what it depends on, then
+    clocks/reads/writes per key), and the instruction addresses.
+    """
+    from emulator.iss import timing
+
+    data, base = image.data, image.base
+    stop = image.writable if stop is None else stop
+
+    def read16(a):
+        o = a - base
+        return (data[o] << 8) | data[o + 1]
+
+    rows, dyn, pcs = [], [], []
+    for line in image.disassembly.splitlines():
+        parts = line.split("\t")
+        if len(parts) < 3 or not parts[0].strip().endswith(":"):
+            continue
+        pc = int(parts[0].strip()[:-1], 16)
+        if pc >= stop or not parts[2].strip():
+            continue
+        text = " ".join(parts[2].split())
+        word, _, rest = text.partition(" ")
+        kind, size, cond = _mnemonic(word)
+        ops = [_operand(o) for o in _split_operands(rest)] if rest else []
+        row = [0] * NF
+        row[F_KIND], row[F_SIZE], row[F_COND] = kind, size, cond
+        if kind in (K_BTST, K_BSET, K_BCLR, K_BCHG):
+            row[F_SIZE] = 4 if ops[1][0] == M_D else 1      # bit ops: long on Dn, byte in memory
+        if kind == K_MOVEA or (kind in (K_ADD, K_SUB, K_CMP) and len(ops) == 2 and ops[1][0] == M_A):
+            kind = {K_MOVEA: K_MOVEA, K_ADD: K_ADDA, K_SUB: K_SUBA, K_CMP: K_CMPA}[kind]
+            row[F_KIND] = kind
+        if len(ops) >= 1:
+            row[F_SM], row[F_SR], row[F_SV] = ops[0]
+        if len(ops) == 2:
+            row[F_DM], row[F_DR], row[F_DV] = ops[1]
+        if len(ops) > 2:
+            raise UnsupportedInstruction(text)
+        t = timing.decode(read16, pc)
+        row[F_CYC], row[F_RD], row[F_WR] = t.cycles, t.reads, t.writes
+        row[F_NEXT] = pc + t.length
+        row[F_DYN] = -1
+        if t.dynamic is not None or t.bus_dynamic is not None:
+            what, table = _dyn_rows(t, kind, row)
+            row[F_DYN] = len(dyn)
+            dyn.append(np.concatenate([[what], table.ravel()]))
+        rows.append(row)
+        pcs.append(pc)
+    dyn_arr = (np.array(dyn, np.int64) if dyn else np.zeros((0, 1 + DYN_KEYS * 3), np.int64))
+    return np.array(rows, np.int64), dyn_arr, np.array(pcs, np.int64)
+
+
+def entry_of(image, name: str) -> int:
+    return image.address(name)
+
+
+# ---- the interpreter --------------------------------------------------------------------
+@njit(cache=True, inline="always")
+def _mask(size):
+    return (1 << (8 * size)) - 1
+
+
+@njit(cache=True, inline="always")
+def _msb(size):
+    return 1 << (8 * size - 1)
+
+
+@njit(cache=True)
+def _sext(v, size):
+    v &= _mask(size)
+    return v - (1 << (8 * size)) if v & _msb(size) else v
+
+
+@njit(cache=True)
+def _rd(mem, lo, addr, size):
+    """Big-endian read of ``size`` bytes at ``addr`` from the scratch memory ``mem``."""
+    o = addr - lo
+    if o < 0 or o + size > mem.shape[0]:
+        return -1
+    v = 0
+    for i in range(size):
+        v = (v << 8) | mem[o + i]
+    return v
+
+
+@njit(cache=True)
+def _wr(mem, lo, addr, size, v):
+    o = addr - lo
+    if o < 0 or o + size > mem.shape[0]:
+        return False
+    for i in range(size):
+        mem[o + size - 1 - i] = (v >> (8 * i)) & 0xFF
+    return True
+
+
+@njit(cache=True)
+def _cond(c, x, n, z, v, cy):
+    if c == 0:
+        return True
+    if c == 1:
+        return False
+    if c == 2:
+        return cy == 0 and z == 0
+    if c == 3:
+        return cy == 1 or z == 1
+    if c == 4:
+        return cy == 0
+    if c == 5:
+        return cy == 1
+    if c == 6:
+        return z == 0
+    if c == 7:
+        return z == 1
+    if c == 8:
+        return v == 0
+    if c == 9:
+        return v == 1
+    if c == 10:
+        return n == 0
+    if c == 11:
+        return n == 1
+    if c == 12:
+        return n == v
+    if c == 13:
+        return n != v
+    if c == 14:
+        return z == 0 and n == v
+    return z == 1 or n != v
+
+
+@njit(cache=True)
+def run(rows, pcidx, dyn, base, data, data_lo, entry, arg0, arg1, nargs, wait_states, max_steps):
+    """Run the routine at ``entry`` on the C-convention arguments ``arg0`` (and ``arg1`` if
+    ``nargs`` is 2), pushed as a C caller pushes them.
+
+    ``rows``/``pcidx``/``dyn``: :func:`build`'s rows, a map (address - base) // 2 -> row
+    (-1 elsewhere) and the tabulated timings; ``data`` the image's writable bytes from
+    ``data_lo`` (copied: each call starts from the image as loaded).  Returns
+    ``(D0, clocks, bus reads, bus writes)``, clocks counted from the first instruction
+    through the final ``RTS`` with ``wait_states`` added per bus cycle; clocks -1 if the
+    routine leaves the decoded code, touches memory outside its data and stack, takes a
+    ``TRAP`` or runs past ``max_steps`` instructions.
+    """
+    d = np.zeros(8, np.int64)
+    a = np.zeros(8, np.int64)
+    stack_lo = 0x00FF0000
+    stack = np.zeros(STACK_BYTES, np.uint8)
+    ram = np.empty(data.shape[0], np.uint8)
+    for i in range(data.shape[0]):
+        ram[i] = data[i]
+    sp = stack_lo + STACK_BYTES
+    if nargs == 2:
+        sp -= 4
+        _wr(stack, stack_lo, sp, 4, arg1 & 0xFFFFFFFF)
+    sp -= 4
+    _wr(stack, stack_lo, sp, 4, arg0 & 0xFFFFFFFF)
+    sp -= 4
+    _wr(stack, stack_lo, sp, 4, RETURN)
+    a[7] = sp
+    x = n = z = v = cy = 0
+    pc = entry
+    clocks = reads = writes = 0
+    fail = (np.int64(0), np.int64(-1), np.int64(0), np.int64(0))
+    for _ in range(max_steps):
+        o = (pc - base) >> 1
+        if o < 0 or o >= pcidx.shape[0] or pcidx[o] < 0:
+            return fail
+        row = rows[pcidx[o]]
+        kind, size = row[F_KIND], row[F_SIZE]
+        sm, sr_, sv, dm, dr, dv = row[F_SM], row[F_SR], row[F_SV], row[F_DM], row[F_DR], row[F_DV]
+        nxt = row[F_NEXT]
+        # the timing: static, or tabulated by what it depends on (state before the instruction)
+        if row[F_DYN] >= 0:
+            t = dyn[row[F_DYN]]
+            what = t[0]
+            if what == 0:
+                key = (x << 4) | (n << 3) | (z << 2) | (v << 1) | cy
+            elif what == 1:
+                key = 0 if (d[sr_] & 0xFFFF) == 0 else 1
+            elif what == 2:
+                key = d[sr_] & 31
+            else:
+                key = d[sr_] & 63
+            c, r, w = t[1 + 3 * key], t[2 + 3 * key], t[3 + 3 * key]
+        else:
+            c, r, w = row[F_CYC], row[F_RD], row[F_WR]
+        clocks += c + wait_states * (r + w)
+        reads += r
+        writes += w
+
+        # ---- operand helpers, inline: source value -----------------------------------
+        msk = _mask(size)
+        src = 0
+        src_addr = 0
+        if sm == M_D:
+            src = d[sr_] & msk
+        elif sm == M_A:
+            src = a[sr_] & msk
+        elif sm == M_IMM:
+            src = sv & msk
+        elif sm == M_ABS:
+            src_addr = sv
+        elif sm == M_IND or sm == M_POST or sm == M_PRE or sm == M_DISP:
+            step = 2 if (size == 1 and sr_ == 7) else size
+            if sm == M_PRE and kind != K_MOVEM:
+                a[sr_] = (a[sr_] - step) & 0xFFFFFFFF
+            src_addr = a[sr_] + (sv if sm == M_DISP else 0)
+            if sm == M_POST and kind != K_MOVEM:
+                a[sr_] = (a[sr_] + step) & 0xFFFFFFFF
+        reads_src = sm in (M_IND, M_POST, M_PRE, M_DISP) or (sm == M_ABS and kind not in (
+            K_LEA, K_PEA, K_JMP, K_JSR, K_BCC, K_DBCC))
+        if reads_src and kind not in (K_LEA, K_PEA, K_JMP, K_JSR, K_MOVEM):
+            if src_addr >= stack_lo:
+                src = _rd(stack, stack_lo, src_addr, size)
+            else:
+                src = _rd(ram, data_lo, src_addr, size)
+            if src < 0:
+                return fail
+
+        # destination address (memory destinations)
+        dst_addr = 0
+        if dm == M_IND or dm == M_POST or dm == M_PRE or dm == M_DISP:
+            step = 2 if (size == 1 and dr == 7) else size
+            if dm == M_PRE and kind != K_MOVEM:
+                a[dr] = (a[dr] - step) & 0xFFFFFFFF
+            dst_addr = a[dr] + (dv if dm == M_DISP else 0)
+            if dm == M_POST and kind != K_MOVEM:
+                a[dr] = (a[dr] + step) & 0xFFFFFFFF
+        elif dm == M_ABS:
+            dst_addr = dv
+
+        # read-modify-write destinations: their old value
+        dst = 0
+        if dm == M_D:
+            dst = d[dr] & msk
+        elif dm == M_A:
+            dst = a[dr]
+        elif dm in (M_IND, M_POST, M_PRE, M_DISP, M_ABS) and kind not in (
+                K_MOVE, K_MOVEM, K_CLR, K_BCC, K_DBCC, K_MOVEA, K_LEA):
+            dst = _rd(stack, stack_lo, dst_addr, size) if dst_addr >= stack_lo else \
+                _rd(ram, data_lo, dst_addr, size)
+            if dst < 0:
+                return fail
+
+        res = 0
+        write = False            # write ``res`` (size bytes) to the destination
+        if kind == K_MOVE or kind == K_MOVEQ:
+            res = src if kind == K_MOVE else sv & 0xFFFFFFFF
+            if kind == K_MOVEQ:
+                size = 4
+                msk = 0xFFFFFFFF
+            n = 1 if res & _msb(size) else 0
+            z = 1 if res & msk == 0 else 0
+            v = cy = 0
+            write = True
+        elif kind == K_MOVEA:
+            a[dr] = _sext(src, size) & 0xFFFFFFFF
+        elif kind == K_ADDA or kind == K_SUBA or kind == K_CMPA:
+            s = _sext(src, size) & 0xFFFFFFFF
+            if kind == K_ADDA:
+                a[dr] = (a[dr] + s) & 0xFFFFFFFF
+            elif kind == K_SUBA:
+                a[dr] = (a[dr] - s) & 0xFFFFFFFF
+            else:
+                r_ = (a[dr] - s) & 0xFFFFFFFF
+                n = 1 if r_ & 0x80000000 else 0
+                z = 1 if r_ == 0 else 0
+                v = 1 if ((a[dr] ^ s) & (a[dr] ^ r_)) & 0x80000000 else 0
+                cy = 1 if s > a[dr] else 0
+        elif kind == K_ADD or kind == K_SUB or kind == K_CMP or kind == K_ADDX or kind == K_SUBX:
+            if dm == M_A:                      # ADDQ/SUBQ to An: no flags, whole register
+                a[dr] = (a[dr] + (src if kind == K_ADD else -src)) & 0xFFFFFFFF
+            else:
+                extra = x if (kind == K_ADDX or kind == K_SUBX) else 0
+                if kind == K_ADD or kind == K_ADDX:
+                    full = dst + src + extra
+                    res = full & msk
+                    cy = 1 if full > msk else 0
+                    v = 1 if ((~(dst ^ src)) & (dst ^ res)) & _msb(size) else 0
+                else:
+                    full = dst - src - extra
+                    res = full & msk
+                    cy = 1 if full < 0 else 0
+                    v = 1 if ((dst ^ src) & (dst ^ res)) & _msb(size) else 0
+                n = 1 if res & _msb(size) else 0
+                if kind == K_ADDX or kind == K_SUBX:
+                    if res != 0:
+                        z = 0
+                else:
+                    z = 1 if res == 0 else 0
+                if kind != K_CMP:
+                    x = cy
+                    write = True
+        elif kind == K_AND or kind == K_OR or kind == K_EOR:
+            res = (dst & src) if kind == K_AND else (dst | src) if kind == K_OR else (dst ^ src)
+            n = 1 if res & _msb(size) else 0
+            z = 1 if res == 0 else 0
+            v = cy = 0
+            write = True
+        elif kind == K_NEG or kind == K_NEGX or kind == K_NOT or kind == K_CLR or kind == K_TST:
+            # one operand: it is the source field; make it the destination
+            dm, dr, dst, dst_addr = sm, sr_, src, src_addr
+            if kind == K_NOT:
+                res = (~src) & msk
+                v = cy = 0
+                z = 1 if res == 0 else 0
+            elif kind == K_CLR:
+                res = 0
+                v = cy = 0
+                z = 1
+            elif kind == K_TST:
+                res = src
+                v = cy = 0
+                z = 1 if res == 0 else 0
+            else:
+                extra = x if kind == K_NEGX else 0
+                full = 0 - src - extra
+                res = full & msk
+                cy = 1 if full < 0 else 0
+                v = 1 if (src & res) & _msb(size) else 0
+                x = cy
+                if kind == K_NEGX:
+                    if res != 0:
+                        z = 0
+                else:
+                    z = 1 if res == 0 else 0
+            n = 1 if res & _msb(size) else 0
+            write = kind != K_TST
+        elif kind == K_SWAP:
+            r_ = d[sr_] & 0xFFFFFFFF
+            r_ = ((r_ << 16) | (r_ >> 16)) & 0xFFFFFFFF
+            d[sr_] = r_
+            n = 1 if r_ & 0x80000000 else 0
+            z = 1 if r_ == 0 else 0
+            v = cy = 0
+        elif kind == K_EXT:
+            if size == 2:
+                r_ = _sext(d[sr_], 1) & 0xFFFF
+                d[sr_] = (d[sr_] & ~0xFFFF) | r_
+                n = 1 if r_ & 0x8000 else 0
+            else:
+                r_ = _sext(d[sr_], 2) & 0xFFFFFFFF
+                d[sr_] = r_
+                n = 1 if r_ & 0x80000000 else 0
+            z = 1 if r_ == 0 else 0
+            v = cy = 0
+        elif kind == K_EXG:
+            p = d[sr_] if sm == M_D else a[sr_]
+            q = d[dr] if dm == M_D else a[dr]
+            if sm == M_D:
+                d[sr_] = q
+            else:
+                a[sr_] = q
+            if dm == M_D:
+                d[dr] = p
+            else:
+                a[dr] = p
+        elif kind >= K_LSL and kind <= K_ROXR:
+            if dm == M_NONE:          # one operand (memory shift by 1): not in this image
+                return fail
+            count = (src & 63) if sm == M_D else sv
+            r_ = dst
+            bits = 8 * size
+            cy = 0
+            for _i in range(count):
+                if kind == K_LSL or kind == K_ASL:
+                    out = 1 if r_ & _msb(size) else 0
+                    r_ = (r_ << 1) & msk
+                    x = cy = out
+                elif kind == K_LSR:
+                    out = r_ & 1
+                    r_ >>= 1
+                    x = cy = out
+                elif kind == K_ASR:
+                    out = r_ & 1
+                    r_ = (r_ >> 1) | (r_ & _msb(size))
+                    x = cy = out
+                elif kind == K_ROL:
+                    out = 1 if r_ & _msb(size) else 0
+                    r_ = ((r_ << 1) & msk) | out
+                    cy = out
+                elif kind == K_ROR:
+                    out = r_ & 1
+                    r_ = (r_ >> 1) | (out << (bits - 1))
+                    cy = out
+                elif kind == K_ROXL:
+                    out = 1 if r_ & _msb(size) else 0
+                    r_ = ((r_ << 1) & msk) | x
+                    x = cy = out
+                else:
+                    out = r_ & 1
+                    r_ = (r_ >> 1) | (x << (bits - 1))
+                    x = cy = out
+            if count == 0 and (kind == K_ROXL or kind == K_ROXR):
+                cy = x
+            res = r_
+            n = 1 if res & _msb(size) else 0
+            z = 1 if res == 0 else 0
+            v = 0                     # ASL's overflow is not needed: no ASL in this image
+            write = True
+        elif kind >= K_BTST and kind <= K_BCHG:
+            bit = src & (31 if dm == M_D else 7)
+            old = (dst >> bit) & 1
+            z = 1 - old
+            if kind == K_BSET:
+                res = dst | (1 << bit)
+            elif kind == K_BCLR:
+                res = dst & ~(1 << bit)
+            elif kind == K_BCHG:
+                res = dst ^ (1 << bit)
+            write = kind != K_BTST
+        elif kind == K_BCC:
+            if _cond(row[F_COND], x, n, z, v, cy):
+                nxt = sv
+        elif kind == K_DBCC:
+            if not _cond(row[F_COND], x, n, z, v, cy):
+                cnt = (d[sr_] - 1) & 0xFFFF
+                d[sr_] = (d[sr_] & ~0xFFFF) | cnt
+                if cnt != 0xFFFF:
+                    nxt = dv
+        elif kind == K_JMP or kind == K_JSR:
+            target = src_addr if sm != M_ABS else sv
+            if kind == K_JSR:
+                a[7] -= 4
+                if not _wr(stack, stack_lo, a[7], 4, nxt):
+                    return fail
+            nxt = target
+        elif kind == K_RTS:
+            ret = _rd(stack, stack_lo, a[7], 4)
+            a[7] += 4
+            if ret == RETURN:
+                return np.int64(d[0]), np.int64(clocks), np.int64(reads), np.int64(writes)
+            nxt = ret
+        elif kind == K_LEA:
+            a[dr] = src_addr & 0xFFFFFFFF
+        elif kind == K_PEA:
+            a[7] -= 4
+            if not _wr(stack, stack_lo, a[7], 4, src_addr):
+                return fail
+        elif kind == K_LINK:
+            a[7] -= 4
+            if not _wr(stack, stack_lo, a[7], 4, a[sr_]):
+                return fail
+            a[sr_] = a[7]
+            a[7] = (a[7] + dv) & 0xFFFFFFFF
+        elif kind == K_UNLK:
+            a[7] = a[sr_]
+            a[sr_] = _rd(stack, stack_lo, a[7], 4)
+            a[7] += 4
+        elif kind == K_MOVEM:
+            if sm == M_LIST:            # registers to memory, -(An): D0 lowest address
+                mask = sv
+                cnt = 0
+                for k in range(16):
+                    if mask >> k & 1:
+                        cnt += 1
+                a[dr] -= cnt * size
+                p = a[dr]
+                for k in range(16):
+                    if mask >> k & 1:
+                        val = d[k] if k < 8 else a[k - 8]
+                        if not _wr(stack, stack_lo, p, size, val & _mask(size)):
+                            return fail
+                        p += size
+            else:                       # memory to registers, (An)+
+                mask = dv
+                p = a[sr_]
+                for k in range(16):
+                    if mask >> k & 1:
+                        val = _rd(stack, stack_lo, p, size)
+                        if val < 0:
+                            return fail
+                        if size == 2:
+                            val = _sext(val, 2) & 0xFFFFFFFF
+                        if k < 8:
+                            d[k] = val
+                        else:
+                            a[k - 8] = val
+                        p += size
+                a[sr_] = p
+        else:                           # TRAP (an enabled FP trap) or anything unexpected
+            return fail
+
+        if write:
+            res &= msk
+            if dm == M_D:
+                d[dr] = (d[dr] & ~msk & 0xFFFFFFFF) | res
+            elif dm == M_A:
+                a[dr] = res
+            else:
+                ok = (_wr(stack, stack_lo, dst_addr, size, res) if dst_addr >= stack_lo
+                      else _wr(ram, data_lo, dst_addr, size, res))
+                if not ok:
+                    return fail
+        pc = nxt
+    return fail
