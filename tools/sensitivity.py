@@ -108,7 +108,7 @@ def report(rows: list[dict]) -> Report:
              "FFP: exact per run; its worst case with wait states is each routine's worst "
              "path chosen and priced with its own bus cycles at those wait states (attained "
              "for cmp, neg, abs, f2i; for the others the models' bound, as at 0 wait "
-             "states); ieee32: "
-             "clocks and bus cycles fitted per path class, worst case from the calibration's "
-             "search; fixed point: exact per statement."]
+             "states); ieee32: exact per run (lb1sf68's code replayed), worst case the "
+             "largest the calibration's search found, with wait states plus the largest "
+             "routine bus count measured; fixed point: exact per statement."]
     return Report("smc68k budget --sensitivity", {"rows": rows}, [table], notes)
