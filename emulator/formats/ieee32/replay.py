@@ -43,13 +43,15 @@ class UnsupportedInstruction(ValueError):
 
 # ---- row layout -----------------------------------------------------------------------
 # kind, size, src mode, src reg, src value, dst mode, dst reg, dst value, clocks, reads,
-# writes, dynamic-table row (-1: static), next pc, condition
-NF = 14
+# writes, dynamic-table row (-1: static), next pc, condition, next row, branch target's row
+# (-1: none), source read from memory, destination's old value read from memory
+NF = 18
 (F_KIND, F_SIZE, F_SM, F_SR, F_SV, F_DM, F_DR, F_DV, F_CYC, F_RD, F_WR, F_DYN, F_NEXT,
- F_COND) = range(NF)
+ F_COND, F_NEXTI, F_TGTI, F_SMEM, F_DMEM) = range(NF)
 
 # operand modes
 M_NONE, M_D, M_A, M_IND, M_POST, M_PRE, M_DISP, M_ABS, M_IMM, M_LIST = range(10)
+_MEMORY = (M_IND, M_POST, M_PRE, M_DISP)
 
 K_NAMES = ("move", "moveq", "movea", "movem", "add", "sub", "and", "or", "eor", "cmp",
            "addx", "subx", "neg", "negx", "not", "clr", "tst", "swap", "exg", "ext",
@@ -253,6 +255,16 @@ def build(image, stop: int | None = None):
             dyn.append(np.concatenate([[what], table.ravel()]))
         rows.append(row)
         pcs.append(pc)
+    index = {pc: i for i, pc in enumerate(pcs)}
+    for row in rows:
+        kind = row[F_KIND]
+        row[F_NEXTI] = index.get(row[F_NEXT], -1)
+        target = row[F_SV] if kind == K_BCC else row[F_DV] if kind == K_DBCC else None
+        row[F_TGTI] = -1 if target is None else index.get(target, -1)
+        address_only = kind in (K_LEA, K_PEA, K_JMP, K_JSR, K_BCC, K_DBCC, K_MOVEM)
+        row[F_SMEM] = int(not address_only and (row[F_SM] in _MEMORY or row[F_SM] == M_ABS))
+        row[F_DMEM] = int((row[F_DM] in _MEMORY or row[F_DM] == M_ABS) and kind not in (
+            K_MOVE, K_MOVEM, K_CLR, K_BCC, K_DBCC, K_MOVEA, K_LEA))
     dyn_arr = (np.array(dyn, np.int64) if dyn else np.zeros((0, 1 + DYN_KEYS * 3), np.int64))
     return np.array(rows, np.int64), dyn_arr, np.array(pcs, np.int64)
 
@@ -335,6 +347,87 @@ def _cond(c, x, n, z, v, cy):
     return z == 1 or n != v
 
 
+@njit(cache=True, inline="always")
+def _flags_nz(res, size):
+    return (1 if res & _msb(size) else 0), (1 if res == 0 else 0)
+
+
+@njit(cache=True, inline="always")
+def _arith(kind, dst, src, x, z, size):
+    """ADD/SUB/CMP/ADDX/SUBX of ``src`` to ``dst`` (both masked): (result, x, n, z, v, c)."""
+    msk = _mask(size)
+    extra = x if (kind == K_ADDX or kind == K_SUBX) else 0
+    if kind == K_ADD or kind == K_ADDX:
+        full = dst + src + extra
+        res = full & msk
+        cy = 1 if full > msk else 0
+        v = 1 if ((~(dst ^ src)) & (dst ^ res)) & _msb(size) else 0
+    else:
+        full = dst - src - extra
+        res = full & msk
+        cy = 1 if full < 0 else 0
+        v = 1 if ((dst ^ src) & (dst ^ res)) & _msb(size) else 0
+    n = 1 if res & _msb(size) else 0
+    if kind == K_ADDX or kind == K_SUBX:
+        if res != 0:
+            z = 0
+    else:
+        z = 1 if res == 0 else 0
+    if kind != K_CMP:
+        x = cy
+    return res, x, n, z, v, cy
+
+
+@njit(cache=True, inline="always")
+def _shift(kind, r_, count, x, size):
+    """A shift or rotate of ``r_`` by ``count``: (result, x, c)."""
+    msk = _mask(size)
+    top = _msb(size)
+    bits = 8 * size
+    cy = 0
+    for _i in range(count):
+        if kind == K_LSR:
+            cy = r_ & 1
+            r_ >>= 1
+            x = cy
+        elif kind == K_ROXR:
+            cy = r_ & 1
+            r_ = (r_ >> 1) | (x << (bits - 1))
+            x = cy
+        elif kind == K_LSL or kind == K_ASL:
+            cy = 1 if r_ & top else 0
+            r_ = (r_ << 1) & msk
+            x = cy
+        elif kind == K_ASR:
+            cy = r_ & 1
+            r_ = (r_ >> 1) | (r_ & top)
+            x = cy
+        elif kind == K_ROL:
+            cy = 1 if r_ & top else 0
+            r_ = ((r_ << 1) & msk) | cy
+        elif kind == K_ROR:
+            cy = r_ & 1
+            r_ = (r_ >> 1) | (cy << (bits - 1))
+        else:                                   # ROXL
+            cy = 1 if r_ & top else 0
+            r_ = ((r_ << 1) & msk) | x
+            x = cy
+    if count == 0 and (kind == K_ROXL or kind == K_ROXR):
+        cy = x
+    return r_, x, cy
+
+
+@njit(cache=True, inline="always")
+def _load(stack, stack_lo, ram, data_lo, addr, size):
+    return _rd(stack, stack_lo, addr, size) if addr >= stack_lo else _rd(ram, data_lo, addr, size)
+
+
+@njit(cache=True, inline="always")
+def _store(stack, stack_lo, ram, data_lo, addr, size, v):
+    return (_wr(stack, stack_lo, addr, size, v) if addr >= stack_lo
+            else _wr(ram, data_lo, addr, size, v))
+
+
 @njit(cache=True)
 def run(rows, pcidx, dyn, base, data, data_lo, entry, arg0, arg1, nargs, wait_states, max_steps):
     """Run the routine at ``entry`` on the C-convention arguments ``arg0`` (and ``arg1`` if
@@ -353,8 +446,8 @@ def run(rows, pcidx, dyn, base, data, data_lo, entry, arg0, arg1, nargs, wait_st
     stack_lo = 0x00FF0000
     stack = np.zeros(STACK_BYTES, np.uint8)
     ram = np.empty(data.shape[0], np.uint8)
-    for i in range(data.shape[0]):
-        ram[i] = data[i]
+    for k in range(data.shape[0]):
+        ram[k] = data[k]
     sp = stack_lo + STACK_BYTES
     if nargs == 2:
         sp -= 4
@@ -365,38 +458,85 @@ def run(rows, pcidx, dyn, base, data, data_lo, entry, arg0, arg1, nargs, wait_st
     _wr(stack, stack_lo, sp, 4, RETURN)
     a[7] = sp
     x = n = z = v = cy = 0
-    pc = entry
     clocks = reads = writes = 0
     fail = (np.int64(0), np.int64(-1), np.int64(0), np.int64(0))
+    o = (entry - base) >> 1
+    i = pcidx[o] if 0 <= o < pcidx.shape[0] else -1
     for _ in range(max_steps):
-        o = (pc - base) >> 1
-        if o < 0 or o >= pcidx.shape[0] or pcidx[o] < 0:
+        if i < 0:
             return fail
-        row = rows[pcidx[o]]
-        kind, size = row[F_KIND], row[F_SIZE]
-        sm, sr_, sv, dm, dr, dv = row[F_SM], row[F_SR], row[F_SV], row[F_DM], row[F_DR], row[F_DV]
-        nxt = row[F_NEXT]
+        kind = rows[i, F_KIND]
         # the timing: static, or tabulated by what it depends on (state before the instruction)
-        if row[F_DYN] >= 0:
-            t = dyn[row[F_DYN]]
-            what = t[0]
+        dy = rows[i, F_DYN]
+        if dy >= 0:
+            what = dyn[dy, 0]
             if what == 0:
                 key = (x << 4) | (n << 3) | (z << 2) | (v << 1) | cy
             elif what == 1:
-                key = 0 if (d[sr_] & 0xFFFF) == 0 else 1
+                key = 0 if (d[rows[i, F_SR]] & 0xFFFF) == 0 else 1
             elif what == 2:
-                key = d[sr_] & 31
+                key = d[rows[i, F_SR]] & 31
             else:
-                key = d[sr_] & 63
-            c, r, w = t[1 + 3 * key], t[2 + 3 * key], t[3 + 3 * key]
+                key = d[rows[i, F_SR]] & 63
+            c, r, w = dyn[dy, 1 + 3 * key], dyn[dy, 2 + 3 * key], dyn[dy, 3 + 3 * key]
         else:
-            c, r, w = row[F_CYC], row[F_RD], row[F_WR]
+            c, r, w = rows[i, F_CYC], rows[i, F_RD], rows[i, F_WR]
         clocks += c + wait_states * (r + w)
         reads += r
         writes += w
 
-        # ---- operand helpers, inline: source value -----------------------------------
+        # ---- control flow first: no operands to evaluate -----------------------------
+        if kind == K_BCC:
+            i = rows[i, F_TGTI] if _cond(rows[i, F_COND], x, n, z, v, cy) else rows[i, F_NEXTI]
+            continue
+        if kind == K_DBCC:
+            if not _cond(rows[i, F_COND], x, n, z, v, cy):
+                sr_ = rows[i, F_SR]
+                cnt = (d[sr_] - 1) & 0xFFFF
+                d[sr_] = (d[sr_] & ~0xFFFF) | cnt
+                if cnt != 0xFFFF:
+                    i = rows[i, F_TGTI]
+                    continue
+            i = rows[i, F_NEXTI]
+            continue
+
+        size = rows[i, F_SIZE]
+        sm, sr_, sv = rows[i, F_SM], rows[i, F_SR], rows[i, F_SV]
+        dm, dr, dv = rows[i, F_DM], rows[i, F_DR], rows[i, F_DV]
         msk = _mask(size)
+
+        # ---- the register-to-register forms most of the routines are made of ---------
+        if dm == M_D and (sm == M_D or sm == M_IMM) and kind <= K_SUBX and kind != K_MOVEA \
+                and kind != K_MOVEM and kind != K_MOVEQ:
+            src = (d[sr_] if sm == M_D else sv) & msk
+            dst = d[dr] & msk
+            if kind == K_MOVE:
+                res = src
+                n, z = _flags_nz(res, size)
+                v = cy = 0
+            elif kind == K_AND or kind == K_OR or kind == K_EOR:
+                res = (dst & src) if kind == K_AND else (dst | src) if kind == K_OR else dst ^ src
+                n, z = _flags_nz(res, size)
+                v = cy = 0
+            else:
+                res, x, n, z, v, cy = _arith(kind, dst, src, x, z, size)
+                if kind == K_CMP:
+                    i = rows[i, F_NEXTI]
+                    continue
+            d[dr] = (d[dr] & ~msk & 0xFFFFFFFF) | res
+            i = rows[i, F_NEXTI]
+            continue
+        if kind >= K_LSL and kind <= K_ROXR and dm == M_D:
+            count = (d[sr_] & 63) if sm == M_D else sv
+            res, x, cy = _shift(kind, d[dr] & msk, count, x, size)
+            n, z = _flags_nz(res, size)
+            v = 0                     # ASL's overflow is not needed: no ASL in this image
+            d[dr] = (d[dr] & ~msk & 0xFFFFFFFF) | res
+            i = rows[i, F_NEXTI]
+            continue
+
+        # ---- the general case: source value or address ------------------------------
+        nxt = rows[i, F_NEXTI]
         src = 0
         src_addr = 0
         if sm == M_D:
@@ -414,13 +554,8 @@ def run(rows, pcidx, dyn, base, data, data_lo, entry, arg0, arg1, nargs, wait_st
             src_addr = a[sr_] + (sv if sm == M_DISP else 0)
             if sm == M_POST and kind != K_MOVEM:
                 a[sr_] = (a[sr_] + step) & 0xFFFFFFFF
-        reads_src = sm in (M_IND, M_POST, M_PRE, M_DISP) or (sm == M_ABS and kind not in (
-            K_LEA, K_PEA, K_JMP, K_JSR, K_BCC, K_DBCC))
-        if reads_src and kind not in (K_LEA, K_PEA, K_JMP, K_JSR, K_MOVEM):
-            if src_addr >= stack_lo:
-                src = _rd(stack, stack_lo, src_addr, size)
-            else:
-                src = _rd(ram, data_lo, src_addr, size)
+        if rows[i, F_SMEM]:
+            src = _load(stack, stack_lo, ram, data_lo, src_addr, size)
             if src < 0:
                 return fail
 
@@ -442,10 +577,8 @@ def run(rows, pcidx, dyn, base, data, data_lo, entry, arg0, arg1, nargs, wait_st
             dst = d[dr] & msk
         elif dm == M_A:
             dst = a[dr]
-        elif dm in (M_IND, M_POST, M_PRE, M_DISP, M_ABS) and kind not in (
-                K_MOVE, K_MOVEM, K_CLR, K_BCC, K_DBCC, K_MOVEA, K_LEA):
-            dst = _rd(stack, stack_lo, dst_addr, size) if dst_addr >= stack_lo else \
-                _rd(ram, data_lo, dst_addr, size)
+        elif rows[i, F_DMEM]:
+            dst = _load(stack, stack_lo, ram, data_lo, dst_addr, size)
             if dst < 0:
                 return fail
 
@@ -456,57 +589,30 @@ def run(rows, pcidx, dyn, base, data, data_lo, entry, arg0, arg1, nargs, wait_st
             if kind == K_MOVEQ:
                 size = 4
                 msk = 0xFFFFFFFF
-            n = 1 if res & _msb(size) else 0
-            z = 1 if res & msk == 0 else 0
+            n, z = _flags_nz(res & msk, size)
             v = cy = 0
             write = True
         elif kind == K_MOVEA:
             a[dr] = _sext(src, size) & 0xFFFFFFFF
         elif kind == K_ADDA or kind == K_SUBA or kind == K_CMPA:
-            s = _sext(src, size) & 0xFFFFFFFF
+            s_ = _sext(src, size) & 0xFFFFFFFF
             if kind == K_ADDA:
-                a[dr] = (a[dr] + s) & 0xFFFFFFFF
+                a[dr] = (a[dr] + s_) & 0xFFFFFFFF
             elif kind == K_SUBA:
-                a[dr] = (a[dr] - s) & 0xFFFFFFFF
+                a[dr] = (a[dr] - s_) & 0xFFFFFFFF
             else:
-                r_ = (a[dr] - s) & 0xFFFFFFFF
-                n = 1 if r_ & 0x80000000 else 0
-                z = 1 if r_ == 0 else 0
-                v = 1 if ((a[dr] ^ s) & (a[dr] ^ r_)) & 0x80000000 else 0
-                cy = 1 if s > a[dr] else 0
+                _r, x_, n, z, v, cy = _arith(K_CMP, a[dr], s_, x, z, 4)
         elif kind == K_ADD or kind == K_SUB or kind == K_CMP or kind == K_ADDX or kind == K_SUBX:
-            if dm == M_A:                      # ADDQ/SUBQ to An: no flags, whole register
-                a[dr] = (a[dr] + (src if kind == K_ADD else -src)) & 0xFFFFFFFF
-            else:
-                extra = x if (kind == K_ADDX or kind == K_SUBX) else 0
-                if kind == K_ADD or kind == K_ADDX:
-                    full = dst + src + extra
-                    res = full & msk
-                    cy = 1 if full > msk else 0
-                    v = 1 if ((~(dst ^ src)) & (dst ^ res)) & _msb(size) else 0
-                else:
-                    full = dst - src - extra
-                    res = full & msk
-                    cy = 1 if full < 0 else 0
-                    v = 1 if ((dst ^ src) & (dst ^ res)) & _msb(size) else 0
-                n = 1 if res & _msb(size) else 0
-                if kind == K_ADDX or kind == K_SUBX:
-                    if res != 0:
-                        z = 0
-                else:
-                    z = 1 if res == 0 else 0
-                if kind != K_CMP:
-                    x = cy
-                    write = True
+            res, x, n, z, v, cy = _arith(kind, dst, src, x, z, size)
+            write = kind != K_CMP
         elif kind == K_AND or kind == K_OR or kind == K_EOR:
             res = (dst & src) if kind == K_AND else (dst | src) if kind == K_OR else (dst ^ src)
-            n = 1 if res & _msb(size) else 0
-            z = 1 if res == 0 else 0
+            n, z = _flags_nz(res, size)
             v = cy = 0
             write = True
         elif kind == K_NEG or kind == K_NEGX or kind == K_NOT or kind == K_CLR or kind == K_TST:
             # one operand: it is the source field; make it the destination
-            dm, dr, dst, dst_addr = sm, sr_, src, src_addr
+            dm, dr, dst_addr = sm, sr_, src_addr
             if kind == K_NOT:
                 res = (~src) & msk
                 v = cy = 0
@@ -537,19 +643,16 @@ def run(rows, pcidx, dyn, base, data, data_lo, entry, arg0, arg1, nargs, wait_st
             r_ = d[sr_] & 0xFFFFFFFF
             r_ = ((r_ << 16) | (r_ >> 16)) & 0xFFFFFFFF
             d[sr_] = r_
-            n = 1 if r_ & 0x80000000 else 0
-            z = 1 if r_ == 0 else 0
+            n, z = _flags_nz(r_, 4)
             v = cy = 0
         elif kind == K_EXT:
             if size == 2:
                 r_ = _sext(d[sr_], 1) & 0xFFFF
                 d[sr_] = (d[sr_] & ~0xFFFF) | r_
-                n = 1 if r_ & 0x8000 else 0
             else:
                 r_ = _sext(d[sr_], 2) & 0xFFFFFFFF
                 d[sr_] = r_
-                n = 1 if r_ & 0x80000000 else 0
-            z = 1 if r_ == 0 else 0
+            n, z = _flags_nz(r_, size)
             v = cy = 0
         elif kind == K_EXG:
             p = d[sr_] if sm == M_D else a[sr_]
@@ -563,52 +666,10 @@ def run(rows, pcidx, dyn, base, data, data_lo, entry, arg0, arg1, nargs, wait_st
             else:
                 a[dr] = p
         elif kind >= K_LSL and kind <= K_ROXR:
-            if dm == M_NONE:          # one operand (memory shift by 1): not in this image
-                return fail
-            count = (src & 63) if sm == M_D else sv
-            r_ = dst
-            bits = 8 * size
-            cy = 0
-            for _i in range(count):
-                if kind == K_LSL or kind == K_ASL:
-                    out = 1 if r_ & _msb(size) else 0
-                    r_ = (r_ << 1) & msk
-                    x = cy = out
-                elif kind == K_LSR:
-                    out = r_ & 1
-                    r_ >>= 1
-                    x = cy = out
-                elif kind == K_ASR:
-                    out = r_ & 1
-                    r_ = (r_ >> 1) | (r_ & _msb(size))
-                    x = cy = out
-                elif kind == K_ROL:
-                    out = 1 if r_ & _msb(size) else 0
-                    r_ = ((r_ << 1) & msk) | out
-                    cy = out
-                elif kind == K_ROR:
-                    out = r_ & 1
-                    r_ = (r_ >> 1) | (out << (bits - 1))
-                    cy = out
-                elif kind == K_ROXL:
-                    out = 1 if r_ & _msb(size) else 0
-                    r_ = ((r_ << 1) & msk) | x
-                    x = cy = out
-                else:
-                    out = r_ & 1
-                    r_ = (r_ >> 1) | (x << (bits - 1))
-                    x = cy = out
-            if count == 0 and (kind == K_ROXL or kind == K_ROXR):
-                cy = x
-            res = r_
-            n = 1 if res & _msb(size) else 0
-            z = 1 if res == 0 else 0
-            v = 0                     # ASL's overflow is not needed: no ASL in this image
-            write = True
+            return fail               # memory shifts: not in this image
         elif kind >= K_BTST and kind <= K_BCHG:
             bit = src & (31 if dm == M_D else 7)
-            old = (dst >> bit) & 1
-            z = 1 - old
+            z = 1 - ((dst >> bit) & 1)
             if kind == K_BSET:
                 res = dst | (1 << bit)
             elif kind == K_BCLR:
@@ -616,28 +677,21 @@ def run(rows, pcidx, dyn, base, data, data_lo, entry, arg0, arg1, nargs, wait_st
             elif kind == K_BCHG:
                 res = dst ^ (1 << bit)
             write = kind != K_BTST
-        elif kind == K_BCC:
-            if _cond(row[F_COND], x, n, z, v, cy):
-                nxt = sv
-        elif kind == K_DBCC:
-            if not _cond(row[F_COND], x, n, z, v, cy):
-                cnt = (d[sr_] - 1) & 0xFFFF
-                d[sr_] = (d[sr_] & ~0xFFFF) | cnt
-                if cnt != 0xFFFF:
-                    nxt = dv
         elif kind == K_JMP or kind == K_JSR:
             target = src_addr if sm != M_ABS else sv
             if kind == K_JSR:
                 a[7] -= 4
-                if not _wr(stack, stack_lo, a[7], 4, nxt):
+                if not _wr(stack, stack_lo, a[7], 4, rows[i, F_NEXT]):
                     return fail
-            nxt = target
+            o = (target - base) >> 1
+            nxt = pcidx[o] if 0 <= o < pcidx.shape[0] else -1
         elif kind == K_RTS:
             ret = _rd(stack, stack_lo, a[7], 4)
             a[7] += 4
             if ret == RETURN:
                 return np.int64(d[0]), np.int64(clocks), np.int64(reads), np.int64(writes)
-            nxt = ret
+            o = (ret - base) >> 1
+            nxt = pcidx[o] if 0 <= o < pcidx.shape[0] else -1
         elif kind == K_LEA:
             a[dr] = src_addr & 0xFFFFFFFF
         elif kind == K_PEA:
@@ -694,10 +748,7 @@ def run(rows, pcidx, dyn, base, data, data_lo, entry, arg0, arg1, nargs, wait_st
                 d[dr] = (d[dr] & ~msk & 0xFFFFFFFF) | res
             elif dm == M_A:
                 a[dr] = res
-            else:
-                ok = (_wr(stack, stack_lo, dst_addr, size, res) if dst_addr >= stack_lo
-                      else _wr(ram, data_lo, dst_addr, size, res))
-                if not ok:
-                    return fail
-        pc = nxt
+            elif not _store(stack, stack_lo, ram, data_lo, dst_addr, size, res):
+                return fail
+        i = nxt
     return fail
