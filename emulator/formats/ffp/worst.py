@@ -28,7 +28,7 @@ bound's, exactly):
   has three turns in all: the bound is a FIX_TURN and the DIVU/MULU maxima above it;
 - i2f: a 1-bit magnitude (the 16-, 8- and seven 1-bit shifts) with the rounding carry,
   which needs 25 significant bits: FI_CARRY for FI_NO_CARRY above the taken path;
-- sincos: the largest window, every MULU at its bound, the 32-bit normalisation step
+- sincos: the largest window, every MULU at its bound, the normalisation's 16-bit step
   with 15 bit turns and both packs' shift and carry; no case of verify-ffp reaches it
   (the test checks only that it bounds them).
 """

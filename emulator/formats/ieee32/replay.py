@@ -19,10 +19,10 @@ adding each instruction's clocks and bus cycles as the timing model
 It is not a second 68000: it knows the ~45 operations (and their condition
 codes) that this image contains, refuses to build from an image holding any
 other (:class:`UnsupportedInstruction`), and is held to machine68k result for
-result, clock for clock and bus cycle for bus cycle (tests/test_ieee32_replay.py,
-``smc68k verify-step --arith ieee32``).
+result, clock for clock and bus cycle for bus cycle (tests/test_costs.py,
+``smc68k calibrate``, ``smc68k verify-step --arith ieee32``).
 
-Everything :func:`run` needs is packed into one float64 array (the format's cost
+Everything :func:`run` needs is packed into one int64 array (the format's cost
 ``table``, see :mod:`.costs`), so the executor passes it as an argument like every
 other format's table.
 """
@@ -33,7 +33,7 @@ import re
 import numpy as np
 from numba import njit
 
-__all__ = ["UnsupportedInstruction", "build", "run", "entry_of", "NF", "STACK_BYTES",
+__all__ = ["UnsupportedInstruction", "build", "run", "NF", "DYN_KEYS", "STACK_BYTES",
            "K_NAMES"]
 
 
@@ -267,10 +267,6 @@ def build(image, stop: int | None = None):
             K_MOVE, K_MOVEM, K_CLR, K_BCC, K_DBCC, K_MOVEA, K_LEA))
     dyn_arr = (np.array(dyn, np.int64) if dyn else np.zeros((0, 1 + DYN_KEYS * 3), np.int64))
     return np.array(rows, np.int64), dyn_arr, np.array(pcs, np.int64)
-
-
-def entry_of(image, name: str) -> int:
-    return image.address(name)
 
 
 # ---- the interpreter --------------------------------------------------------------------
