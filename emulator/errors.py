@@ -1,6 +1,7 @@
 """Errors that the command line turns into one clear line and exit status 2."""
 
-__all__ = ["ConfigError", "require", "positive", "nonnegative", "within", "integer_within"]
+__all__ = ["ConfigError", "ToolMissing", "require", "positive", "nonnegative", "within",
+           "integer_within"]
 
 
 class ConfigError(ValueError):
@@ -18,6 +19,11 @@ class ConfigError(ValueError):
         if got is not None:
             text += f" (got {got!r})"
         super().__init__(text)
+
+
+class ToolMissing(ConfigError):
+    """A choice that needs a part of the m68k cross toolchain this machine lacks (the
+    message says which and how to install it); tests meeting it skip with that reason."""
 
 
 def require(cond: bool, name: str, allowed: str, got=None) -> None:

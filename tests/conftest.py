@@ -13,12 +13,28 @@ from them; tests that set their own ``max_examples`` keep it):
 
 Both apply to every hypothesis test of the suite (derandomized in ci), not only to the
 property suite.
+
+A test that needs a part of the m68k cross toolchain this machine lacks skips with the
+reason the project gives (``ToolMissing``: ieee32's costs run libgcc's code;
+``ToolchainMissing``: an assembler or linker), instead of failing.
 """
 import os
 
+import pytest
 from hypothesis import settings
 
 import emulator  # noqa: F401
+from emulator.errors import ToolMissing
+from emulator.iss.toolchain import ToolchainMissing
+
+
+@pytest.hookimpl(hookwrapper=True)
+def pytest_pyfunc_call(pyfuncitem):
+    outcome = yield
+    exc = outcome.excinfo[1] if outcome.excinfo else None
+    if isinstance(exc, (ToolMissing, ToolchainMissing)):
+        outcome.force_exception(pytest.skip.Exception(f"needs the cross toolchain: {exc}",
+                                                      _use_item_location=True))
 
 settings.register_profile("ci", max_examples=100, deadline=None, derandomize=True,
                           print_blob=True)

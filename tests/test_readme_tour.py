@@ -37,10 +37,14 @@ def test_the_tour_is_read_from_the_readme():
 
 @pytest.mark.parametrize("argv", tour(), ids=lambda a: " ".join(a))
 def test_every_tour_command_runs(argv, tmp_path_factory, monkeypatch, capsys):
-    if argv[0] in NEEDS_ISS:
+    if argv[0] in NEEDS_ISS or argv[0] == "rom" or "--engine" in argv:
         reason = toolchain.missing()
         if reason:
             pytest.skip(f"needs the instruction-level 68000: {reason}")
+    if "ieee32" in argv:
+        reason = toolchain.missing(machine=False)
+        if reason:
+            pytest.skip(f"ieee32 runs libgcc's code: {reason}")
     folder = tmp_path_factory.getbasetemp() / "tour"        # one folder: run --out feeds budget --trace
     folder.mkdir(exist_ok=True)
     monkeypatch.chdir(folder)

@@ -4,6 +4,9 @@ import os
 import re
 from pathlib import Path
 
+import pytest
+
+from emulator.iss import toolchain
 from tools.cli import main
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -20,6 +23,8 @@ def test_listing_accounts_for_every_operation(capsys):
     assert any("sincos" in ln["ops"] for ln in lines)          # ffp's runtime call
 
 
+@pytest.mark.skipif(toolchain.missing(machine=False) is not None,
+                    reason=f"ieee32 needs the cross toolchain: {toolchain.missing(machine=False)}")
 def test_compare_has_every_format_and_float64_is_its_own_reference(capsys):
     assert main(["compare", "--duration", "1", "--format", "json"]) == 0
     rows = {r["arith"]: r for r in json.loads(capsys.readouterr().out)["formats"]}

@@ -5,6 +5,8 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
+from emulator.iss import toolchain
+
 from emulator.peripherals import BoardConfig, next_tick
 from hostsim.config import Config, Scenario
 from hostsim.simulate import simulate
@@ -41,6 +43,8 @@ def test_overruns_skip_ticks_and_are_counted():
     assert tr.overruns == int(np.sum(steps > 1)) + int(tr.cycles[-1] > budget)
 
 
+@pytest.mark.skipif(toolchain.missing(machine=False) is not None,
+                    reason=f"ieee32 needs the cross toolchain: {toolchain.missing(machine=False)}")
 @pytest.mark.parametrize("arith", ["ieee32"])
 def test_budget_exit_status_gates(arith, capsys):
     assert main(["budget", "--arith", arith, "--duration", "0.3", "--period", "1.0"]) == 0

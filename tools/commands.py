@@ -319,11 +319,21 @@ def _sensitivity(args) -> int:
     if args.trace:
         raise ConfigError("--trace", "not with --sensitivity (the table runs its own "
                                      "configurations)", args.trace)
+    from emulator import formats
+    from emulator.iss import toolchain
     base = config_from_args(args)
-    rows = sensitivity.variants()
+    here = formats.available()
+    ariths = tuple(a for a in sensitivity.ARITHS if a in here)
+    rows = sensitivity.variants(ariths)
     with progress_bar(len(rows), "budget --sensitivity", enabled=args.format == "text") as advance:
         out = sensitivity.measure(base, rows, advance)
-    print(sensitivity.report(out).render(args.format))
+    report = sensitivity.report(out)
+    left = [a for a in sensitivity.ARITHS if a not in here]
+    if left:        # ieee32 runs libgcc's code for its clocks: without it, say so
+        report.notes.append(f"left out: {', '.join(left)} (its runtime is not installed "
+                            f"here: {toolchain.missing(machine=False)})")
+        report.data["left_out"] = left
+    print(report.render(args.format))
     return 0
 
 

@@ -24,7 +24,7 @@ import tempfile
 from pathlib import Path
 from typing import Iterable, Mapping, Sequence, Union
 
-__all__ = ["Image", "ToolchainError", "missing", "tools", "assemble", "objdump",
+__all__ = ["Image", "ToolchainError", "ToolchainMissing", "missing", "tools", "assemble", "objdump",
            "extract_objects", "package_versions", "libgcc_path", "PREFIX"]
 
 PREFIX = "m68k-linux-gnu-"
@@ -38,6 +38,10 @@ Source = Union[str, os.PathLike, tuple]
 
 class ToolchainError(RuntimeError):
     """A cross tool is missing or failed; the message carries its stderr."""
+
+
+class ToolchainMissing(ToolchainError):
+    """A cross tool is not installed (the message says how to install it)."""
 
 
 def tools() -> dict[str, str]:
@@ -82,7 +86,7 @@ def missing(machine: bool = True, libgcc: bool = True) -> str | None:
 def _tool(name: str) -> str:
     p = tools().get(name)
     if p is None:
-        raise ToolchainError(f"{PREFIX}{name} not found ({INSTALL_TOOLCHAIN})")
+        raise ToolchainMissing(f"{PREFIX}{name} not found ({INSTALL_TOOLCHAIN})")
     return p
 
 

@@ -43,7 +43,7 @@ import re
 
 from emulator import ops
 from emulator.costs import tables
-from emulator.errors import ConfigError
+from emulator.errors import ConfigError, ToolMissing
 
 from . import replay
 
@@ -101,7 +101,7 @@ def _program() -> tuple:
     from emulator.iss import lb1sf68, toolchain
     reason = toolchain.missing(machine=False)
     if reason:
-        raise ConfigError("arith", "a format whose runtime is installed here (ieee32 runs "
+        raise ToolMissing("arith", "a format whose runtime is installed here (ieee32 runs "
                           f"libgcc's lb1sf68 for its clocks: {reason})", "ieee32")
     img = lb1sf68.image()
     rows, dyn, pcs = replay.build(img)
@@ -119,7 +119,7 @@ def load_table(path: str | None = None, profile=None) -> np.ndarray:
     each opcode's worst case and least measured total, its routine's entry, and the
     decoded image.
 
-    Raises :class:`~emulator.errors.ConfigError` (saying what to install) where the m68k
+    Raises :class:`~emulator.errors.ToolMissing` (saying what to install) where the m68k
     cross binutils or libgcc are missing: the routines' clocks are their code's.
     """
     doc = load_json(str(path) if path else None)
