@@ -53,7 +53,7 @@ import numpy as np
 from emulator import ops
 from emulator.costs import inline as inline_costs
 from emulator.costs import profiles
-from emulator.costs.statements import INLINE, sequence
+from emulator.costs.statements import INLINE
 from emulator.formats.ffp import costs as ffp_costs
 from emulator.formats.fixed import costs as fixed_costs
 from emulator.formats.ieee32 import costs as ieee32_costs

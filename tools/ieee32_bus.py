@@ -13,7 +13,6 @@ against the ISS (0), in ``emulator/formats/ieee32/lb1sf68_bus.json``.
 """
 from __future__ import annotations
 
-import argparse
 import datetime
 import json
 import sys
