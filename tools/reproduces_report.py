@@ -30,7 +30,7 @@ __all__ = ["CHATTER_FREE_V", "PRESET", "QUICK_SAMPLES", "chatter_free", "chatter
            "report", "main", "reproduces"]
 
 #: V per sample, each joint: the most a chatter-free run swings its D/A output.  About three
-#: times the PD baseline's (``smc68k run --firmware pd --json``: 0.031 and 0.023 V per
+#: times the PD baseline's (``smc68k run --firmware pd --json``: 0.031 and 0.024 V per
 #: sample, 6 and 5 codes at 12 bits), a fifth of what δ = 0.05 does at 15 ms (1.1 V).
 CHATTER_FREE_V = 0.1
 PRESET = "reproduces.toml"
