@@ -3,5 +3,5 @@
 - ``sampling``: seeded operand samples and directed boundary cases per opcode;
 - ``measure``: lb1sf68's routines and their call statements run on the ISS (emulator.iss).
 
-It sits above the formats and the ISS: nothing below imports it.
+It sits above the ISS: nothing below imports it.
 """
