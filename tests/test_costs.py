@@ -257,9 +257,9 @@ def test_replay_refuses_an_instruction_it_does_not_implement():
     """The interpreter knows only the operations of lb1sf68's image: another one (here
     MULU.W, which lb1sf68 never uses) stops the build with its mnemonic."""
     from types import SimpleNamespace
-    from emulator.formats.ieee32 import decode
+    from emulator.formats.ieee32 import lb1sf68_rows
     listing = "00001000 <f>:\n    1000:\tc2c0           \tmuluw %d0,%d1\n"
     image = SimpleNamespace(data=bytes([0xC2, 0xC0, 0x4E, 0x75]), base=0x1000,
                             writable=0x1004, disassembly=listing)
-    with pytest.raises(decode.UnsupportedInstruction, match="muluw"):
-        decode.build(image)
+    with pytest.raises(lb1sf68_rows.UnsupportedInstruction, match="muluw"):
+        lb1sf68_rows.build(image)

@@ -45,7 +45,7 @@ from emulator import ops
 from emulator.costs import tables
 from emulator.errors import ConfigError, ToolMissing
 
-from . import decode, replay
+from . import lb1sf68_rows, replay
 
 __all__ = ["TABLE_PATH", "BUS_PATH", "with_wait_states", "SFCALLS", "PASCAL_CALLS", "ROUTINES",
            "table_path", "call_statements", "load_table", "load_json", "cycles", "routine",
@@ -104,7 +104,7 @@ def _program() -> tuple:
         raise ToolMissing("arith", "a format whose runtime is installed here (ieee32 runs "
                           f"libgcc's lb1sf68 for its clocks: {reason})", "ieee32")
     img = lb1sf68.image()
-    rows, dyn, pcs = decode.build(img)
+    rows, dyn, pcs = lb1sf68_rows.build(img)
     pcidx = -np.ones((img.writable - img.base) // 2 + 1, np.int64)
     pcidx[(pcs - img.base) >> 1] = np.arange(len(pcs))
     data = np.frombuffer(img.data[img.writable - img.base:], np.uint8).astype(np.int64)
@@ -182,10 +182,10 @@ def routine(table, opcode, a, b):
     if entry < 0:
         return np.int64(0), np.int64(-1), np.int64(0), np.int64(0)
     nr, o = table[_H_NROWS], table[_H_ROWS]
-    rows = table[o:o + nr * decode.NF].reshape((nr, decode.NF))
+    rows = table[o:o + nr * lb1sf68_rows.NF].reshape((nr, lb1sf68_rows.NF))
     pcidx = table[table[_H_PC]:table[_H_PC] + table[_H_NPC]]
     nd, o = table[_H_NDYN], table[_H_DYN]
-    dyn = table[o:o + nd * (1 + 3 * decode.DYN_KEYS)].reshape((nd, 1 + 3 * decode.DYN_KEYS))
+    dyn = table[o:o + nd * (1 + 3 * lb1sf68_rows.DYN_KEYS)].reshape((nd, 1 + 3 * lb1sf68_rows.DYN_KEYS))
     data = table[table[_H_DATA]:table[_H_DATA] + table[_H_NDATA]]
     nargs = 1 if (opcode == ops.I2F or opcode == ops.F2I) else 2
     return replay.run(rows, pcidx, dyn, table[_H_BASE], data, table[_H_WRITABLE], entry,

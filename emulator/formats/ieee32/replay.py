@@ -1,4 +1,4 @@
-"""lb1sf68's own code run for its clocks: a jitted interpreter of the rows :mod:`.decode` made.
+"""lb1sf68's own code run for its clocks: a jitted interpreter of the rows :mod:`.lb1sf68_rows` made.
 
 The clocks of a soft-float routine follow from the path its code takes through
 the operands, and every branch of that path is a test on values the code itself
@@ -19,7 +19,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from .decode import (COND_TABLE, F_COND, F_CYC, F_DM, F_DMEM, F_DR, F_DV, F_DYN, F_KIND,
+from .lb1sf68_rows import (COND_TABLE, F_COND, F_CYC, F_DM, F_DMEM, F_DR, F_DV, F_DYN, F_KIND,
                      F_NEXT, F_NEXTI, F_RD, F_SIZE, F_SM, F_SMEM, F_SR, F_SV, F_TGTI, F_WR,
                      K_ADD, K_ADDA, K_ADDX, K_AND, K_ASL, K_ASR, K_BCC, K_BCHG, K_BCLR, K_BSET,
                      K_BTST, K_CLR, K_CMP, K_CMPA, K_DBCC, K_EOR, K_EXG, K_EXT, K_JMP, K_JSR,
