@@ -263,3 +263,18 @@ def test_replay_refuses_an_instruction_it_does_not_implement():
                             writable=0x1004, disassembly=listing)
     with pytest.raises(decode.UnsupportedInstruction, match="muluw"):
         decode.build(image)
+
+
+@needs_iss
+def test_worst_case_search_on_the_replay_is_confirmed_on_the_68000(bench, TABLE):
+    """A short search from the stored worst pair finds nothing slower than the stored worst
+    case, and the pair it returns takes its total on the ISS too."""
+    from emulator.calibration import search
+    for name in ("add", "mul", "i2f"):
+        op, e = ops.BY_NAME[name], DOC["ops"][name]
+        w = e["worst_case"]
+        total, x, y = search.slowest(TABLE, op, [w["a"]], [w["b"]], steps=2000, seed=3,
+                                     wide=2000)
+        assert total == e["wcet"] == ieee32_model.cycles(TABLE, op, x, y)
+        _, routine, wrapper, _ = bench.one(op, x, y)
+        assert routine + wrapper == total

@@ -16,7 +16,9 @@ cross-toolchain and machine68k versions, the date).
   the routines' replay (emulator/formats/ieee32/replay.py, which gives the
   routines' clocks) on the calibration sample: 0.  Samples: ``--samples`` seeded operand pairs
   (emulator/calibration/sampling.py) plus the directed boundary cases, plus a seeded
-  worst-case search (``--search`` bit-flip steps from the slowest cases found).
+  worst-case search (``--search`` bit-flip steps on the replayed routines from the slowest
+  of the measured cases and 200,000 more seeded pairs, emulator/calibration/search.py; the
+  slowest pair's clocks confirmed on the ISS).
 - ``m68000_inline.json`` (package: emulator/costs/): the inline integer opcodes
   (IADD .. IEQ0) as the 68000 code a compiler emits for them, each with its
   instruction sequence, clocks per branch path, and the maximum.
@@ -143,26 +145,17 @@ def compare_results(opcode: int, a, b, result) -> int:
     return int((~same).sum())
 
 
-def _search(bench, opcode: int, a: np.ndarray, b: np.ndarray, total: np.ndarray,
-            steps: int, seed: int) -> tuple[int, int, int]:
-    """Bit-flip hill climb from the slowest cases: (worst total, a, b)."""
-    rng = np.random.default_rng([int(seed), int(opcode), 7])
-    order = np.argsort(-total, kind="stable")[:8]
-    pool = [(int(total[i]), int(a[i]), int(b[i])) for i in order]
-    binary = opcode in (ops.ADD, ops.SUB, ops.MUL, ops.DIV, ops.CMP)
-    for _ in range(steps):
-        t, x, y = pool[int(rng.integers(len(pool)))]
-        for _ in range(int(rng.integers(1, 4))):
-            if binary and rng.random() < 0.5:
-                y ^= 1 << int(rng.integers(32))
-            else:
-                x ^= 1 << int(rng.integers(32))
-        _, routine, wrapper, _ = bench.one(opcode, x, y)
-        cand = routine + wrapper
-        worst = min(range(len(pool)), key=lambda k: pool[k][0])
-        if cand > pool[worst][0]:
-            pool[worst] = (cand, x, y)
-    return max(pool)
+def _search(bench, table, opcode: int, a: np.ndarray, b: np.ndarray, steps: int,
+            seed: int) -> tuple[int, int, int]:
+    """The slowest pair found (emulator.calibration.search, on the replayed routines),
+    its clocks confirmed on the ISS: (worst total, a, b)."""
+    from emulator.calibration import search
+    worst, x, y = search.slowest(table, opcode, a, b, steps, seed)
+    _, routine, wrapper, _ = bench.one(opcode, x, y)
+    if routine + wrapper != worst:
+        raise RuntimeError(f"{ops.NAMES[opcode]}: the search's slowest pair {x:#x}, {y:#x} "
+                           f"takes {routine + wrapper} clocks on the ISS, not {worst}")
+    return worst, x, y
 
 
 def calibrate_ieee32(samples: int, seed: int, search: int, log=print) -> dict:
@@ -193,7 +186,7 @@ def calibrate_ieee32(samples: int, seed: int, search: int, log=print) -> dict:
         model = np.array([max(int(costs.routine(table, op, int(x), int(y))[1]), 0)
                           for x, y in zip(a, b)])
         err = np.abs(model - m.routine)         # the replay against the ISS: 0 expected
-        worst, wa, wb = _search(bench, op, a, b, m.total, search, seed)
+        worst, wa, wb = _search(bench, table, op, a, b, search, seed)
         worst = max(worst, int(m.total.max()))
         total = m.total
         entry = {
@@ -475,7 +468,9 @@ def main(argv=None) -> int:
     p = argparse.ArgumentParser(prog="smc68k calibrate", description=__doc__.splitlines()[0])
     p.add_argument("--samples", type=int, default=4000, help="random operand pairs per op")
     p.add_argument("--seed", type=int, default=1, help="seed of the operand sample")
-    p.add_argument("--search", type=int, default=2000, help="worst-case search steps per op")
+    p.add_argument("--search", type=int, default=200_000,
+                   help="worst-case search steps per op (bit flips on the replayed routines, "
+                        "from the slowest of 200,000 seeded pairs; default %(default)s)")
     where = p.add_mutually_exclusive_group()
     where.add_argument("--out", metavar="DIR",
                        help="directory for the tables (default: the user's, "
