@@ -54,11 +54,16 @@ def test_the_pd_baseline_is_chatter_free_and_the_papers_point_is_not():
 
 
 def test_quick_shrinks_every_grid_factor_to_its_ends_and_every_sample_block():
-    doc = {"grid": [{"firmware": {"delta": [0.05, 0.1, 2.0]}, "board": {"period_s": [0.01]}}],
+    doc = {"grid": [{"firmware": {"delta": [0.05, 0.1, 2.0]}, "board": {"period_s": [0.01]},
+                     "scenario": {"arith": ["float64", "ffp", "fixed"],
+                                  "payload_kg": [2.0, 1.0, 0.0]}}],
            "sample": [{"n": 100, "seed": 1}]}
     out = shrink(doc)
     assert out["grid"][0]["firmware"]["delta"] == [0.05, 2.0]
     assert out["grid"][0]["board"]["period_s"] == [0.01]
+    assert out["grid"][0]["scenario"]["payload_kg"] == [2.0, 0.0]
+    # every format stays: the study compares them, and FFP is the paper's
+    assert out["grid"][0]["scenario"]["arith"] == ["float64", "ffp", "fixed"]
     assert out["sample"][0]["n"] == 4
 
 
@@ -92,7 +97,8 @@ def test_quick_preset_end_to_end(tmp_path, scheduler, capsys):
     assert {r["status"] for r in rows} == {"ok"}
     for electrics in (False, True):
         maps = chatter_map(rows, electrics)
-        assert sorted(maps) == sorted({(a, kg) for a in ("float64", "fixed") for kg in (0.0, 2.0)})
+        assert sorted(maps) == sorted({(a, kg) for a in ("float64", "ffp", "fixed")
+                                       for kg in (0.0, 2.0)})
         for deltas, periods, volts, free, lost in maps.values():
             assert deltas == [0.05, 2.0] and periods == [0.005, 0.03]
             assert np.shape(volts) == np.shape(free) == np.shape(lost) == (2, 2)

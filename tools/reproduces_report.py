@@ -41,12 +41,14 @@ _ARITH, _KG, _H2 = "scenario.arith", "scenario.payload_kg", "model.h2_scale"
 
 
 def shrink(doc: dict) -> dict:
-    """The ``--quick`` study: every grid factor cut to its first and last value, every
+    """The ``--quick`` study: every grid factor but the number format cut to its first and
+    last value (the formats are what the study compares, FFP the paper's among them), every
     sample block to :data:`QUICK_SAMPLES` runs."""
     for block in doc.get("grid", []):
-        for section in block.values():
+        for group, section in block.items():
             for name, values in section.items():
-                section[name] = values[:1] + values[-1:] if len(values) > 1 else values
+                if f"{group}.{name}" != _ARITH and len(values) > 1:
+                    section[name] = values[:1] + values[-1:]
     for block in doc.get("sample", []):
         block["n"] = min(block["n"], QUICK_SAMPLES)
     return doc
