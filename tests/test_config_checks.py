@@ -221,3 +221,21 @@ def test_verify_ffp_advances_once_per_case():
     assert len(seen) == verify_ffp.case_count(3, ("neg", "i2f"))
     assert len(seen) == sum(s["cases"] for s in out.values())
 
+
+
+def test_epsilon_option_enters_only_eq37s_check(capsys):
+    """``--epsilon`` is Eq. 37's ε: a larger one lifts the warning of a wide boundary layer,
+    and the run (which the law computes without ε) is the same, code for code."""
+    import json
+    args = ["run", "--arith", "float64", "--duration", "0.3", "--delta", "1", "--json"]
+    assert main(args) == 0
+    warned = capsys.readouterr()
+    assert "Eq. 37" in warned.err
+    assert main(args + ["--epsilon", "2"]) == 0
+    lifted = capsys.readouterr()
+    assert "Eq. 37" not in lifted.err
+    for key in ("max_error_rad", "chattering_codes", "max_abs_volts"):
+        assert json.loads(warned.out)[key] == json.loads(lifted.out)[key]
+    assert main(["run", "--epsilon", "0"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and "--epsilon" in err and "Traceback" not in err

@@ -33,7 +33,8 @@ __all__ = ["OneLineParser", "integer_range", "add_arith_arg", "add_code_args", "
 # either way; δ, β̂: from a millionth to a million of Table IV's order of magnitude (1),
 # inside the 68000 formats' range with room for the products the law forms.
 FIRMWARE_RANGES = {"sigma_s": (1e-3, 1e4), "sigma_d": (1e-3, 1e4), "delta": (1e-6, 1e6),
-                   "beta_hat": (1e-6, 1e6), "segment_times": (1e-3, 1e4)}
+                   "beta_hat": (1e-6, 1e6), "epsilon": (1e-6, 1e6),
+                   "segment_times": (1e-3, 1e4)}
 
 # config field (before any [i] or .sub) -> the option that sets it
 _OPTIONS = {"arith": "--arith", "code": "--code", "range_checks": "--range-checks", "payload_kg": "--payload", "payload_changes": "--payload-change",
@@ -45,6 +46,7 @@ _OPTIONS = {"arith": "--arith", "code": "--code", "range_checks": "--range-check
             "speed_estimate": "--speed-estimate", "speed_filter_s": "--speed-filter-s",
             "speed_from_ticks": "--speed-from-ticks",
             "sigma_s": "--sigma-s", "sigma_d": "--sigma-d", "delta": "--delta",
+            "epsilon": "--epsilon",
             "beta_hat": "--beta", "switching": "--switching", "trajectory.times": "--segment-times",
             "max_error_rad": "--max-error", "max_saturation_share": "--max-saturation",
             "max_overruns": "--max-overruns", "firmware": "--firmware"}
@@ -233,6 +235,9 @@ def add_firmware_args(p):
                    help="δ of Eq. 36")
     f.add_argument("--beta", type=_triple, default=FirmwareConfig.beta_hat, metavar="B,B,B",
                    help="β̂ of Eq. 36/37")
+    f.add_argument("--epsilon", type=_triple, default=FirmwareConfig.epsilon,
+                   metavar="E[,E,E]", help="ε of Eq. 37 (enters only the check of Eq. 37: "
+                                           "β̂ ≥ (1 + δ/ε)|α|; the law does not use it)")
     f.add_argument("--switching", choices=SWITCHING_LAWS, default=FirmwareConfig.switching,
                    help="smooth (Eq. 36) or sign (Eq. 16)")
     f.add_argument("--factored", action="store_true",
@@ -333,7 +338,7 @@ def _firmware_in_range(args) -> None:
     for name in ("sigma_s", "sigma_d"):
         within(name, getattr(args, name), *FIRMWARE_RANGES[name])
     for name, values in (("delta", args.delta), ("beta_hat", args.beta),
-                         ("trajectory.times", args.segment_times)):
+                         ("epsilon", args.epsilon), ("trajectory.times", args.segment_times)):
         lo, hi = FIRMWARE_RANGES["segment_times" if name.startswith("traj") else name]
         for i, x in enumerate(values):
             within(f"{name}[{i}]", x, lo, hi)
@@ -364,6 +369,7 @@ def _chosen_firmware(name, smc):
         return smc
     if smc != FirmwareConfig():
         changed = [f"--{f.replace('_', '-')}" for f in ("sigma_s", "sigma_d", "delta", "beta_hat",
+                                                       "epsilon",
                                                        "switching", "factored", "trajectory_table",
                                                        "speed_from_ticks", "speed_estimate",
                                                        "speed_filter_s", "trajectory")
@@ -415,7 +421,8 @@ def config_from_args(args) -> Config:
                             logging=opt("logging", 0))
         _firmware_in_range(args)
         firmware = FirmwareConfig(sigma_s=args.sigma_s, sigma_d=args.sigma_d, delta=args.delta,
-                                  beta_hat=args.beta, switching=args.switching,
+                                  beta_hat=args.beta, epsilon=args.epsilon,
+                                  switching=args.switching,
                                   factored=args.factored,
                                   trajectory_table=args.trajectory_table,
                                   speed_from_ticks=args.speed_from_ticks,
