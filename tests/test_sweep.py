@@ -90,8 +90,21 @@ def test_a_failing_run_is_a_row_with_status_and_message(settings, status, words)
         assert w in row["message"]
     if status == "diverged":                   # the figures of the samples up to then
         assert row["steps"] >= 1 and math.isfinite(row["max_error_rad_j1"])
+        assert row["verdict"].split(",")[0] == "divergence"
     else:
         assert math.isnan(row["max_error_rad_j1"]) and row["overruns"] == -1
+        assert row["verdict"] == "no run"
+
+
+@pytest.mark.parametrize("settings, verdict", [
+    ({}, "ok"),
+    ({"scenario.arith": "ffp", "board.period_s": 0.005}, "tracking,saturation,overruns"),
+])
+def test_a_row_says_whether_the_loop_controlled_the_arm_in_time(settings, verdict):
+    """The status is the run's (it ran, or diverged); the verdict judges it (hostsim.verdict):
+    FFP at 5 ms overruns every sample and loses the arm, yet its status is ok."""
+    row = run_one(Config(), dict(settings, **{"scenario.duration_s": 1.0}))
+    assert row["status"] == "ok" and row["verdict"] == verdict
 
 
 dask = pytest.importorskip("distributed", reason="needs the sweep extra (dask.distributed)")

@@ -13,7 +13,7 @@ from emulator.errors import ConfigError
 from hostsim.ultimate_bound import run_s_bound, s_max
 from tools.sweep_spec import apply_settings
 
-__all__ = ["METRICS", "STATUSES", "failed", "run_one", "run_batch", "warm_up"]
+__all__ = ["METRICS", "STATUSES", "NO_RUN", "failed", "run_one", "run_batch", "warm_up"]
 
 # metric columns of a row, each (name, kind); "_j1"/"_j2" are joint 1 and 2
 _PER_JOINT = ("max_error_rad", "rms_error_rad", "max_abs_volts", "chattering_codes",
@@ -25,12 +25,15 @@ METRICS = tuple((f"{m}_j{j}", "int" if m == "dac_saturations" else "float")
 # "ok"; "diverged" (the plant left its bounds: the row has the figures up to then);
 # "config-error" (the configuration refused the settings); "error" (anything else)
 STATUSES = ("ok", "diverged", "config-error", "error")
+# a run's ``verdict`` (hostsim.verdict, default thresholds): "ok", or the checks it failed
+# joined by commas (e.g. "tracking,overruns"); "no run" where the row has no figures
+NO_RUN = "no run"
 
 
 def failed(status: str, message: str) -> dict:
     """The row of a run that gave no figures: NaN (or -1 for counts) in every metric."""
     row = {name: (math.nan if kind == "float" else -1) for name, kind in METRICS}
-    return dict(row, status=status, message=message)
+    return dict(row, status=status, message=message, verdict=NO_RUN)
 
 
 def _chattering_volts(summary, cfg) -> list:
@@ -54,12 +57,16 @@ def _metrics(summary, cfg) -> dict:
 
 
 def run_one(base, settings: dict) -> dict:
-    """The metrics, ``status`` and ``message`` of one run of ``base`` with ``settings``."""
+    """The metrics, ``status``, ``message`` and ``verdict`` of one run of ``base`` with
+    ``settings``."""
     from hostsim.simulate import simulate
+    from hostsim.verdict import verdict
     try:
         cfg, kw = apply_settings(base, settings)
         trace = simulate(cfg, **kw)
-        row = _metrics(trace.summary(), cfg)
+        summary = trace.summary()
+        row = _metrics(summary, cfg)
+        row["verdict"] = ",".join(verdict(summary)["failed"]) or "ok"
         row.update(s_max=s_max(trace), s_bound=run_s_bound(cfg))   # Theorem 4.3's, beside
         ok = trace.status == "ok"
         row.update(status="ok" if ok else "diverged", message="" if ok else trace.status)

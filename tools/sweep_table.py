@@ -48,7 +48,7 @@ def _column_type(values):
 
 def schema(study):
     """The table's columns: the factors (types from every run's values), ``key``, the
-    metrics, ``status`` and ``message``."""
+    metrics, ``status``, ``message`` and ``verdict``."""
     pa, _ = arrow()
     cols = [pa.field("key", pa.string())]
     for c in study.columns:
@@ -57,7 +57,8 @@ def schema(study):
                              metadata={"json": "1"} if t is None else None))
     kinds = {"int": pa.int64(), "float": pa.float64()}
     cols += [pa.field(name, kinds[kind]) for name, kind in METRICS]
-    cols += [pa.field("status", pa.string()), pa.field("message", pa.string())]
+    cols += [pa.field("status", pa.string()), pa.field("message", pa.string()),
+             pa.field("verdict", pa.string())]
     return pa.schema(cols)
 
 
