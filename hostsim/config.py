@@ -48,21 +48,32 @@ def _size(n_bytes: float) -> str:
     return f"{n_bytes:.0f} B"
 
 
-def holding_payload_kg(arm: ArmParams, board: BoardConfig) -> float:
+def holding_payload_kg(arm: ArmParams, board: BoardConfig, drive: DriveParams | None = None
+                       ) -> float:
     """The largest tip payload whose gravity torque the drives can hold at full D/A voltage.
 
     With the arm stretched out horizontally the joints carry the most gravity torque,
-    ``G = (g1 + g2, g2)`` (:func:`hostsim.arm_params.gravity_coefficients_k`); at rest a drive
-    needs ``v_i = h3_i G_i`` volts (Eqs. 43-44), at most ``board.dac_volts``.  G is linear in
-    the payload, so its slope is the difference of two evaluations.
+    ``G = (g1 + g2, g2)`` (:func:`hostsim.arm_params.gravity_coefficients_k`).  At rest a
+    drive holds ``board.dac_volts / h3_i`` (Eqs. 43-44); with the drive electrics on
+    (``drive.electrics``) it holds ``Kt N i`` with the armature current at rest
+    ``i = min(gain v, amp_volts) / R``, at most ``current_limit_a``
+    (:func:`hostsim.drive.derived`; without a limit binding, the same torque).  G is
+    linear in the payload, so its slope is the difference of two evaluations.
     """
     def torques(kg):
         g1, g2 = gravity_coefficients_k(arm.with_payload(kg).as_array())
         return np.array([g1 + g2, g2])
 
+    held = board.dac_volts / np.asarray(arm.h3)
+    if drive is not None and drive.electrics:
+        from hostsim.drive import derived
+        k = derived(arm, drive, board.gear)
+        amps = np.minimum(np.minimum(k["gain"] * board.dac_volts, drive.amp_volts) / k["R"],
+                          drive.current_limit_a)
+        held = k["kt_joint"] * amps
     empty = torques(0.0)
     per_kg = torques(1.0) - empty
-    limits = (board.dac_volts / np.asarray(arm.h3) - empty) / per_kg
+    limits = (held - empty) / per_kg
     return max(0.0, float(limits.min()))
 
 
@@ -157,12 +168,15 @@ class Config:
                                                     "on (the amplifier gain is Kb N / h2)",
                     self.arm.h2)
         sc = self.scenario
-        limit = holding_payload_kg(self.arm, self.board)
+        limit = holding_payload_kg(self.arm, self.board, self.drive)
+        limits = (f"±{self.board.dac_volts:g} V" if not self.drive.electrics else
+                  f"±{self.board.dac_volts:g} V, the amplifier's {self.drive.amp_volts:g} V "
+                  f"and {self.drive.current_limit_a:g} A")
         for name, kg in [("payload_kg", sc.payload_kg)] + [
                 (f"payload_changes[{i}].kg", c[1]) for i, c in enumerate(sc.payload_changes)]:
             require(kg <= limit, name,
                     f"from 0 to {limit:.1f} kg (beyond, the drives cannot hold the arm "
-                    f"against gravity at ±{self.board.dac_volts:g} V)", kg)
+                    f"against gravity at {limits})", kg)
         if getattr(self.firmware, "trajectory_table", False):
             # firmware.trajectory.desired_from_rom: 6 tables of one 32-bit REAL per tick
             ticks = math.floor(self.firmware.trajectory.duration / self.board.period_s + 1e-9) + 1

@@ -79,6 +79,23 @@ def test_the_heaviest_payload_needs_full_scale_to_hold_the_arm_out():
         Config(scenario=Scenario(payload_changes=((1.0, 1e6),)))
 
 
+def test_with_the_electrics_the_amplifiers_limits_bound_the_payload_too():
+    """At rest a drive holds Kt N i, i = min(gain v, amp volts) / R at most the current
+    limit: with limits that do not bind it is the rigid drive's payload; a current limit
+    lowers it, and a payload above it is refused naming the limits."""
+    from hostsim.drive import DriveParams
+    cfg = Config()
+    rigid = holding_payload_kg(cfg.arm, cfg.board)
+    loose = DriveParams(electrics=True, amp_volts=1000.0, current_limit_a=1000.0)
+    assert holding_payload_kg(cfg.arm, cfg.board, loose) == pytest.approx(rigid, rel=1e-12)
+    tight = DriveParams(electrics=True, current_limit_a=5.0)
+    kg = holding_payload_kg(cfg.arm, cfg.board, tight)
+    assert 0 < kg < holding_payload_kg(cfg.arm, cfg.board, DriveParams(electrics=True)) < rigid
+    Config(drive=tight, scenario=Scenario(payload_kg=kg * 0.999))
+    with pytest.raises(ConfigError, match="120 V and 5 A"):
+        Config(drive=tight, scenario=Scenario(payload_kg=kg * 1.001))
+
+
 # --- warnings -------------------------------------------------------------------------------
 def test_the_papers_configuration_has_no_warning():
     assert checks.config_warnings(Config()) == []
