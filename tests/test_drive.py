@@ -133,10 +133,10 @@ def test_voltage_limit_holds():
 
 
 def test_closed_loop_current_stays_within_its_limit():
-    tr = simulate(Config(drive=replace(ON, current_limit_a=3.0)), arith="float64")
+    tr = simulate(Config(drive=replace(ON, current_limit_a=5.0)), arith="float64")
     assert tr.current.shape == (tr.steps, 2)
-    assert np.abs(tr.current).max() <= 3.0
-    assert np.abs(tr.current[:, 0]).max() == 3.0
+    assert np.abs(tr.current).max() <= 5.0
+    assert np.abs(tr.current[:, 0]).max() == 5.0
 
 
 def test_electrics_off_is_todays_plant():
