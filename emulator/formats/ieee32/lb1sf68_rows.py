@@ -74,7 +74,6 @@ D_FLAGS, D_COUNTER, D_BIT, D_COUNT = range(4)
 DYN_KEYS = 64
 
 
-
 def _reg(name: str) -> tuple[int, int]:
     if name in ("%fp", "%sp"):
         return M_A, 6 if name == "%fp" else 7
@@ -242,6 +241,9 @@ def build(image, stop: int | None = None):
             row[F_DM], row[F_DR], row[F_DV] = ops[1]
         if len(ops) > 2:
             raise UnsupportedInstruction(text)
+        if kind == K_ASL or (K_LSL <= kind <= K_ROXR and len(ops) != 2):
+            # not in lb1sf68: ASL's overflow flag and the memory shifts are not interpreted
+            raise UnsupportedInstruction(f"{text}: not interpreted")
         t = timing.decode(read16, pc)
         row[F_CYC], row[F_RD], row[F_WR] = t.cycles, t.reads, t.writes
         row[F_NEXT] = pc + t.length
