@@ -21,7 +21,7 @@ from numba import njit
 
 from .lb1sf68_rows import (COND_TABLE, F_COND, F_CYC, F_DM, F_DMEM, F_DR, F_DV, F_DYN, F_KIND,
                      F_NEXT, F_NEXTI, F_RD, F_SIZE, F_SM, F_SMEM, F_SR, F_SV, F_TGTI, F_WR,
-                     K_ADD, K_ADDA, K_ADDX, K_AND, K_ASL, K_ASR, K_BCC, K_BCHG, K_BCLR, K_BSET,
+                     K_ADD, K_ADDA, K_ADDX, K_AND, K_ASR, K_BCC, K_BCHG, K_BCLR, K_BSET,
                      K_BTST, K_CLR, K_CMP, K_CMPA, K_DBCC, K_EOR, K_EXG, K_EXT, K_JMP, K_JSR,
                      K_LEA, K_LINK, K_LSL, K_LSR, K_MOVE, K_MOVEA, K_MOVEM, K_MOVEQ, K_NEG,
                      K_NEGX, K_NOT, K_OR, K_PEA, K_ROL, K_ROR, K_ROXL, K_ROXR, K_RTS, K_SUB,
@@ -125,7 +125,7 @@ def _shift(kind, r_, count, x, size):
             cy = r_ & 1
             r_ = (r_ >> 1) | (x << (bits - 1))
             x = cy
-        elif kind == K_LSL or kind == K_ASL:
+        elif kind == K_LSL:
             cy = 1 if r_ & top else 0
             r_ = (r_ << 1) & msk
             x = cy
@@ -146,6 +146,19 @@ def _shift(kind, r_, count, x, size):
     if count == 0 and (kind == K_ROXL or kind == K_ROXR):
         cy = x
     return r_, x, cy
+
+
+@njit(cache=True, inline="always")
+def _address(a, mode, reg, disp, size, movem):
+    """The address of a memory operand, (An)+ and -(An) stepping An (by 2 for a byte on A7;
+    MOVEM steps it itself)."""
+    step = 2 if (size == 1 and reg == 7) else size
+    if mode == M_PRE and not movem:
+        a[reg] = (a[reg] - step) & 0xFFFFFFFF
+    addr = a[reg] + (disp if mode == M_DISP else 0)
+    if mode == M_POST and not movem:
+        a[reg] = (a[reg] + step) & 0xFFFFFFFF
+    return addr
 
 
 @njit(cache=True, inline="always")
@@ -261,7 +274,7 @@ def run(rows, pcidx, dyn, base, data, data_lo, entry, arg0, arg1, nargs, wait_st
             count = (d[sr_] & 63) if sm == M_D else sv
             res, x, cy = _shift(kind, d[dr] & msk, count, x, size)
             n, z = _flags_nz(res, size)
-            v = 0                     # ASL's overflow is not needed: no ASL in this image
+            v = 0                     # LSx, ROx, ROXx, ASR (the build refuses ASL)
             d[dr] = (d[dr] & ~msk & 0xFFFFFFFF) | res
             i = rows[i, F_NEXTI]
             continue
@@ -279,12 +292,7 @@ def run(rows, pcidx, dyn, base, data, data_lo, entry, arg0, arg1, nargs, wait_st
         elif sm == M_ABS:
             src_addr = sv
         elif sm == M_IND or sm == M_POST or sm == M_PRE or sm == M_DISP:
-            step = 2 if (size == 1 and sr_ == 7) else size
-            if sm == M_PRE and kind != K_MOVEM:
-                a[sr_] = (a[sr_] - step) & 0xFFFFFFFF
-            src_addr = a[sr_] + (sv if sm == M_DISP else 0)
-            if sm == M_POST and kind != K_MOVEM:
-                a[sr_] = (a[sr_] + step) & 0xFFFFFFFF
+            src_addr = _address(a, sm, sr_, sv, size, kind == K_MOVEM)
         if rows[i, F_SMEM]:
             src = _load(stack, stack_lo, ram, data_lo, src_addr, size)
             if src < 0:
@@ -293,12 +301,7 @@ def run(rows, pcidx, dyn, base, data, data_lo, entry, arg0, arg1, nargs, wait_st
         # destination address (memory destinations)
         dst_addr = 0
         if dm == M_IND or dm == M_POST or dm == M_PRE or dm == M_DISP:
-            step = 2 if (size == 1 and dr == 7) else size
-            if dm == M_PRE and kind != K_MOVEM:
-                a[dr] = (a[dr] - step) & 0xFFFFFFFF
-            dst_addr = a[dr] + (dv if dm == M_DISP else 0)
-            if dm == M_POST and kind != K_MOVEM:
-                a[dr] = (a[dr] + step) & 0xFFFFFFFF
+            dst_addr = _address(a, dm, dr, dv, size, kind == K_MOVEM)
         elif dm == M_ABS:
             dst_addr = dv
 
@@ -396,8 +399,6 @@ def run(rows, pcidx, dyn, base, data, data_lo, entry, arg0, arg1, nargs, wait_st
                 d[dr] = p
             else:
                 a[dr] = p
-        elif kind >= K_LSL and kind <= K_ROXR:
-            return fail               # memory shifts: not in this image
         elif kind >= K_BTST and kind <= K_BCHG:
             bit = src & (31 if dm == M_D else 7)
             z = 1 - ((dst >> bit) & 1)
