@@ -183,8 +183,7 @@ def calibrate_ieee32(samples: int, seed: int, search: int, log=print) -> dict:
         wrappers = np.unique(m.wrapper)
         if len(wrappers) != 1:
             raise RuntimeError(f"{ops.NAMES[op]}: call statement clocks vary: {wrappers}")
-        model = np.array([max(int(costs.routine(table, op, int(x), int(y))[1]), 0)
-                          for x, y in zip(a, b)])
+        model = costs.routines(table, op, a, b)[:, 1]
         err = np.abs(model - m.routine)         # the replay against the ISS: 0 expected
         worst, wa, wb = _search(bench, table, op, a, b, search, seed)
         worst = max(worst, int(m.total.max()))

@@ -48,7 +48,7 @@ from emulator.errors import ConfigError, ToolMissing
 from . import lb1sf68_rows, replay
 
 __all__ = ["TABLE_PATH", "BUS_PATH", "with_wait_states", "SFCALLS", "PASCAL_CALLS", "ROUTINES",
-           "table_path", "call_statements", "load_table", "load_json", "cycles", "routine",
+           "table_path", "call_statements", "load_table", "load_json", "cycles", "routine", "routines",
            "wcet", "meta", "py_cycles", "py_wcet", "SUPPORTED", "WRAPPER", "WCET", "MIN"]
 
 TABLE_PATH = Path(__file__).resolve().parent / "lb1sf68.json"
@@ -190,6 +190,18 @@ def routine(table, opcode, a, b):
     nargs = 1 if (opcode == ops.I2F or opcode == ops.F2I) else 2
     return replay.run(rows, pcidx, dyn, table[_H_BASE], data, table[_H_WRITABLE], entry,
                       a, b, nargs, table[_H_WAIT], _MAX_STEPS)
+
+
+@njit(cache=True)
+def routines(table, opcode, a, b):
+    """:func:`routine` on every pair of the arrays ``a``, ``b``: an (n, 4) int64 array of
+    (D0, clocks, bus reads, bus writes), clocks 0 for an opcode without a routine (NEG, ABS)."""
+    out = np.zeros((a.shape[0], 4), np.int64)
+    for i in range(a.shape[0]):
+        d0, c, r, w = routine(table, opcode, a[i], b[i])
+        if c >= 0:
+            out[i, 0], out[i, 1], out[i, 2], out[i, 3] = d0, c, r, w
+    return out
 
 
 @njit(cache=True)
