@@ -87,8 +87,7 @@ def measure(samples: int = 1000, seed: int = 1, log=print) -> dict:
         wrappers = np.unique(m1.wrapper - m0.wrapper)
         if len(wrappers) != 1:
             raise RuntimeError(f"{name}: statement bus cycles vary: {wrappers}")
-        replayed = np.array([sum(costs.routine(table, op, int(x), int(y))[2:])
-                             for x, y in zip(a, b)])
+        replayed = costs.routines(table, op, a, b)[:, 2:].sum(axis=1)
         err = np.abs(replayed - routine)
         doc["ops"][name] = {"opcode": op, "wrapper_bus": {"gcc": int(wrappers[0]),
                                                           "pascal": int(pascal[name])},
@@ -106,20 +105,16 @@ def measure(samples: int = 1000, seed: int = 1, log=print) -> dict:
 def main(argv=None) -> int:
     from emulator.formats.ieee32 import costs
     from emulator.iss import toolchain
-    from tools.options import OneLineParser
+    from tools.options import OneLineParser, integer_range
 
     p = OneLineParser(prog="python3 -m tools.ieee32_bus", description=__doc__.split("\n")[0])
-    p.add_argument("--samples", type=int, default=1000,
+    p.add_argument("--samples", type=integer_range(1, 100_000), default=1000,
                    help="random operand pairs per opcode (1 to 100,000; default %(default)s)")
     p.add_argument("--seed", type=int, default=1)
     try:
         args = p.parse_args(sys.argv[1:] if argv is None else argv)
     except SystemExit as exc:
         return exc.code
-    if not 1 <= args.samples <= 100_000:
-        sys.stderr.write(f"tools.ieee32_bus: error: --samples must be from 1 to 100,000 "
-                         f"(got {args.samples})\n")
-        return 2
     reason = toolchain.missing()
     if reason:
         sys.stderr.write(f"tools.ieee32_bus: cannot run: {reason}\n")
