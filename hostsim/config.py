@@ -16,7 +16,7 @@ from emulator.firmware_api import is_firmware
 from emulator.peripherals import PERIOD_S_RANGE, BoardConfig
 from firmware.config import FirmwareConfig, ModelMismatch
 from hostsim.arm_params import ArmParams, gravity_coefficients_k
-from hostsim.drive import DriveParams
+from hostsim.drive import DriveParams, derived
 
 __all__ = ["Scenario", "Config", "DEFAULT_ARITH", "holding_payload_kg", "PROBE_COLUMNS",
            "TRACE_BYTES_PER_SAMPLE", "TRACE_LIMIT_BYTES", "ADDRESS_SPACE_BYTES",
@@ -66,7 +66,6 @@ def holding_payload_kg(arm: ArmParams, board: BoardConfig, drive: DriveParams | 
 
     held = board.dac_volts / np.asarray(arm.h3)
     if drive is not None and drive.electrics:
-        from hostsim.drive import derived
         k = derived(arm, drive, board.gear)
         amps = np.minimum(np.minimum(k["gain"] * board.dac_volts, drive.amp_volts) / k["R"],
                           drive.current_limit_a)
