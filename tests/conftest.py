@@ -36,6 +36,17 @@ def pytest_pyfunc_call(pyfuncitem):
         outcome.force_exception(pytest.skip.Exception(f"needs the cross toolchain: {exc}",
                                                       _use_item_location=True))
 
+
+@pytest.fixture(scope="module")
+def scheduler():
+    """A two-worker Dask cluster on 127.0.0.1, for the tests that pass ``--scheduler``."""
+    dask = pytest.importorskip("distributed", reason="needs the sweep extra (dask.distributed)")
+    from tools.sweep_cluster import LOCALHOST
+    with dask.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, host=LOCALHOST,
+                           dashboard_address=None) as cluster:
+        yield cluster.scheduler_address
+
+
 settings.register_profile("ci", max_examples=100, deadline=None, derandomize=True,
                           print_blob=True)
 settings.register_profile("thorough", max_examples=1000, deadline=None, print_blob=True)

@@ -73,16 +73,8 @@ def test_report_refuses_a_folder_that_is_not_a_sweep(tmp_path, capsys):
     assert len(err.splitlines()) == 1 and "DIR" in err and "Traceback" not in err
 
 
-dask = pytest.importorskip("distributed", reason="needs the sweep extra (dask.distributed)")
+pytest.importorskip("distributed", reason="needs the sweep extra (dask.distributed)")
 pytest.importorskip("pyarrow", reason="needs the sweep extra (pyarrow)")
-
-
-@pytest.fixture(scope="module")
-def scheduler():
-    from tools.sweep_cluster import LOCALHOST
-    with dask.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, host=LOCALHOST,
-                           dashboard_address=None) as cluster:
-        yield cluster.scheduler_address
 
 
 def test_quick_preset_end_to_end(tmp_path, scheduler, capsys):

@@ -107,16 +107,8 @@ def test_a_row_says_whether_the_loop_controlled_the_arm_in_time(settings, verdic
     assert row["status"] == "ok" and row["verdict"] == verdict
 
 
-dask = pytest.importorskip("distributed", reason="needs the sweep extra (dask.distributed)")
+pytest.importorskip("distributed", reason="needs the sweep extra (dask.distributed)")
 pytest.importorskip("pyarrow", reason="needs the sweep extra (pyarrow)")
-
-
-@pytest.fixture(scope="module")
-def scheduler():
-    from tools.sweep_cluster import LOCALHOST
-    with dask.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, host=LOCALHOST,
-                           dashboard_address=None) as cluster:
-        yield cluster.scheduler_address
 
 
 def _rows(directory):
