@@ -23,35 +23,12 @@ import pytest
 from emulator.errors import ConfigError
 from emulator.iss import timing, toolchain
 from emulator.iss.timing import EXCEPTIONS, INTERRUPT, Cost, UnknownInstruction, decode
+from timing_state import C, N, State, V, Z
 
 REASON = toolchain.missing(libgcc=False)
 needs_iss = pytest.mark.skipif(REASON is not None, reason=REASON or "")
 LIB_REASON = toolchain.missing()
 needs_lib = pytest.mark.skipif(LIB_REASON is not None, reason=LIB_REASON or "")
-
-C, V, Z, N = 1, 2, 4, 8
-
-
-class State:
-    """timing.State for pure-model tests (one memory word everywhere)."""
-
-    def __init__(self, d=(), a=(), sr=0, word=0):
-        self.regs = [0] * 16
-        for i, v in enumerate(d):
-            self.regs[i] = v & 0xFFFFFFFF
-        for i, v in enumerate(a):
-            self.regs[8 + i] = v & 0xFFFFFFFF
-        self._sr = sr
-        self.word = word
-
-    def reg(self, n):
-        return self.regs[n]
-
-    def sr(self):
-        return self._sr
-
-    def r16(self, addr):
-        return self.word
 
 
 def timed(words):

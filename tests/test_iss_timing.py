@@ -17,34 +17,10 @@ from hypothesis import strategies as st
 from emulator.iss import timing, toolchain
 from emulator.iss.timing import (UnknownInstruction, decode, divs_cycles, divu_cycles,
                                  muls_cycles, mulu_cycles)
+from timing_state import C, N, State, V, Z
 
 REASON = toolchain.missing(libgcc=False)
 needs_iss = pytest.mark.skipif(REASON is not None, reason=REASON or "")
-
-
-class State:
-    """timing.State for pure-model tests."""
-
-    def __init__(self, d=(), a=(), sr=0, mem=None):
-        self.regs = [0] * 16
-        for i, v in enumerate(d):
-            self.regs[i] = v & 0xFFFFFFFF
-        for i, v in enumerate(a):
-            self.regs[8 + i] = v & 0xFFFFFFFF
-        self._sr = sr
-        self.mem = mem or {}
-
-    def reg(self, n):
-        return self.regs[n]
-
-    def sr(self):
-        return self._sr
-
-    def r16(self, addr):
-        return self.mem.get(addr, 0)
-
-
-Z, N, V, C = 4, 8, 2, 1
 
 
 def clocks(words, state=None, pc=0x1000):
