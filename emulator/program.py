@@ -12,6 +12,7 @@ dependent choice is an operation (``select``, ``abs``, ``clamp``, ``sgn``).
 """
 from __future__ import annotations
 
+import hashlib
 import json
 import os
 import sys
@@ -215,6 +216,13 @@ class Program:
         kinds = self.real_kind if kind == "real" else self.int_kind
         line = (self.real_line if kind == "real" else self.int_line)[int(slot)]
         return f"{kinds[int(slot)]}@{self.where(line)}"
+
+    def fingerprint(self) -> str:
+        """Names the program: 16 hex digits of the hash of its code and its real slots'
+        power-up values (a scaling or a range log belongs to the program it names)."""
+        h = hashlib.sha256(np.ascontiguousarray(self.code).tobytes())
+        h.update(np.ascontiguousarray(self.real_init, np.float64).tobytes())
+        return h.hexdigest()[:16]
 
     def with_ranges(self, real_lo, real_hi, int_lo, int_hi) -> "Program":
         """A copy carrying each slot's observed range (constants: their value)."""

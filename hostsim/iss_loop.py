@@ -63,7 +63,7 @@ def simulate_iss(config=None, *, dac_timing: str = "store", progress=None, **sce
     unit = formats.get(sc.arith)
     prog = ranged_program(cfg, unit, program_for(cfg.firmware, board, unit.capabilities))
     prog = profiles.attach(prog, sc.code_profile)
-    rom = build_rom(prog, unit.name, sc.code_profile, board)
+    rom = build_rom(prog, unit, sc.code_profile, board)
     t0 = time.perf_counter()
     iss = RomBoard(rom)
     step = rom.step

@@ -16,7 +16,6 @@ from dataclasses import replace
 import numpy as np
 
 from emulator.errors import ConfigError
-from emulator.formats.fixed.scaling import fingerprint
 
 __all__ = ["DEFAULT_PAYLOADS", "REFERENCE", "CACHE_KEPT", "scenario_configs", "attach"]
 
@@ -56,7 +55,7 @@ def attach(cfg, unit, program, log):
     key = _key(cfg)
     if key not in _CACHE:
         p, max_abs, _ = log(scenario_configs(cfg))
-        _CACHE[key] = (fingerprint(p), max_abs, {})
+        _CACHE[key] = (p.fingerprint(), max_abs, {})
         while len(_CACHE) > CACHE_KEPT:
             _CACHE.popitem(last=False)
     _CACHE.move_to_end(key)
@@ -64,7 +63,7 @@ def attach(cfg, unit, program, log):
     hit = made.get(id(program))
     if hit is not None and hit[0] is program:   # the same object each run: a format's
         return hit[1]                           # prepared table is kept for it
-    if fp != fingerprint(program):
+    if fp != program.fingerprint():
         raise ConfigError("scaling", "a scaling file (smc68k scale): the float64 program "
                                      "differs from this format's", unit.name)
     ranged = program.with_ranges(-max_abs, max_abs, np.zeros(len(program.int_init), np.int64),

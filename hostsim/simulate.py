@@ -34,7 +34,6 @@ def program_for(firmware, board, capabilities=frozenset()):
 def log_ranges(configs):
     """``(program, max_abs, traces)``: the largest magnitude of every real slot over the
     float64 runs of ``configs`` (one firmware and board, :func:`hostsim.ranges.scenario_configs`)."""
-    from emulator.formats.fixed.scaling import fingerprint
     program, max_abs, traces = None, None, []
     for c in configs:
         tr = simulate(c, log_ranges=True)
@@ -42,7 +41,7 @@ def log_ranges(configs):
         m = np.abs(p.real_range).max(axis=1)
         if program is None:
             program, max_abs = p, m
-        elif fingerprint(p) != fingerprint(program):
+        elif p.fingerprint() != program.fingerprint():
             raise ConfigError("scenarios", "scenarios of one program (the same firmware and "
                                            "board)", c.scenario)
         else:
@@ -254,6 +253,9 @@ def _trace(cfg, unit, prog, m, out, state, n, status, real_names, int_names, log
             text += f"; {numerical}"
     codes = out.codes[:n]
     volts = board.volts(codes)
+    # priced before the run's range log is attached: a fixed-point unit without a scaling
+    # would propose one from those ranges (in its words), not the one it ran with
+    wcet = overheads.op_wcet(unit, prog, board.wait_states)
     if log_ranges:
         prog = prog.with_ranges(m.acc.real_lo, m.acc.real_hi, m.acc.int_lo, m.acc.int_hi)
     acc = m.acc
@@ -261,10 +263,12 @@ def _trace(cfg, unit, prog, m, out, state, n, status, real_names, int_names, log
         t=out.t[:n], ticks=out.ticks[:n], q=q, qdot=out.x[:n, 2:4], qd=qd, error=q - qd,
         current=out.x[:n, 4:] if out.x.shape[1] == N_STATE_ELECTRIC else None,
         counts=out.counts[:n], codes=codes, volts=volts, cycles=out.cycles[:n], probes=probes,
-        program=prog, op_cycles=OpCycles(acc.op_sum, acc.op_min, acc.op_max, n),
+        program=prog, op_cycles=OpCycles(acc.op_sum, acc.op_min, acc.op_max, n), op_wcet=wcet,
         op_flags=acc.op_flags, final_state=state.x.copy(), overruns=int(state.counters[2]),
         status=text,
-        meta={"arith": unit.name, "firmware": cfg.firmware.name, "payload_kg": sc.payload_kg,
+        meta={"arith": unit.name, "arith_description": unit.description,
+              "arith_registered": formats.is_registered(unit),
+              "firmware": cfg.firmware.name, "payload_kg": sc.payload_kg,
               "period_s": board.period_s, "clock_hz": board.clock_hz,
               "budget_cycles": board.budget_cycles, "transient_s": sc.transient_s,
               "dac_max": board.dac_max, "dac_volts": board.dac_volts,

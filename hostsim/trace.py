@@ -45,8 +45,11 @@ class Trace:
     firmware probed, decoded from its number format (``s``, ``u``, ``v``,
     ``varphi``, ``theta_fw``, ``omega_fw`` are the paper's law's, as properties).
     ``program``: the traced program that ran; ``op_cycles``: its clocks per
-    operation; ``op_flags``: its exception events per (operation, flag of
-    :data:`emulator.formats.unit.FLAGS`); ``status`` is "ok" or says why the run
+    operation; ``op_wcet``: its static worst case per operation, priced in the
+    number format unit that ran (which its name in ``meta["arith"]`` may not
+    rebuild: a configured fixed-point unit) at the board's wait states
+    (:func:`emulator.overheads.op_wcet`); ``op_flags``: its exception events per
+    (operation, flag of :data:`emulator.formats.unit.FLAGS`); ``status`` is "ok" or says why the run
     stopped; ``final_state``: the plant state after the last sample (the last
     finite one when the plant diverged); ``current``: the armature currents (A) at each
     sample when the drive electrics were on (hostsim.drive), else None.
@@ -64,6 +67,7 @@ class Trace:
     probes: dict = field(default_factory=dict)
     program: Program | None = None
     op_cycles: OpCycles | None = None
+    op_wcet: np.ndarray | None = None
     op_flags: np.ndarray | None = None
     final_state: np.ndarray | None = None
     overruns: int = 0
@@ -137,6 +141,8 @@ class Trace:
             arrays.update({"op_cycles.sum": self.op_cycles.sum, "op_cycles.min": self.op_cycles.min,
                            "op_cycles.max": self.op_cycles.max,
                            "op_cycles.steps": np.array(self.op_cycles.steps)})
+        if self.op_wcet is not None:
+            arrays["op_wcet"] = self.op_wcet
         if self.op_flags is not None:
             arrays["op_flags"] = self.op_flags
         if self.final_state is not None:
@@ -157,7 +163,8 @@ class Trace:
             op_cycles = OpCycles(arrays["op_cycles.sum"], arrays["op_cycles.min"],
                                  arrays["op_cycles.max"], int(arrays["op_cycles.steps"]))
         return cls(**{k: arrays[k] for k in ARRAYS}, probes=probes, program=program,
-                   op_cycles=op_cycles, op_flags=arrays.get("op_flags"),
+                   op_cycles=op_cycles, op_wcet=arrays.get("op_wcet"),
+                   op_flags=arrays.get("op_flags"),
                    final_state=arrays.get("final_state"), overruns=meta.pop("overruns"),
                    status=meta.pop("status"), meta=meta, current=arrays.get("current"))
 

@@ -9,14 +9,17 @@ from __future__ import annotations
 import linecache
 import os
 
-from emulator import formats, overheads
+from emulator import formats
 from emulator import ops as O
 from emulator.costs import profiles
+from emulator.errors import ConfigError
 from emulator.program import C_BLOCK, C_LINE, C_OP
+from hostsim.config import Config
 from hostsim.simulate import simulate
 from tools.report import Report, Table
 
-__all__ = ["profile", "budget_report", "ranges_table", "listing_report", "asm_texts"]
+__all__ = ["profile", "run_unit", "budget_report", "ranges_table", "listing_report",
+           "asm_texts"]
 
 _ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
@@ -24,17 +27,29 @@ _ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 def profile(cfg=None, trace=None, log_ranges=False):
     """(trace, program, mean cycles per op, max per op, static worst case per op).
 
-    From a fresh run of ``cfg``, or from a saved ``trace`` (it carries its program,
-    its per-operation clocks and the name of its format).
+    From a fresh run of ``cfg``, or from a saved ``trace``: it carries its program, its
+    per-operation clocks and its static worst case per operation, priced when it ran in
+    the unit it ran (a configured one, e.g. a 16-bit fixed-point unit, which the format's
+    name in its metadata would not give back).
     """
     trace = simulate(cfg, log_ranges=log_ranges) if trace is None else trace
-    if trace.program is None or trace.op_cycles is None:
-        raise ValueError("trace: it holds no program or per-operation clocks (saved by an older "
-                         "smc68k?); run it again")
-    prog = trace.program
-    ws = int((trace.meta.get("board") or {}).get("wait_states", 0))
-    wcet = overheads.op_wcet(formats.get(trace.meta["arith"]), prog, ws)
-    return trace, prog, trace.op_cycles.mean, trace.op_cycles.max, wcet
+    if trace.program is None or trace.op_cycles is None or trace.op_wcet is None:
+        raise ValueError("trace: it holds no program, per-operation clocks or static worst "
+                         "case (saved by an older smc68k?); run it again")
+    return trace, trace.program, trace.op_cycles.mean, trace.op_cycles.max, trace.op_wcet
+
+
+def run_unit(cfg=None, trace=None):
+    """The number format unit a run of ``cfg`` uses, or the one a saved ``trace`` ran.
+
+    A saved run names its format; None when its unit was configured apart from the
+    registry's (``meta["arith_registered"]``: only the configuration holds such a unit).
+    """
+    if trace is None or cfg is not None:
+        return formats.get((cfg or Config()).scenario.arith)
+    if not trace.meta.get("arith_registered", True):
+        return None
+    return formats.get(trace.meta["arith"])
 
 
 class _Board:
@@ -103,8 +118,14 @@ def budget_report(cfg=None, profiled=None, trace=None) -> Report:
              f"{code.label}")
     assumed = f"priced as: {_ASSUMED[code.name]}"
     notes = [verdict, assumed, extra["assumed"]]
+    described = trace.meta.get("arith_description")
+    if described:
+        data["arith_description"] = described
+        notes.insert(1, f"number format: {described}")
     ws = int((trace.meta.get("board") or {}).get("wait_states", 0))
-    bus_model = getattr(formats.get(arith), "bus_model", None)
+    # how the format prices wait states: its kind's (a class attribute), which the
+    # registry's unit of the name also states when the run's was configured apart from it
+    bus_model = getattr(run_unit(cfg, trace) or formats.get(arith), "bus_model", None)
     if ws and bus_model:
         notes.append(bus_model)
     return Report(title, data, [summary, per_block], notes)
@@ -141,9 +162,9 @@ def ranges_table(prog) -> Table:
 
 def asm_texts(prog, arith) -> list:
     """The 68000 lines each operation of ``prog`` is priced with in its code profile (as
-    emulator.codegen compiles it; ConfigError for a format without a 68000 form)."""
+    emulator.codegen compiles it) in ``arith`` (a format's name or a unit; ConfigError for
+    a format without a 68000 form)."""
     from emulator import codegen
-    from emulator.errors import ConfigError
     unit = formats.get(arith)
     if not unit.has_68000_form:
         raise ConfigError("--asm", f"a format with a 68000 runtime (--arith {unit.name} runs "
@@ -171,7 +192,7 @@ def listing_report(cfg=None, trace=None, ranges=False, asm=False) -> Report:
     each of its operations was priced with in the run's code profile.
     """
     trace, prog, mean, mx, wcet = profile(cfg, trace, log_ranges=ranges)
-    texts = asm_texts(prog, trace.meta["arith"]) if asm else None
+    texts = asm_texts(prog, _asm_unit(cfg, trace)) if asm else None
     if ranges and prog.real_range is None:
         raise ValueError("trace: it was not range-logged; run the listing from a configuration")
     rows = []
@@ -214,6 +235,18 @@ def listing_report(cfg=None, trace=None, ranges=False, asm=False) -> Report:
                               for r in rt.rows]
     return Report(f"smc68k listing: firmware {trace.meta.get('firmware')}, arith {arith}, "
                   f"code profile {code.label}", out_data, tables)
+
+
+def _asm_unit(cfg, trace):
+    """The unit whose 68000 texts the listing shows (ConfigError for a saved run of a
+    configured unit: its texts are that unit's, which the file does not hold)."""
+    unit = run_unit(cfg, trace)
+    if unit is None:
+        ran = trace.meta.get("arith_description", trace.meta["arith"])
+        raise ConfigError("--asm", f"given with the run's options instead of --trace (the run "
+                                   f"was {ran}: the file holds its clocks, not its unit)",
+                          trace.meta["arith"])
+    return unit
 
 
 def _groupby(rows):

@@ -313,7 +313,8 @@ def _saved_or_run(command, args):
 
 def _sensitivity(args) -> int:
     """``budget --sensitivity``: every variant of tools.sensitivity on the options' base
-    (its format, code, range-check and board-overhead options are the table's, not given)."""
+    (its format, code, range-check and board-overhead options are the table's, not given;
+    a configured fixed-point unit, ``--word-bits`` and the like, prices the fixed rows)."""
     from tools import sensitivity
     from tools.progress import progress_bar
     if args.trace:

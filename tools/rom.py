@@ -56,7 +56,7 @@ def main(argv=None) -> int:
         unit = formats.get(cfg.scenario.arith)
         prog = ranged_program(cfg, unit, program_for(cfg.firmware, cfg.board, unit.capabilities))
         prog = profiles.attach(prog, cfg.scenario.code_profile)
-        rom = build_rom(prog, unit.name, cfg.scenario.code_profile, cfg.board)
+        rom = build_rom(prog, unit, cfg.scenario.code_profile, cfg.board)
     except ConfigError as exc:
         sys.stderr.write(f"smc68k rom: error: {for_the_command_line(exc)}\n")
         return 2

@@ -16,29 +16,39 @@ import sys
 
 from emulator.errors import ConfigError
 from emulator.formats.fixed.specialize import OVERFLOW, ROUNDING
-from emulator.formats.fixed.unit import FixedFormat
+from emulator.formats.fixed.unit import CODES, FixedFormat
 
 __all__ = ["add_fixed_args", "fixed_unit", "arith_from_args", "main"]
 
 
 def add_fixed_args(p) -> None:
-    """The fixed-point options (word length, margin, rounding, overflow, scaling file)."""
+    """The fixed-point options (word length, margin, rounding, overflow, scaling file, code)."""
     g = p.add_argument_group("fixed point (--arith fixed)")
-    g.add_argument("--word-bits", type=int, default=32, choices=(16, 32),
-                   help="word length of every value (default 32)")
+    g.add_argument("--word-bits", type=int, default=None, choices=(16, 32),
+                   help="word length of every value (default: per value, 16 bits unless the "
+                        "value needs 32)")
     g.add_argument("--margin-bits", type=int, default=2,
                    help="integer bits beyond the largest magnitude logged (default 2)")
-    g.add_argument("--rounding", default="nearest", choices=tuple(ROUNDING))
-    g.add_argument("--overflow", default="saturate", choices=tuple(OVERFLOW))
+    g.add_argument("--rounding", default=None, choices=tuple(ROUNDING),
+                   help="rounding of every value (default: the scaling's, else nearest)")
+    g.add_argument("--overflow", default=None, choices=tuple(OVERFLOW),
+                   help="overflow action of every value (default: the scaling's, else "
+                        "saturate)")
     g.add_argument("--scaling", metavar="FILE", default=None,
-                   help="fraction lengths written by smc68k scale (default: from the range "
-                        "logs of the experiment with and without the load)")
+                   help="word and fraction lengths written by smc68k scale (default: from the "
+                        "range logs of the experiment with and without the load)")
+    g.add_argument("--fixed-code", default="native", choices=CODES,
+                   help="native: the statements a 68000 programmer writes (default); exact: "
+                        "the exact rational result rounded once, by 64-bit statements")
 
 
 def fixed_unit(args) -> FixedFormat:
     """The fixed unit the options describe."""
     return FixedFormat(args.word_bits, args.margin_bits, args.rounding, args.overflow,
-                       args.scaling)
+                       args.scaling, code=args.fixed_code)
+
+
+_OPTIONS = ("word_bits", "margin_bits", "rounding", "overflow", "scaling", "code")
 
 
 def arith_from_args(args):
@@ -48,13 +58,12 @@ def arith_from_args(args):
         return arith
     unit = fixed_unit(args)
     default = FixedFormat()
-    changed = [k for k in ("word_bits", "margin_bits", "rounding", "overflow", "scaling")
-               if getattr(unit, k) != getattr(default, k)]
+    changed = [k for k in _OPTIONS if getattr(unit, k) != getattr(default, k)]
     if arith != "fixed":
         if changed:
-            from emulator.errors import ConfigError
-            raise ConfigError("--arith", "fixed for the options "
-                              + ", ".join("--" + k.replace("_", "-") for k in changed), arith)
+            raise ConfigError("--arith", "fixed for the options " + ", ".join(
+                "--" + ("fixed-code" if k == "code" else k.replace("_", "-")) for k in changed),
+                arith)
         return arith
     return unit if changed else "fixed"
 

@@ -13,12 +13,15 @@ and factored with the trajectory in ROM (``--factored --trajectory-table``, the 
 shape whose step indexes a table, so the only one where Pascal's range checks cost
 anything); the ``gcc`` and ``pascal`` code profiles (pascal with range checks on, and
 off where they matter); 0 and 1 bus wait states; no overheads and the timer interrupt
-with the paper's data logging (6 values per sample).
+with the paper's data logging (6 values per sample).  A format's rows run the base
+configuration's unit when it is of that format (a configured fixed-point unit, e.g.
+``--word-bits 16 --rounding floor``), else the format as registered.
 """
 from __future__ import annotations
 
 from dataclasses import replace
 
+from emulator import formats
 from emulator.overheads import LOG_PROBES
 from tools.report import Report, Table
 
@@ -48,8 +51,17 @@ def variants(ariths=ARITHS, shapes=tuple(SHAPES), codes=None, boards=None) -> li
 
 def _config(base, arith, shape, code, checks, ws, irq, log):
     return replace(base, firmware=replace(base.firmware, **SHAPES[shape]),
-                   scenario=replace(base.scenario, arith=arith, code=code, range_checks=checks),
+                   scenario=replace(base.scenario, arith=_unit_of(base, arith), code=code,
+                                    range_checks=checks),
                    board=replace(base.board, wait_states=ws, interrupt=irq, logging=log))
+
+
+def _unit_of(base, arith):
+    """The unit a row of format ``arith`` runs: ``base``'s own when it is of that format
+    (a configured one, e.g. ``--word-bits 16``, prices the fixed-point rows), else the
+    format's name."""
+    own = base.scenario.arith
+    return own if formats.get(own).name == arith else arith
 
 
 def measure(base=None, rows=None, advance=None) -> list[dict]:
@@ -73,7 +85,8 @@ def measure(base=None, rows=None, advance=None) -> list[dict]:
                     "observed_mean": d["observed"]["mean"], "observed_max": d["observed"]["max"],
                     "fits": d["fits"], "max_sample_rate_hz": clock / wcet,
                     "min_clock_hz": wcet / period, "clock_hz": clock, "period_s": period,
-                    "assumed": d["overheads"]["assumed"]})
+                    "assumed": d["overheads"]["assumed"],
+                    "arith_description": d.get("arith_description")})
         if advance is not None:
             advance()
     return out
@@ -111,4 +124,8 @@ def report(rows: list[dict]) -> Report:
              "states); ieee32: exact per run (lb1sf68's code replayed), worst case the "
              "largest the calibration's search found, with wait states plus the largest "
              "routine bus count measured; fixed point: exact per statement."]
+    described = {_NAMES.get(r["arith"], r["arith"]): r["arith_description"] for r in rows
+                 if r.get("arith_description")}
+    if described:
+        notes.append("number formats: " + "; ".join(f"{k}: {v}" for k, v in described.items()))
     return Report("smc68k budget --sensitivity", {"rows": rows}, [table], notes)

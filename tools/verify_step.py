@@ -221,7 +221,10 @@ def compare(program: Program, fmt, exe: dict, iss: dict, trace=None, strict=Fals
                 e["slot"] = slot
             examples.append(e)
 
-    bad_r = exe["real"] != iss["real"]
+    # a value held in a word variable is compared in the bits its word has
+    bits = unit.slot_word_bits(unit.prepare(program), exe["real"].shape[1])
+    keep = (np.int64(1) << np.asarray(bits, np.int64)) - 1
+    bad_r = (exe["real"] & keep) != (iss["real"] & keep)
     bad_i = exe["int"] != iss["int"]
     for s in range(n):
         cand = [(w_real.get(j), "real", j) for j in np.flatnonzero(bad_r[s])]

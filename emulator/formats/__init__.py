@@ -21,7 +21,8 @@ from emulator.errors import ConfigError
 
 from .unit import NumberFormat
 
-__all__ = ["NumberFormat", "get", "register", "unregister", "names", "available", "BUILTIN"]
+__all__ = ["NumberFormat", "get", "register", "unregister", "names", "is_registered",
+           "available", "BUILTIN"]
 
 # name -> module whose ``UNIT`` is the format (imported on first use)
 BUILTIN = {"float64": "emulator.formats.float64.unit", "ffp": "emulator.formats.ffp.unit",
@@ -64,6 +65,12 @@ def get(name) -> NumberFormat:
             raise ConfigError("arith", f"one of {', '.join(names())}", name)
         _REGISTRY[name] = importlib.import_module(BUILTIN[name]).UNIT
     return _REGISTRY[name]
+
+
+def is_registered(unit: NumberFormat) -> bool:
+    """True when ``unit`` is the one :func:`get` gives for its name (False for a unit built
+    with other settings, e.g. a 16-bit ``FixedFormat``: its name alone does not rebuild it)."""
+    return unit.name in names() and get(unit.name) is unit
 
 
 def available() -> tuple:

@@ -108,6 +108,11 @@ class NumberFormat:
         """Words of real ``slots`` to host floats (see :meth:`encode_slots`)."""
         return self.decode(w)
 
+    def slot_word_bits(self, table, n_slots: int) -> np.ndarray:
+        """The bits of the variable that holds each real slot (32: a long; a format with word
+        variables says which are 16 bits, held in a long's low word)."""
+        return np.full(n_slots, 32, np.int64)
+
     # -- costs -------------------------------------------------------------
     def prepare(self, program) -> np.ndarray:
         """The ``table`` argument of :attr:`real_op` for ``program`` (default: an empty one)."""

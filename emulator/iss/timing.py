@@ -61,6 +61,8 @@ import dataclasses
 import re
 from typing import Callable, Protocol
 
+from emulator.formats import clocks68k
+
 __all__ = ["Timed", "Cost", "State", "UnknownInstruction", "decode", "divu_cycles",
            "divs_cycles", "mulu_cycles", "muls_cycles", "condition", "EA_NAMES", "EXCEPTIONS",
            "INTERRUPT"]
@@ -274,74 +276,26 @@ def condition(cc: int, sr: int) -> bool:
 
 # --- data-dependent arithmetic ----------------------------------------------------------
 def mulu_cycles(src: int) -> int:
-    """MULU.W: 38 + 2 * (ones in the 16-bit source)."""
-    return 38 + 2 * bin(src & 0xFFFF).count("1")
+    """MULU.W: 38 + 2 * (ones in the 16-bit source) (emulator.formats.clocks68k)."""
+    return int(clocks68k.mulu(src))
 
 
 def muls_cycles(src: int) -> int:
     """MULS.W: 38 + 2 * (10/01 pairs in the source word with a 0 appended below bit 0)."""
-    s = src & 0xFFFF
-    return 38 + 2 * bin((s ^ (s << 1)) & 0xFFFF).count("1")
+    return int(clocks68k.muls(src))
 
 
 def divu_cycles(dividend: int, divisor: int) -> int:
-    """DIVU.W clocks (register source) after Cwik's analysis of the 68000 divider.
-
-    Overflow (quotient wider than 16 bits) is detected at once: 10 clocks.  Otherwise
-    the microcode runs 15 shift-and-subtract steps after a fixed part of 38
-    microcycles; a step costs 0 extra microcycles when the shift carries out (the
-    subtraction is unconditional), 1 when the trial subtraction succeeds and 2 when
-    it fails.  A microcycle is 2 clocks: 76..136 clocks.  A zero divisor traps
-    (38 clocks of exception processing).
-    """
-    dividend &= 0xFFFFFFFF
-    divisor &= 0xFFFF
-    if divisor == 0:
-        return 38
-    if dividend >> 16 >= divisor:
-        return 10
-    micro = 38
-    rem = dividend
-    hdiv = divisor << 16
-    for _ in range(15):
-        carry = rem & 0x80000000
-        rem = (rem << 1) & 0xFFFFFFFF
-        if carry:
-            rem = (rem - hdiv) & 0xFFFFFFFF
-        elif rem >= hdiv:
-            rem -= hdiv
-            micro += 1
-        else:
-            micro += 2
-    return 2 * micro
+    """DIVU.W clocks (register source) after Cwik's analysis of the 68000 divider:
+    10 on overflow, else 76..136; a zero divisor traps (38) (emulator.formats.clocks68k)."""
+    return int(clocks68k.divu(dividend, divisor))
 
 
 def divs_cycles(dividend: int, divisor: int) -> int:
-    """DIVS.W clocks (register source) after Cwik's analysis of the 68000 divider.
-
-    6 microcycles, +1 for a negative dividend; if the absolute quotient does not fit
-    in 16 bits the instruction stops 2 microcycles later (16 or 18 clocks).  Otherwise
-    55 more, -1 for divisor >= 0 and dividend >= 0, +1 for divisor >= 0 and
-    dividend < 0, plus one per zero among the top 15 bits of the 16-bit absolute
-    quotient: 120..156 clocks.  A zero divisor traps (38 clocks).
-    """
-    n = dividend & 0xFFFFFFFF
-    n = n - (1 << 32) if n & 0x80000000 else n
-    d = divisor & 0xFFFF
-    d = d - (1 << 16) if d & 0x8000 else d
-    if d == 0:
-        return 38
-    micro = 6 + (1 if n < 0 else 0)
-    if abs(n) >> 16 >= abs(d):
-        return 2 * (micro + 2)
-    q = abs(n) // abs(d)
-    micro += 55
-    if d >= 0:
-        micro += -1 if n >= 0 else 1
-    for i in range(15):
-        if not (q >> (15 - i)) & 1:
-            micro += 1
-    return 2 * micro
+    """DIVS.W clocks (register source) after Cwik's analysis of the 68000 divider:
+    16 or 18 on overflow, else 120..156; a zero divisor traps (38)
+    (emulator.formats.clocks68k)."""
+    return int(clocks68k.divs(dividend, divisor))
 
 
 # --- decoding helpers ---------------------------------------------------------------------

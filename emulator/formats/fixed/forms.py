@@ -18,7 +18,7 @@ instruction and one ``NOP`` (a branch's target; the return address of ``RTS``).
 """
 from __future__ import annotations
 
-__all__ = ["FORMS", "RATES", "RATE_POINTS", "source", "measure", "measure_bus"]
+__all__ = ["FORMS", "DATA_FORMS", "RATES", "RATE_POINTS", "source", "measure", "measure_bus"]
 
 # name -> (setup instructions, the measured instruction)
 FORMS = {
@@ -73,7 +73,37 @@ FORMS = {
     "lea abs,an": ("", "lea in_tab,a0"),
     "jsr abs": ("", "jsr fm_far"),           # in another file: absolute long, as compiled code
     "rts": ("pea {L}", "rts"),
+    # the native statements (emulator/formats/fixed/native.py)
+    "add.w abs,dn": ("", "add.w in_a,d0"),
+    "sub.w abs,dn": ("", "sub.w in_a,d0"),
+    "add.l abs,dn": ("", "add.l in_a,d0"),
+    "sub.l abs,dn": ("", "sub.l in_a,d0"),
+    "add.w dn,dn": ("", "add.w d1,d0"),
+    "sub.w dn,dn": ("", "sub.w d1,d0"),
+    "sub.b dn,dn": ("", "sub.b d1,d0"),
+    "neg.w dn": ("", "neg.w d0"),
+    "tst.w dn": ("", "tst.w d0"),
+    "move.w #,dn": ("", "move.w #0x7fff,d0"),
+    "cmp.w #,dn": ("", "cmp.w #0x7fff,d0"),
+    "eori.w #,dn": ("", "eori.w #0x8000,d0"),
+    "andi.w #,dn": ("", "andi.w #0x3fff,d0"),
+    "addi.w #,dn": ("", "addi.w #0x4000,d0"),
+    "bchg #,dn": ("", "bchg #31,d0"),
+    "btst #,dn": ("", "btst #14,d0"),
+    "muls.w abs,dn": ("", "muls.w in_b,d0"),             # + rate per bit change of the word
+    "muls.w #,dn": ("", "muls.w #0,d0"),                 # + rate per bit change of the constant
+    "mulu.w #,dn": ("", "mulu.w #0,d0"),                 # + rate per one of the constant
+    "subi.l #,dn": ("", "subi.l #0x1234567,d0"),
+    "subi.w #,dn": ("", "subi.w #0x123,d0"),
+    "cmpi.w #,dn": ("", "cmpi.w #0x123,d0"),
+    # data-dependent throughout (emulator.formats.clocks68k.divu): measured for its bus cycles
+    "divu.w dn,dn": ("moveq #1,d1; moveq #0,d0", "divu.w d1,d0"),
 }
+# immediate shifts, one form per count (8 + 2n clocks for a long, 6 + 2n for a word)
+FORMS.update({f"shift.l #{n}": ("", f"lsr.l #{n},d0") for n in range(2, 9)})
+FORMS.update({f"shift.w #{n}": ("", f"lsr.w #{n},d0") for n in range(1, 9)})
+#: Forms whose clocks are a rule of the operands, not a constant (their bus cycles are).
+DATA_FORMS = frozenset({"divu.w dn,dn"})
 
 # rate name -> (the form it adds to, setup for n units, n): clocks = base + rate * n
 RATES = {

@@ -1,4 +1,4 @@
-"""A scaling: one fraction length per real slot of a program, proposed from observed ranges.
+"""A scaling: a word and fraction length per real slot of a program, proposed from ranges.
 
 The proposal follows the established tools: a value whose largest magnitude is
 ``M`` needs ``I = floor(log2 M) + 1`` integer bits (so ``|v| < 2^I``); with a
@@ -8,7 +8,9 @@ inline code copies word for word (``RMOV``, ``RSEL``, ``RLOAD``: a move of a
 REAL word, no rescaling) must share a format, so they are grouped and the
 group takes the smallest fraction length of its members; a zero constant is
 left out of the groups (the word 0 is 0 in every format).  Sine and cosine
-results are held to ``w - 2`` fraction bits (the table's ±1 must fit).
+results are held to ``w - 2`` fraction bits (the table's ±1 must fit).  The word
+length is one for every slot, or chosen per slot (:func:`propose`: 16 bits unless the
+value needs 32).
 """
 from __future__ import annotations
 
@@ -22,25 +24,57 @@ import numpy as np
 from emulator import ops as O
 from emulator.errors import ConfigError, require
 
-from .specialize import FRAC_MAX_WORDS, FRAC_MIN_WORDS
+from .specialize import FRAC_MAX_WORDS, FRAC_MIN_WORDS, OVERFLOW, ROUNDING
 
-__all__ = ["Scaling", "fingerprint", "copy_groups", "propose", "integer_bits"]
+__all__ = ["Scaling", "fingerprint", "copy_groups", "propose", "integer_bits", "CONST_REL_16",
+           "SAFE_MARGIN_BITS"]
 
 
 def fingerprint(program) -> str:
     """Names the program a scaling belongs to (its code and its slots' power-up values)."""
-    h = hashlib.sha256(np.ascontiguousarray(program.code).tobytes())
-    h.update(np.ascontiguousarray(program.real_init, np.float64).tobytes())
-    return h.hexdigest()[:16]
+    return program.fingerprint()
 
 
 @dataclass(frozen=True)
 class Scaling:
-    """Fraction lengths per real slot for one program (``fingerprint``) and word length."""
-    word_bits: int
+    """Per real slot of one program (``fingerprint``): word length, fraction length, and
+    optionally rounding, overflow action and whether its code checks for overflow.
+
+    ``words`` may be given as one word length for every slot.  Empty ``rounding`` /
+    ``overflow`` / ``saturates`` leave those to the format unit; ``why`` says, per slot,
+    why the proposal chose its word length.
+    """
+    words: tuple
     frac: tuple
     fingerprint: str
     margin_bits: int = 0
+    rounding: tuple = ()
+    overflow: tuple = ()
+    saturates: tuple = ()
+    why: tuple = ()
+
+    def __post_init__(self):
+        if isinstance(self.words, int):
+            object.__setattr__(self, "words", (self.words,) * len(self.frac))
+        object.__setattr__(self, "words", tuple(int(w) for w in self.words))
+        n = len(self.frac)
+        for name in ("words", "rounding", "overflow", "saturates", "why"):
+            got = getattr(self, name)
+            if name != "words" and not got:
+                continue
+            require(len(got) == n, name, f"one entry per real slot ({n})", len(got))
+        bad = [w for w in self.words if w not in (16, 32)]
+        require(not bad, "words", "word lengths of 16 or 32", bad[:1])
+        bad = [r for r in self.rounding if r not in ROUNDING]
+        require(not bad, "rounding", "one of " + ", ".join(ROUNDING), bad[:1])
+        bad = [o for o in self.overflow if o not in OVERFLOW]
+        require(not bad, "overflow", "one of " + ", ".join(OVERFLOW), bad[:1])
+
+    @property
+    def word_bits(self):
+        """The one word length of every slot, or None for a mixed scaling."""
+        kinds = set(self.words)
+        return kinds.pop() if len(kinds) == 1 else None
 
     def check(self, program) -> None:
         fp = fingerprint(program)
@@ -50,17 +84,26 @@ class Scaling:
                                          f"again)", f"{self.fingerprint}, {len(self.frac)} slots")
 
     def to_json(self) -> dict:
-        return {"word_bits": self.word_bits, "margin_bits": self.margin_bits,
-                "fingerprint": self.fingerprint, "frac": list(self.frac)}
+        out = {"words": list(self.words), "margin_bits": self.margin_bits,
+               "fingerprint": self.fingerprint, "frac": list(self.frac)}
+        for name in ("rounding", "overflow", "saturates", "why"):
+            if getattr(self, name):
+                out[name] = list(getattr(self, name))
+        return out
 
     @classmethod
     def from_json(cls, doc: dict) -> "Scaling":
         try:
-            return cls(int(doc["word_bits"]), tuple(int(f) for f in doc["frac"]),
-                       str(doc["fingerprint"]), int(doc.get("margin_bits", 0)))
+            frac = tuple(int(f) for f in doc["frac"])
+            words = doc["words"] if "words" in doc else int(doc["word_bits"])
+            return cls(words, frac, str(doc["fingerprint"]), int(doc.get("margin_bits", 0)),
+                       tuple(str(r) for r in doc.get("rounding", ())),
+                       tuple(str(o) for o in doc.get("overflow", ())),
+                       tuple(bool(v) for v in doc.get("saturates", ())),
+                       tuple(str(w) for w in doc.get("why", ())))
         except (KeyError, TypeError, ValueError) as exc:
             raise ConfigError("scaling", "a scaling file written by smc68k scale "
-                                         "(word_bits, frac, fingerprint)", repr(exc)) from None
+                                         "(words, frac, fingerprint)", repr(exc)) from None
 
     @classmethod
     def load(cls, path) -> "Scaling":
@@ -114,30 +157,106 @@ def copy_groups(program) -> list:
     return [g.find(s) for s in range(len(program.real_init))]
 
 
-def propose(program, max_abs, word_bits: int = 32, margin_bits: int = 2) -> Scaling:
-    """The fraction length of each real slot from its largest magnitude ``max_abs``."""
-    require(word_bits in (16, 32), "word_bits", "16 or 32", word_bits)
-    require(isinstance(margin_bits, int) and 0 <= margin_bits < word_bits - 1, "margin_bits",
-            f"an integer 0 .. {word_bits - 2}", margin_bits)
+#: Margin bits from which the proposal rules overflow out (its code needs no saturation check).
+SAFE_MARGIN_BITS = 1
+#: A constant whose 16-bit word would be off by more than this share of its value takes 32.
+CONST_REL_16 = 2.0 ** -12
+
+
+def _frac(m, w, margin):
+    return w - 1 - integer_bits(m) - margin
+
+
+def _counts(program, max_abs, margin_bits) -> dict:
+    """Real slots that carry an integer exactly: an I2F result whose integer a 16-bit word
+    cannot hold to one unit, and what a chain of constant gains and offsets makes of it
+    (a sensor reading in radians, a speed).  ``{slot: why}``."""
+    const = program.real_is_const
+    out = {}
+    for k, (op, d, a, b, c) in enumerate(program.code[:, :5]):
+        d, a, b = int(d), int(a), int(b)
+        if op == O.I2F and _frac(max_abs[d], 16, margin_bits) < 0:
+            out[d] = f"the integer of op {k} (i2f) to one unit: 32 bits"
+        elif op in (O.MUL, O.ADD, O.SUB):
+            for x, y in ((a, b), (b, a)):
+                if x in out and const[y]:
+                    out[d] = f"op {k} ({O.NAMES[int(op)]}) of a count by a constant: 32 bits"
+                    break
+    return out
+
+
+def _word_lengths(program, max_abs, margin_bits) -> tuple:
+    """The proposal's word length of each slot and why (see :func:`propose`)."""
+    counts = _counts(program, max_abs, margin_bits)
+    words, why = [], []
+    for s in range(len(program.real_init)):
+        m = float(max_abs[s])
+        if s in counts:
+            words.append(32), why.append(counts[s])
+        elif program.real_is_const[s] and m > 0:
+            f = min(max(_frac(m, 16, 0), 16 * FRAC_MIN_WORDS), 16 * FRAC_MAX_WORDS)
+            err = abs(round(m * 2.0 ** f) * 2.0 ** -f - m) / m
+            if err > CONST_REL_16:
+                words.append(32), why.append(f"a constant 16 bits hold to {err:.1e} of its value")
+            else:
+                words.append(16), why.append("a constant 16 bits hold")
+        elif _frac(m, 16, margin_bits) < 16 * FRAC_MIN_WORDS:
+            words.append(32), why.append("a range beyond a 16-bit word's fraction lengths")
+        else:
+            words.append(16), why.append(f"the range and {margin_bits} margin bits fit 16 bits")
+    return words, why
+
+
+def propose(program, max_abs, word_bits=None, margin_bits: int = 2, rounding=None,
+            overflow=None) -> Scaling:
+    """The word and fraction length of each real slot from its largest magnitude ``max_abs``.
+
+    ``word_bits`` 16 or 32 gives every slot that word; None (mixed) gives 16 bits where
+    the value's range with the margin fits and its resolution suffices, 32 where it does
+    not: the values that carry an encoder count (an integer a 16-bit word cannot hold to
+    one unit, and its images under constant gains and offsets: the sensor readings),
+    constants a 16-bit word holds to less than 2^-12 of their value, ranges beyond a
+    word's fraction lengths.  Slots copied word for word share one format (the longer
+    word, the smaller fraction length).  ``rounding``/``overflow``: one mode for every
+    slot, recorded in the scaling (None: left to the unit).  With at least
+    :data:`SAFE_MARGIN_BITS` margin bits the logged ranges rule overflow out, so the
+    values' code needs no saturation check (``saturates`` False).
+    """
+    require(word_bits in (None, 16, 32), "word_bits", "16, 32 or None (per value)", word_bits)
+    top = 30 if word_bits is None else word_bits - 2
+    require(isinstance(margin_bits, int) and 0 <= margin_bits <= top, "margin_bits",
+            f"an integer 0 .. {top}", margin_bits)
     max_abs = np.asarray(max_abs, float)
     n = len(program.real_init)
     require(max_abs.shape == (n,), "ranges", f"one magnitude per real slot ({n})", max_abs.shape)
-    lo, hi = FRAC_MIN_WORDS * word_bits, FRAC_MAX_WORDS * word_bits
-    frac = []
-    for s in range(n):
-        const = bool(program.real_is_const[s])
-        m = 0 if const else margin_bits
-        f = word_bits - 1 - integer_bits(max_abs[s]) - m
-        frac.append(min(max(f, lo), hi))
+    if word_bits is None:
+        words, why = _word_lengths(program, max_abs, margin_bits)
+    else:
+        words, why = [word_bits] * n, [f"--word-bits {word_bits}"] * n
+    groups = copy_groups(program)
+    widest = {}
+    for s, g in enumerate(groups):
+        widest[g] = max(widest.get(g, 16), words[s])
+    for s, g in enumerate(groups):
+        if words[s] != widest[g]:
+            words[s], why[s] = widest[g], f"copied word for word with slot {g}: its word"
     trig = set()
     for op, d, a, b, c in program.code[:, :5]:
         if op == O.SINCOS:
             trig.update((int(d), int(c)))
-    groups = copy_groups(program)
+    frac = []
+    for s in range(n):
+        w = words[s]
+        f = _frac(max_abs[s], w, 0 if program.real_is_const[s] else margin_bits)
+        f = min(max(f, FRAC_MIN_WORDS * w), FRAC_MAX_WORDS * w)
+        frac.append(min(f, w - 2) if s in trig else f)
     best = {}
     for s, g in enumerate(groups):
-        f = min(frac[s], word_bits - 2) if s in trig else frac[s]
-        best[g] = min(best.get(g, f), f)
+        best[g] = min(best.get(g, frac[s]), frac[s])
     frac = [best[g] for g in groups]
-    return Scaling(word_bits, tuple(frac), fingerprint(program), margin_bits)
-
+    # a value with margin bits is at most half its word's range in the logged runs: its code
+    # need not check for overflow (an overflow there wraps, and is counted)
+    saturates = tuple(margin_bits < SAFE_MARGIN_BITS for _ in range(n))
+    return Scaling(tuple(words), tuple(frac), fingerprint(program), margin_bits,
+                   (rounding,) * n if rounding else (), (overflow,) * n if overflow else (),
+                   saturates, tuple(why))

@@ -1,8 +1,16 @@
 """The fixed-point format as a unit: a Q format per program value, overflows counted per value.
 
-Every real slot has its own fraction length (a :class:`~.scaling.Scaling`);
-the word length, rounding and overflow action are the unit's.  A word is the
-signed integer value of the 68000 word, standing for ``word · 2^-frac``.
+Every real slot has its own word length (16 or 32 bits) and fraction length, and
+may have its own rounding and overflow action (a :class:`~.scaling.Scaling`); the
+unit's ``word_bits``/``rounding``/``overflow``, when given, override them for every
+slot.  A word is the signed integer value of the 68000 word, standing for
+``word · 2^-frac``.
+
+Two codes compute it (``code``): ``native`` (the default) is what a 68000
+programmer writes for each value's word length and modes (:mod:`.native`: word
+variables, ``MULS.W``, shifts; the kernels of :mod:`.native_ops` compute exactly
+what that code computes), ``exact`` the exact rational result rounded once per
+mode (:mod:`.code`'s 64-bit sign-magnitude statements, priced as they run).
 
 Where the scaling comes from, in order: the unit's own (``scaling=`` a
 Scaling or a file written by ``smc68k scale``); else the ranges the program
@@ -20,6 +28,7 @@ is per slot and the kernel does not know the slot).
 """
 from __future__ import annotations
 
+import functools
 from pathlib import Path
 
 import numpy as np
@@ -29,7 +38,7 @@ from emulator import ops as O
 from emulator.errors import ConfigError, require
 from emulator.formats.unit import DIVZERO, OVERFLOW, NumberFormat
 
-from . import code, costs, kernels
+from . import code, costs, kernels, native, native_costs
 from .addsub import cmp as cmp_k, sum_terms
 from .code import DIV_SHIFT_MAX
 from .divide import div as div_k, quotient_terms
@@ -37,16 +46,27 @@ from .multiply import product_terms
 from .rounding import fit, round_fit, round_q
 from .scaling import Scaling, propose
 from .specialize import INT32_BITS, OVERFLOW as OVERFLOW_CODES, ROUNDING, SATURATE, ZERO
+from .native_ops import native_op
 from .trig import SineTable, interpolate, phase_of, QUARTER, M32
 
-__all__ = ["FixedFormat", "UNIT", "real_op", "value", "COLUMNS"]
+__all__ = ["FixedFormat", "UNIT", "real_op", "value", "COLUMNS", "CODES"]
+
+#: The two codes a fixed-point statement can be (the unit's ``code``).
+CODES = ("native", "exact")
+EXACT, NATIVE = 0, 1
 
 # columns of the prepared table: per operation k (row k), per real slot s (row s),
-# the ROM sine table (row i), the table's parameters (row 0)
+# the ROM sine table (row i), the table's parameters (row 0); then the native statement's
+# parameters (native.PARAMS) and the cost row (exact: costs.WHEN; native: native_costs)
 COLUMNS = ("op", "fa", "fb", "fo", "fc", "wo", "rnd", "ovf", "slot_frac", "sine", "index_bits",
-           "quarter", "table_frac", "cost")
-(OPC, FA, FB, FO, FC, WO, RND, OVF, SLOT_F, SINE, P_INDEX, P_QUARTER, P_TF, COST) = range(len(COLUMNS))
-N_COLS = COST + costs.N_WHEN
+           "quarter", "table_frac", "mode", "slot_words", "slot_rnd", "slot_ovf", "wa", "wb",
+           "wc", "sat", "ca", "cb")
+(OPC, FA, FB, FO, FC, WO, RND, OVF, SLOT_F, SINE, P_INDEX, P_QUARTER, P_TF, MODE, SLOT_W,
+ SLOT_RND, SLOT_OVF, WA, WB, WC, SAT, CA, CB) = range(len(COLUMNS))
+NOT_CONST = -(1 << 62)       # CA/CB of an operand that is not a constant
+NP = len(COLUMNS)
+COST = NP + native.N_PARAMS
+N_COLS = COST + max(costs.N_WHEN, native_costs.ROW)
 PREPARED_KEPT = 8        # programs whose prepared tables a unit keeps
 
 
@@ -61,8 +81,21 @@ def _path(neg, q, huge, wo):
 
 
 @njit(cache=True, inline="always")
+def _native(table, k, x, y, n):
+    """The native statement of operation ``k`` (:mod:`.native_ops`) and its clocks."""
+    word, integer, second, cond, ones, changes, divu_clocks, over, zero = native_op(
+        table, k, NP, x, y, n, SINE, 14 - table[0, P_INDEX])
+    c = (table[k, COST + cond] + table[k, COST + native_costs.PER_ONE] * ones
+         + table[k, COST + native_costs.PER_CHANGE] * changes + divu_clocks)
+    flags = DIVZERO if zero else (OVERFLOW if over else 0)
+    return np.int64(word), np.int64(integer), np.int64(second), np.int64(c), np.int64(flags)
+
+
+@njit(cache=True, inline="always")
 def real_op(table, k, op, x, y, n):
     """One REAL operation on the words of operation ``k``'s formats (row ``k`` of ``table``)."""
+    if table[k, MODE] == NATIVE:
+        return _native(table, k, x, y, n)
     fa, fb, fo = table[k, FA], table[k, FB], table[k, FO]
     wo, rnd, ovf = table[k, WO], table[k, RND], table[k, OVF]
     z = np.int64(0)
@@ -127,23 +160,35 @@ def value(w):
     return float(w)
 
 
+@functools.lru_cache(maxsize=4096)
+def _native_shape(shape: tuple, index_bits: int):
+    """:func:`.native.shape` of ``(op, wa, fa, wb, fb, wo, fo, wc, fc, rnd, ovf, sat, ca, cb)``."""
+    op, wa, fa, wb, fb, wo, fo, wc, fc, rnd, ovf, sat, ca, cb = shape
+    return native.shape(op, wa, fa, wb, fb, wo, fo, wc, fc, rnd, sat, index_bits, ca, cb)
+
+
 class FixedFormat(NumberFormat):
-    """Two's-complement words with a fraction length per program value.
+    """Two's-complement words with a word length and fraction length per program value.
 
     Parameters
     ----------
-    word_bits : int
-        16 or 32 (the 68000's word and long).
+    word_bits : int, optional
+        16 or 32 for every value; default: per value, as the scaling says (a proposal:
+        16 bits unless the value needs 32, :func:`.scaling.propose`).
     margin_bits : int
         Safety margin of a proposed scaling: integer bits beyond the largest magnitude seen.
-    rounding : str
-        ``floor``, ``zero``, ``nearest`` (ties away from zero) or ``even``.
-    overflow : str
-        ``saturate`` or ``wrap``.
+    rounding : str, optional
+        ``floor``, ``zero``, ``nearest`` or ``even`` for every value (default: the
+        scaling's per value, else ``nearest``); what each is in the code: :mod:`.native`.
+    overflow : str, optional
+        ``saturate`` or ``wrap`` for every value (default: the scaling's, else saturate).
     scaling : Scaling or path, optional
-        The fraction lengths; default: proposed from the program's ranges.
+        The word and fraction lengths; default: proposed from the program's ranges.
     sine : SineTable, optional
         The ROM sine table (default: 256 intervals over a quarter wave, 16-bit entries).
+    code : str
+        ``native`` (default): the statements a 68000 programmer writes; ``exact``: the
+        exact rational result rounded once, by 64-bit sign-magnitude statements.
     """
     name = "fixed"
     bus_model = ("wait states: each instruction form's bus cycles measured (exact, as its "
@@ -154,38 +199,64 @@ class FixedFormat(NumberFormat):
     real_op = real_op
     value = value
 
-    def __init__(self, word_bits: int = 32, margin_bits: int = 2, rounding: str = "nearest",
-                 overflow: str = "saturate", scaling=None, sine: SineTable | None = None):
-        require(word_bits in (16, 32), "word_bits", "16 or 32", word_bits)
+    def __init__(self, word_bits: int | None = None, margin_bits: int = 2,
+                 rounding: str | None = None, overflow: str | None = None, scaling=None,
+                 sine: SineTable | None = None, code: str = "native"):
+        require(word_bits in (None, 16, 32), "word_bits", "16, 32 or None (per value)",
+                word_bits)
+        top = (word_bits or 32) - 2
         require(isinstance(margin_bits, int) and not isinstance(margin_bits, bool)
-                and 0 <= margin_bits <= word_bits - 2, "margin_bits",
-                f"an integer 0 .. {word_bits - 2}", margin_bits)
-        require(rounding in ROUNDING, "rounding", "one of " + ", ".join(ROUNDING), rounding)
-        require(overflow in OVERFLOW_CODES, "overflow", "one of " + ", ".join(OVERFLOW_CODES),
-                overflow)
+                and 0 <= margin_bits <= top, "margin_bits", f"an integer 0 .. {top}",
+                margin_bits)
+        require(rounding is None or rounding in ROUNDING, "rounding",
+                "one of " + ", ".join(ROUNDING), rounding)
+        require(overflow is None or overflow in OVERFLOW_CODES, "overflow",
+                "one of " + ", ".join(OVERFLOW_CODES), overflow)
+        require(code in CODES, "code", "one of " + ", ".join(CODES), code)
         if isinstance(scaling, (str, Path)):
             scaling = Scaling.load(scaling)
         require(scaling is None or isinstance(scaling, Scaling), "scaling",
                 "a Scaling or the path of a file written by smc68k scale", type(scaling).__name__)
-        if scaling is not None and scaling.word_bits != word_bits:
-            raise ConfigError("word_bits", f"the scaling's word length ({scaling.word_bits})",
-                              word_bits)
+        if scaling is not None and word_bits is not None and scaling.word_bits != word_bits:
+            raise ConfigError("word_bits", f"the scaling's word length "
+                                           f"({scaling.word_bits or 'per value'})", word_bits)
         self.word_bits, self.margin_bits = word_bits, margin_bits
-        self.rounding, self.overflow = rounding, overflow
+        self.rounding, self.overflow, self.code = rounding, overflow, code
         self.scaling = scaling
         self.sine = sine if sine is not None else SineTable()
         self._prepared = {}          # id(program) -> (program, its table)
-        self.description = (f"fixed point, {word_bits}-bit words with a fraction length per "
-                            f"value ({rounding}, {overflow}; sine table "
-                            f"{self.sine.rom_bytes} ROM bytes)")
+        words = f"{word_bits}-bit words" if word_bits else "16- or 32-bit words per value"
+        self.description = (f"fixed point, {words} with a fraction length per value "
+                            f"({rounding or 'nearest'}, {overflow or 'saturate'}; {code} code; "
+                            f"sine table {self.sine.rom_bytes} ROM bytes)")
+
+    @property
+    def label(self) -> str:
+        """A short name of this configuration (for tables)."""
+        parts = [f"fixed{self.word_bits}" if self.word_bits else "fixed"]
+        parts += [m for m in (self.rounding, self.overflow) if m]
+        if self.code != "native":
+            parts.append(self.code)
+        return " ".join(parts)
 
     # -- the scaling ------------------------------------------------------------
     def wants_ranges(self, program) -> bool:
         """True when :meth:`prepare` needs ``program`` to carry ranges (no scaling given)."""
         return self.scaling is None and getattr(program, "real_range", None) is None
 
+    def propose(self, program, max_abs) -> Scaling:
+        """A scaling of ``program`` from each real slot's largest magnitude, with this unit's
+        word length and margin (:func:`.scaling.propose`)."""
+        return propose(program, max_abs, self.word_bits, self.margin_bits, self.rounding,
+                       self.overflow)
+
+    def with_scaling(self, scaling) -> "FixedFormat":
+        """This unit with ``scaling`` (a Scaling or a file) instead of its own."""
+        return FixedFormat(self.word_bits, self.margin_bits, self.rounding, self.overflow,
+                           scaling, self.sine, self.code)
+
     def scaling_for(self, program) -> Scaling:
-        """The fraction length of every real slot of ``program`` (see the module)."""
+        """The word and fraction length of every real slot of ``program`` (see the module)."""
         if self.scaling is not None:
             self.scaling.check(program)
             return self.scaling
@@ -194,20 +265,36 @@ class FixedFormat(NumberFormat):
             raise ConfigError("scaling", "a scaling for the fixed format: run `smc68k scale` "
                                          "and pass --scaling FILE (or a program with ranges "
                                          "from a float64 run with log_ranges)", None)
-        return propose(program, np.abs(rr).max(axis=1), self.word_bits, self.margin_bits)
+        return self.propose(program, np.abs(rr).max(axis=1))
+
+    def slot_modes(self, sc: Scaling) -> tuple:
+        """``(rounding codes, overflow codes, saturates)`` per real slot: the unit's modes
+        where given, else the scaling's, else nearest and saturate.  A value saturates under
+        ``saturate`` where its scaling does not rule overflow out (``Scaling.saturates``);
+        the unit's own ``overflow="saturate"`` checks every value."""
+        n = len(sc.frac)
+        rnd = [self.rounding or (sc.rounding[s] if sc.rounding else "nearest") for s in range(n)]
+        ovf = [self.overflow or (sc.overflow[s] if sc.overflow else "saturate") for s in range(n)]
+        every = self.overflow is not None or not sc.saturates
+        sat = [o == "saturate" and (every or bool(sc.saturates[s])) for s, o in enumerate(ovf)]
+        return ([ROUNDING[r] for r in rnd], [OVERFLOW_CODES[o] for o in ovf], sat)
 
     # -- words --------------------------------------------------------------------
     def _fracs(self, table, slots):
         return table[np.asarray(slots, np.int64), SLOT_F]
 
     def encode_slots(self, table, slots, x):
-        """Host floats into the words of real ``slots`` (each at its own fraction length)."""
+        """Host floats into the words of real ``slots`` (each in its own word and fraction)."""
         xs = np.ravel(np.asarray(x, float))
-        fs = np.ravel(np.broadcast_to(self._fracs(table, slots), xs.shape))
-        rnd, ovf = ROUNDING[self.rounding], OVERFLOW_CODES[self.overflow]
-        out = np.array([kernels.quantize_k(float(v), self.word_bits, int(f), 1, rnd, ovf)[0]
-                        for v, f in zip(xs, fs)], np.int64)
+        idx = np.ravel(np.broadcast_to(np.asarray(slots, np.int64), xs.shape))
+        out = np.array([kernels.quantize_k(float(v), int(table[s, SLOT_W]), int(table[s, SLOT_F]),
+                                           1, int(table[s, SLOT_RND]), int(table[s, SLOT_OVF]))[0]
+                        for v, s in zip(xs, idx)], np.int64)
         return out.reshape(np.shape(x))
+
+    def slot_word_bits(self, table, n_slots: int) -> np.ndarray:
+        """Each real slot's word length (a 16-bit value lives in its long's low word)."""
+        return np.asarray(table[:n_slots, SLOT_W], np.int64)
 
     def decode_slots(self, table, slots, w):
         """Words of real ``slots`` to host floats."""
@@ -235,47 +322,97 @@ class FixedFormat(NumberFormat):
     def _prepare(self, program):
         sc = self.scaling_for(program)
         frac = np.asarray(sc.frac, np.int64)
+        words = np.asarray(sc.words, np.int64)
+        rnd, ovf, sat = self.slot_modes(sc)
         entries = self.sine.entries
-        n_rows = max(program.n_ops, len(frac), len(entries), 1)
+        # one row past the table: the word after the last entry (read times 0)
+        n_rows = max(program.n_ops, len(frac), len(entries) + 1, 1)
         t = np.zeros((n_rows, N_COLS), np.int64)
-        t[:len(frac), SLOT_F] = frac
+        t[:len(frac), SLOT_F], t[:len(frac), SLOT_W] = frac, words
+        t[:len(frac), SLOT_RND], t[:len(frac), SLOT_OVF] = rnd, ovf
         t[:len(entries), SINE] = entries
         t[0, P_INDEX], t[0, P_QUARTER], t[0, P_TF] = (self.sine.index_bits, int(self.sine.quarter),
                                                       self.sine.frac_bits)
-        rnd, ovf = ROUNDING[self.rounding], OVERFLOW_CODES[self.overflow]
+        mode = NATIVE if self.code == "native" else EXACT
+        # the constants' words, which the assembler folds into immediates
+        consts = np.nonzero(program.real_is_const)[0]
+        const_word = dict(zip(consts.tolist(), self.encode_slots(
+            t, consts, np.asarray(program.real_init, float)[consts]).tolist()))
         for k, (op, d, a, b, c) in enumerate(program.code[:, :5]):
             op = int(op)
             if not O.IS_RUNTIME[op]:
                 continue
             spec = O.SPECS[op]
-            fa = frac[a] if spec.operands[0] == O.REAL else 0
-            fb = frac[b] if spec.operands[1] == O.REAL else 0
-            fo = frac[d] if spec.writes == O.REAL else 0
-            fc = frac[c] if spec.second == "c" else 0
-            t[k, OPC:OVF + 1] = (op, fa, fb, fo, fc, self.word_bits, rnd, ovf)
-            t[k, COST:] = costs.cost_row(self.statement_of(op, fa, fb, fo, fc))
+            real_a, real_b = spec.operands[0] == O.REAL, spec.operands[1] == O.REAL
+            fa, wa = (frac[a], words[a]) if real_a else (0, 32)
+            fb, wb = (frac[b], words[b]) if real_b else (0, 16)
+            fo, wo = (frac[d], words[d]) if spec.writes == O.REAL else (0, 32)
+            fc, wc = (frac[c], words[c]) if spec.second == "c" else (0, 16)
+            # a result rounds and overflows as its value says; an integer result per F2I
+            m = d if spec.writes == O.REAL else (a if real_a else d)
+            r, v, sv = (rnd[m], ovf[m], sat[m]) if spec.writes == O.REAL or real_a else (
+                rnd[0], ovf[0], True)
+            t[k, OPC:OVF + 1] = (op, fa, fb, fo, fc, wo, r, v)
+            t[k, MODE], t[k, WA], t[k, WB], t[k, WC], t[k, SAT] = mode, wa, wb, wc, int(sv)
+            t[k, CA] = const_word.get(int(a), NOT_CONST) if real_a else NOT_CONST
+            t[k, CB] = const_word.get(int(b), NOT_CONST) if real_b else NOT_CONST
+            shape = self._shape_of(t, k)
+            instrs = self._statement(shape, mode)
+            if mode == NATIVE:
+                t[k, NP:NP + native.N_PARAMS] = _native_shape(shape, self.sine.index_bits)[1]
+                t[k, COST:COST + native_costs.ROW] = native_costs.row(instrs)
+            else:
+                t[k, COST:COST + costs.N_WHEN] = costs.cost_row(instrs)
         return t
+
+    def _statement(self, shape, mode) -> list:
+        """The instructions of one operation's statement (``shape`` as :meth:`_prepare` makes it)."""
+        op, wa, fa, wb, fb, wo, fo, wc, fc, rnd, ovf, sat, ca, cb = shape
+        if mode == NATIVE:
+            return _native_shape(shape, self.sine.index_bits)[0]
+        return costs.statement(op, fa, fb, fo, fc, wo, rnd, ovf, self.sine.index_bits)
+
+    @staticmethod
+    def _shape_of(table, k) -> tuple:
+        """``(op, wa, fa, wb, fb, wo, fo, wc, fc, rnd, ovf, sat, ca, cb)`` of operation ``k``
+        (``ca``/``cb``: a constant operand's word, else None)."""
+        r = [int(v) for v in table[k]]
+        const = [None if r[col] == NOT_CONST else r[col] for col in (CA, CB)]
+        return (r[OPC], r[WA], r[FA], r[WB], r[FB], r[WO], r[FO], r[WC], r[FC], r[RND], r[OVF],
+                bool(r[SAT]), *const)
+
+    def instructions(self, program, k, table=None) -> list:
+        """The instructions of operation ``k``'s statement (``(text, form, count, when,
+        times)``: :mod:`.native` or :mod:`.code`)."""
+        table = self.prepare(program) if table is None else table
+        return self._statement(self._shape_of(table, k), int(table[k, MODE]))
 
     def with_wait_states(self, table, wait_states, program=None):
         """``table`` for a board whose memory adds ``wait_states`` clocks to each bus cycle:
         every statement's cost row plus ``wait_states`` times its bus row (each
-        instruction form's bus cycles, :func:`.costs.bus_row`); exact as the clocks are."""
+        instruction form's bus cycles); exact as the clocks are."""
         out = np.array(table, copy=True)
-        for k in range(out.shape[0]):
-            if out[k, WO] != 0:
-                instrs = self.statement_of(int(out[k, OPC]), *out[k, FA:FC + 1])
-                out[k, COST:] += wait_states * costs.bus_row(instrs)
+        if program is None:
+            raise ConfigError("program", "the program of the prepared table", None)
+        for k in range(min(out.shape[0], program.n_ops)):
+            if not O.IS_RUNTIME[int(program.code[k, 0])]:
+                continue
+            instrs = self.instructions(program, k, table)
+            if int(out[k, MODE]) == NATIVE:
+                out[k, COST:COST + native.N_PATHS] += (
+                    wait_states * native_costs.bus_row(instrs)[:native.N_PATHS])
+            else:
+                out[k, COST:COST + costs.N_WHEN] += wait_states * costs.bus_row(instrs)
         return out
 
-    def statement_of(self, op, fa, fb, fo, fc=0):
-        """The instructions of one operation in these formats (emulator.formats.fixed.code)."""
-        return costs.statement(op, int(fa), int(fb), int(fo), int(fc), self.word_bits,
-                               ROUNDING[self.rounding], OVERFLOW_CODES[self.overflow],
-                               self.sine.index_bits)
+    def _row_wcet(self, table, k) -> int:
+        if int(table[k, MODE]) == NATIVE:
+            return native_costs.wcet(table[k, COST:COST + native_costs.ROW])
+        return costs.wcet(table[k, COST:COST + costs.N_WHEN])
 
     def wcet(self, table, op):
         rows = [k for k in range(table.shape[0]) if table[k, WO] != 0 and table[k, OPC] == op]
-        return max((costs.wcet(table[k, COST:]) for k in rows), default=0)
+        return max((self._row_wcet(table, k) for k in rows), default=0)
 
     def op_wcet(self, program, table=None) -> np.ndarray:
         """Static worst case per operation: each operation's own statement (its shifts)."""
@@ -284,43 +421,39 @@ class FixedFormat(NumberFormat):
         from emulator.costs import inline, profiles
         out = inline.worst_paths(program.code, self.inline_cost(program))   # the slowest path
         for k in np.nonzero(O.IS_RUNTIME[ops])[0]:
-            out[k] = costs.wcet(table[k, COST:])
+            out[k] = self._row_wcet(table, k)
         return out + profiles.frame_cycles(program)      # the procedures' entries and exits
 
     def statements(self, program, table=None) -> list:
         """The 68000 text of every operation of ``program`` (None for inline opcodes)."""
         table = self.prepare(program) if table is None else table
-        out = []
-        for k, op in enumerate(program.code[:, 0]):
-            if not O.IS_RUNTIME[int(op)]:
-                out.append(None)
-                continue
-            out.append(costs.text(self.statement_of(int(op), *table[k, FA:FC + 1])))
-        return out
+        return [costs.text(self.instructions(program, k, table)) if O.IS_RUNTIME[int(op)]
+                else None for k, op in enumerate(program.code[:, 0])]
 
     # -- the 68000 form (code generation) -----------------------------------------
     def _check_68000_form(self, program, table) -> None:
         """Refuse a program whose statements are outside what the 68000 text computes exactly."""
         if not (self.sine.quarter and self.sine.entry_bits == 16):
             raise ConfigError("sine", "a quarter-wave table of 16-bit entries for the 68000 "
-                                      "routine fix_sin_phase", self.sine)
-        ovf = OVERFLOW_CODES[self.overflow]
+                                      "table read", self.sine)
+        if self.code == "native":           # the kernels compute what every native shape does
+            return
         for k, op in enumerate(program.code[:, 0]):
             op = int(op)
             if not O.IS_RUNTIME[op]:
                 continue
-            why = code.unsupported(op, *(int(v) for v in table[k, FA:FC + 1]), self.word_bits)
-            if why is None and op == O.DIV and ovf != SATURATE:
+            why = code.unsupported(op, *(int(v) for v in table[k, FA:FC + 1]), int(table[k, WO]))
+            if why is None and op == O.DIV and int(table[k, OVF]) != SATURATE:
                 why = "a quotient under wrap (its zero-divisor case saturates)"
             if why:
                 path, line = program.lines[int(program.code[k, 6])]
                 raise ConfigError("scaling", f"fraction lengths the 68000 statements compute "
                                              f"exactly (op {k} {O.NAMES[op]} at {path}:{line}: "
-                                             f"{why})", None)
+                                             f"{why}; or --fixed-code native)", None)
 
     def call_statements(self) -> dict:
         """``{opcode: statement(program, k) -> text}``: each operation's own statement (its
-        shifts follow the fraction lengths), for emulator.codegen."""
+        shifts follow the word and fraction lengths), for emulator.codegen."""
         cache = {}
 
         def text_of(program, k):
@@ -330,13 +463,13 @@ class FixedFormat(NumberFormat):
                 table = self.prepare(program)
                 self._check_68000_form(program, table)
                 cache[key] = (program, table)
-            table = cache[key][1]
-            return costs.text(self.statement_of(int(program.code[k, 0]), *table[k, FA:FC + 1]))
+            return costs.text(self.instructions(program, k, cache[key][1]))
 
         return {op: text_of for op in sorted(self.opcodes)}
 
     def runtime_sources(self) -> list:
-        """fix_sin_phase.s and the ROM sine table (with its shifts) it reads."""
+        """fix_sin_phase.s (the exact code's table read) and the ROM sine table (with its
+        shifts) the table reads use."""
         n = self.sine.index_bits
         words = [int(w) for w in self.sine.entries] + [0]     # one word past the last entry
         lines = ["| the ROM sine table of the fixed format, made by emulator/formats/fixed/unit.py",

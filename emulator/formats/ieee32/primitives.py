@@ -1,9 +1,11 @@
 """Integer primitives on non-negative int64 values: the bottom layer of the format.
 
 Nothing here knows about binary32; these are the shifts and counts the
-operations build on.
+operations build on (``bit_length`` is the formats' shared one, :mod:`emulator.formats.bits`).
 """
 from numba import njit
+
+from emulator.formats.bits import bit_length
 
 __all__ = ["shift_right_jam", "bit_length"]
 
@@ -23,28 +25,3 @@ def shift_right_jam(x, n):
         return 1 if x != 0 else 0
     lost = x & ((1 << n) - 1)
     return (x >> n) | (1 if lost != 0 else 0)
-
-
-@njit(cache=True)
-def bit_length(x):
-    """Number of significant bits of ``0 <= x < 2**63`` (0 for 0), by binary search."""
-    n = 0
-    if x >= 1 << 32:
-        x >>= 32
-        n += 32
-    if x >= 1 << 16:
-        x >>= 16
-        n += 16
-    if x >= 1 << 8:
-        x >>= 8
-        n += 8
-    if x >= 1 << 4:
-        x >>= 4
-        n += 4
-    if x >= 1 << 2:
-        x >>= 2
-        n += 2
-    if x >= 1 << 1:
-        x >>= 1
-        n += 1
-    return n + x
