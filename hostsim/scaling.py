@@ -3,9 +3,9 @@
 :func:`log_ranges` runs the closed loop in float64 with range logging over a set
 of scenarios (default: the configured experiment with and without the 2-kg
 load; a user adds disturbances, gains, ... as Scenario overrides) and keeps each
-real slot's largest magnitude.  :func:`propose_scaling` turns that into a
-:class:`~emulator.formats.fixed.scaling.Scaling` for a word length and margin
-(emulator.formats.fixed.scaling says how).  :func:`report` runs the fixed
+real slot's largest magnitude.  :func:`propose_scaling` asks the format unit to turn
+that into its scaling (``unit.propose``: for the fixed format a word and fraction
+length per value, emulator.formats.fixed.scaling says how).  :func:`report` runs the fixed
 format with it, closed loop (overflows per value) and open loop on the float64
 run's port readings (each value's error against float64 on the same readings,
 and the D/A codes), and gives the JSON document ``smc68k scale`` writes.
@@ -19,17 +19,17 @@ from dataclasses import replace
 import numpy as np
 
 from emulator.executor import machine
-from emulator.formats.fixed.scaling import Scaling, propose
 from hostsim.ranges import DEFAULT_PAYLOADS, REFERENCE, scenario_configs
 from hostsim.simulate import log_ranges, simulate
 
 __all__ = ["DEFAULT_PAYLOADS", "scenario_configs", "log_ranges", "propose_scaling",
            "open_loop_errors", "report", "overflows_by_value"]
 
-def propose_scaling(cfg, word_bits=32, margin_bits=2, extra=()):
-    """``(scaling, program, max_abs, traces)`` from the float64 runs of :func:`scenario_configs`."""
+def propose_scaling(cfg, unit, extra=()):
+    """``(scaling, program, max_abs, traces)``: ``unit``'s proposal (``unit.propose``) from
+    the float64 runs of :func:`scenario_configs`."""
     program, max_abs, traces = log_ranges(scenario_configs(cfg, extra))
-    return propose(program, max_abs, word_bits, margin_bits), program, max_abs, traces
+    return unit.propose(program, max_abs), program, max_abs, traces
 
 
 def open_loop_errors(program, unit, inputs: dict):
@@ -62,7 +62,7 @@ def _inputs(trace, program):
     return {name: names[name] for name in program.inputs}
 
 
-def report(cfg, unit, scaling: Scaling, program, max_abs, traces) -> dict:
+def report(cfg, unit, scaling, program, max_abs, traces) -> dict:
     """The proposal as JSON: per value its name, range, format; after fixed runs its overflows
     (closed loop, per scenario, summed) and its error against float64 on the same readings."""
     overflows = np.zeros(len(program.real_init), np.int64)
@@ -85,8 +85,9 @@ def report(cfg, unit, scaling: Scaling, program, max_abs, traces) -> dict:
         values.append({"slot": s, "name": program.slot_name("real", s),
                        "kind": program.real_kind[s],
                        "line": program.where(program.real_line[s]),
-                       "max_abs": float(max_abs[s]), "word_bits": scaling.word_bits,
+                       "max_abs": float(max_abs[s]), "word_bits": int(scaling.words[s]),
                        "frac_bits": int(scaling.frac[s]), "lsb": 2.0 ** -int(scaling.frac[s]),
+                       "why": scaling.why[s] if scaling.why else "",
                        "overflows": int(overflows[s]), "max_error": float(err[s])})
     return {"format": unit.description, "scaling": scaling.to_json(), "runs": runs,
             "overflows": int(overflows.sum()), "values": values}

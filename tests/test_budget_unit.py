@@ -22,7 +22,8 @@ from tools.budget import budget_report, listing_report
 DURATION_S = 0.1
 WAIT_STATES, LOGGED = 2, 3          # a board with overheads the default one does not have
 
-UNITS = {"32 nearest saturate": FixedFormat(32),
+UNITS = {"mixed": FixedFormat(),
+         "32 nearest saturate": FixedFormat(32),
          "16 nearest saturate": FixedFormat(16),
          "16 floor wrap": FixedFormat(16, rounding="floor", overflow="wrap")}
 
@@ -45,7 +46,7 @@ def test_two_fixed_configurations_have_their_own_worst_cases(worst, a, b):
 
 
 def test_the_default_name_prices_the_default_unit(worst):
-    assert budget_report(_cfg("fixed")).data["wcet_cycles"] == worst["32 nearest saturate"]
+    assert budget_report(_cfg("fixed")).data["wcet_cycles"] == worst["mixed"]
 
 
 @pytest.mark.parametrize("name", ["16 floor wrap", "16 nearest saturate"])
@@ -86,8 +87,8 @@ def test_a_saved_run_of_a_configured_unit_is_budgeted_from_the_file(tmp_path, wo
 def test_the_listing_shows_the_texts_of_the_configured_unit():
     texts = [a["text"] for line in listing_report(_cfg(UNITS["16 nearest saturate"]), asm=True)
              .data["lines"] for a in line["asm"]]
-    default = [a["text"] for line in listing_report(_cfg("fixed"), asm=True).data["lines"]
-               for a in line["asm"]]
+    default = [a["text"] for line in listing_report(_cfg(UNITS["32 nearest saturate"]),
+                                                    asm=True).data["lines"] for a in line["asm"]]
     assert len(texts) == len(default) and texts != default
 
 

@@ -93,28 +93,27 @@ def _signed(v):
 @pytest.mark.parametrize("rounding", ["nearest", "floor", "zero", "even"])
 @pytest.mark.parametrize("overflow", ["saturate", "wrap"])
 def test_statements_compute_and_cost_what_the_executor_says(rounding, overflow):
-    """Each statement on the ISS: its result words equal the executor's kernel and its
-    clocks (final RTS excluded) equal the kernel's, on edge and seeded operands."""
+    """Each statement of the exact code on the ISS: its result words equal the executor's
+    kernel and its clocks (final RTS excluded) equal the kernel's, on edge and seeded
+    operands (the native code: tests/test_fixed_native.py)."""
     from emulator.formats.fixed import unit as U
     from emulator.formats.fixed.specialize import OVERFLOW, ROUNDING
 
-    unit = U.FixedFormat(rounding=rounding, overflow=overflow)
+    unit = U.FixedFormat(rounding=rounding, overflow=overflow, code="exact")
     rts = costs.clocks()["rts"]
     bad = []
     for shape in ISS_SHAPES:
         op, fa, fb, fo, fc = shape
         if op == O.DIV and overflow == "wrap":
             continue                 # not a 68000 statement (unit._check_68000_form)
-        instrs = unit.statement_of(op, fa, fb, fo, fc)
-        img, board = _board_for(unit, instrs)
         table = np.zeros((300, U.N_COLS), np.int64)
         table[:len(unit.sine.entries), U.SINE] = unit.sine.entries
         table[0, U.P_INDEX], table[0, U.P_QUARTER], table[0, U.P_TF] = (
             unit.sine.index_bits, 1, unit.sine.frac_bits)
         k = 7
-        table[k, U.OPC:U.OVF + 1] = (op, fa, fb, fo, fc, 32, ROUNDING[rounding],
-                                     OVERFLOW[overflow])
-        table[k, U.COST:] = costs.cost_row(instrs)
+        instrs = unit.fill_row(table, k, (op, 32, fa, 32, fb, 32, fo, 32, fc, ROUNDING[rounding],
+                                          OVERFLOW[overflow], True, None, None))
+        img, board = _board_for(unit, instrs)
         for x, y in _iss_cases(hash(shape) % 2**32):
             if op == O.SINCOS:
                 x = x >> 2              # |angle| within the phase's 2^32 bound (trig)

@@ -1,12 +1,14 @@
 """The fixed-point format unit: scaling from range logs, the closed loop, overflows by value, costs.
 
-Figures measured on the paper's experiment (4 s, 32-bit words, margin 2 bits,
-nearest, saturate): 0 overflows with and without the load; D/A codes within 1
-code of float64's on the same port readings; tracking RMS after the transient
-within 0.02 rad of float64's run with the same computation delay (``delay_of``:
-the fixed step takes ~77,000 clocks, ~9.6 ms); static worst case 81 % of FFP's
-(the statements are exact 64-bit sign-magnitude code, verify-step holds them to
-the ISS).
+Figures measured on the paper's experiment (4 s, the default proposal: 16-bit words
+but for the sensor readings, margin 2 bits, nearest, saturate where the margin does not
+rule overflow out): 0 overflows with and without the load; tracking RMS after the
+transient within 0.02 rad of float64's run with the same computation delay
+(``delay_of``: the step takes about 21,000 clocks, 2.6 ms); static worst case about a
+fifth of FFP's (0.21).  On the same port readings 32-bit native words give D/A codes
+within 5 codes of float64's (the exact code within 1); 16-bit words differ by up to a
+few hundred codes in a few samples, where the smoothed switching law turns a small
+difference in s into a large one in u.
 """
 from dataclasses import replace
 
@@ -22,8 +24,9 @@ from hostsim.config import Config
 from hostsim.simulate import program_for, simulate
 
 DURATION = 4.0
-DAC_CODES = 1           # max |D/A code difference| to float64 on the same readings
-WCET_SHARE = 0.85      # fixed static worst case over FFP's (0.81 measured)
+# max |D/A code difference| to float64 on the same readings, per code (5 and 1 measured)
+DAC_CODES = {"native": 8, "exact": 1}
+WCET_SHARE = 0.3       # fixed static worst case over FFP's (0.21 measured)
 RMS_MARGIN_RAD = 0.02  # fixed's tracking RMS minus float64's, per joint
 
 
@@ -34,7 +37,7 @@ def _cfg(kg):
 
 @pytest.fixture(scope="module")
 def proposal():
-    return hs.propose_scaling(_cfg(2.0))
+    return hs.propose_scaling(_cfg(2.0), FixedFormat())
 
 
 def _rms(tr):
@@ -58,22 +61,34 @@ def test_default_unit_takes_the_scaling_from_range_logs():
     assert tr.meta["arith"] == "fixed" and int(tr.op_flags.sum()) == 0
 
 
+@pytest.mark.parametrize("code", ["native", "exact"])
 @pytest.mark.parametrize("kg", [2.0, 0.0])
-def test_dac_codes_on_the_same_readings(proposal, kg):
-    sc, program, _, traces = proposal
+def test_dac_codes_on_the_same_readings(kg, code):
+    unit = FixedFormat(32, code=code)
+    sc, program, _, traces = hs.propose_scaling(_cfg(2.0), unit)
     ref = traces[hs.DEFAULT_PAYLOADS.index(kg)]
     inputs = {"encoder1": ref.counts[:, 0], "encoder2": ref.counts[:, 1], "tick": ref.ticks}
     inputs = {k: v for k, v in inputs.items() if k in program.inputs}
-    err, c64, cfx, m = hs.open_loop_errors(program, FixedFormat(scaling=sc), inputs)
+    err, c64, cfx, m = hs.open_loop_errors(program, unit.with_scaling(sc), inputs)
     for name in program.outputs:
-        assert np.abs(cfx[name] - c64[name]).max() <= DAC_CODES
+        assert np.abs(cfx[name] - c64[name]).max() <= DAC_CODES[code]
     assert int(m.acc.op_flags.sum()) == 0
+
+
+def test_the_proposal_gives_the_sensor_readings_32_bits(proposal):
+    sc, program = proposal[0], proposal[1]
+    names = {program.slot_name("real", s) for s, w in enumerate(sc.words) if w == 32}
+    assert {"theta1", "theta2"} <= names
+    assert sc.words.count(16) > 0.9 * len(sc.words)
+    assert all(sc.why)
 
 
 def test_too_fine_a_scaling_names_the_overflowing_values(proposal):
     sc, program, _, _ = proposal
-    fine = Scaling(sc.word_bits, tuple(f + (0 if program.real_is_const[s] else 4)
-                                       for s, f in enumerate(sc.frac)), sc.fingerprint)
+    from emulator import ops as O
+    trig = {int(v) for row in program.code if row[0] == O.SINCOS for v in (row[1], row[4])}
+    fine = Scaling(sc.words, tuple(f + (0 if program.real_is_const[s] or s in trig else 4)
+                                   for s, f in enumerate(sc.frac)), sc.fingerprint)
     tr = simulate(_cfg(2.0), arith=FixedFormat(scaling=fine))
     per_op = tr.op_flags[:, 0]
     assert per_op.sum() > 0
@@ -90,7 +105,7 @@ def test_no_scaling_is_a_config_error():
 
 def test_scaling_of_another_program_is_refused(proposal):
     sc = proposal[0]
-    other = Scaling(sc.word_bits, sc.frac, "0" * 16)
+    other = Scaling(sc.words, sc.frac, "0" * 16)
     with pytest.raises(ConfigError, match="fingerprint"):
         FixedFormat(scaling=other).prepare(proposal[1])
 

@@ -33,9 +33,12 @@ def test_compare_has_every_format_and_float64_is_its_own_reference(capsys):
     assert rows["float64"]["max_abs_dcode_vs_float64"] == 0
     assert rows["ffp"]["fits"] and not rows["ieee32"]["fits"]
     assert rows["ieee32"]["max_abs_dcode_vs_float64"] is None      # it samples other ticks
-    # on float64's own port readings the formats write its codes to within one code
+    # on float64's own port readings the floating-point formats write its codes to within
+    # one code; 16-bit fixed point (the default proposal) moves a few samples of the
+    # switching law by up to a few hundred codes (tests/test_fixed_unit.py)
     assert rows["float64"]["max_abs_dcode_same_readings"] == 0
-    assert all(r["max_abs_dcode_same_readings"] <= 1 for r in rows.values())
+    assert all(rows[f]["max_abs_dcode_same_readings"] <= 1 for f in ("ffp", "ieee32"))
+    assert 1 < rows["fixed"]["max_abs_dcode_same_readings"] < 1024
     assert all(r["overflows"] == 0 for r in rows.values())
 
 

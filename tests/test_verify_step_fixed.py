@@ -1,5 +1,5 @@
-"""verify-step for the fixed-point format: its statements (one per operation, shifts from
-the fraction lengths) and fix_sin_phase.s on the ISS, against the executor."""
+"""verify-step for the fixed-point format: its statements (one per operation, from the
+word and fraction lengths) and its table reads on the ISS, against the executor."""
 import numpy as np
 import pytest
 
@@ -14,6 +14,23 @@ from tools import verify_step as V
 REASON = toolchain.missing(libgcc=False)
 needs_iss = pytest.mark.skipif(REASON is not None, reason=f"needs the ISS: {REASON}")
 SAMPLES = 8
+
+
+UNITS = {"16-bit": FixedFormat(16), "32-bit": FixedFormat(32),
+         "mixed floor wrap": FixedFormat(rounding="floor", overflow="wrap"),
+         "32-bit zero, saturate every value": FixedFormat(32, rounding="zero",
+                                                          overflow="saturate"),
+         "16-bit even, saturate every value": FixedFormat(16, rounding="even",
+                                                          overflow="saturate"),
+         "exact code": FixedFormat(code="exact")}
+
+
+@needs_iss
+@pytest.mark.parametrize("name", list(UNITS))
+def test_every_word_length_and_mode_on_the_68000_equals_the_executor(name):
+    r = V.verify(Config(scenario=Scenario(arith=UNITS[name])), samples=SAMPLES)
+    assert r["ok"], r["examples"]
+    assert r["real_word_mismatches"] == r["code_mismatches"] == r["op_cycle_mismatches"] == 0
 
 
 @needs_iss
@@ -37,8 +54,10 @@ def test_a_wrong_shift_is_caught_at_its_operation():
     st = V.statements("fixed")
     right = st[O.MUL]
     first = int(np.flatnonzero(prog.code[:, 0] == O.MUL)[0])
-    st[O.MUL] = lambda p, k: right(p, k).replace("moveq #0,d2", "moveq #1,d2", 1) \
-        if k == first else right(p, k)
+    def wrong(p, k):                      # one instruction more before the result's store
+        head, store = right(p, k).rsplit("; ", 1)
+        return f"{head}; addq.l #1,d0; {store}" if k == first else right(p, k)
+    st[O.MUL] = wrong
     r = V.compare(prog, "fixed", exe, V.run_iss(codegen.compile_step(prog, "fixed", st), inputs))
     assert not r["ok"]
     assert r["examples"][0]["where"].startswith(f"op {first} mul ")
@@ -47,10 +66,13 @@ def test_a_wrong_shift_is_caught_at_its_operation():
 def test_the_68000_form_refuses_what_it_cannot_compute():
     from hostsim.simulate import program_for, ranged_program
     cfg = Config()
-    unit = FixedFormat(overflow="wrap")
+    unit = FixedFormat(overflow="wrap", code="exact")
     prog = ranged_program(cfg, unit, program_for(cfg.firmware, cfg.board, unit.capabilities))
     text_of = unit.call_statements()[O.DIV]
     k = int(np.flatnonzero(prog.code[:, 0] == O.DIV)[0])
     with pytest.raises(ConfigError, match="quotient under wrap"):
         text_of(prog, k)
+    # the native code has a quotient under wrap: DIVU.W's overflow leaves the dividend
+    native = FixedFormat(overflow="wrap")
+    assert "divu.w" in native.call_statements()[O.DIV](prog, k)
     assert formats.get("fixed").has_68000_form

@@ -324,6 +324,7 @@ def _sensitivity(args) -> int:
     from emulator.iss import toolchain
     base = config_from_args(args)
     here = formats.available()
+    here += tuple(v for v, of in formats.variant_names().items() if of in here)
     ariths = tuple(a for a in sensitivity.ARITHS if a in here)
     rows = sensitivity.variants(ariths)
     with progress_bar(len(rows), "budget --sensitivity", enabled=args.format == "text") as advance:

@@ -79,14 +79,17 @@ def _scenario(text):
 
 
 def _print(doc, out) -> None:
-    print(f"{'value':38s} {'kind':6s} {'max |v|':>11s} {'Q':>7s} {'ovf':>4s} {'max err':>10s}",
-          file=out)
+    print(f"{'value':38s} {'kind':6s} {'max |v|':>11s} {'Q':>7s} {'ovf':>4s} {'max err':>10s}"
+          f"  why", file=out)
     for v in doc["values"]:
-        if v["kind"] == "const":
+        if v["kind"] == "const" and v["word_bits"] == 16:
             continue
         q = f"{v['word_bits']}.{v['frac_bits']}"
         print(f"{v['name'][:38]:38s} {v['kind']:6s} {v['max_abs']:11.4g} {q:>7s} "
-              f"{v['overflows']:4d} {v['max_error']:10.3g}", file=out)
+              f"{v['overflows']:4d} {v['max_error']:10.3g}  {v['why']}", file=out)
+    words = [v["word_bits"] for v in doc["values"]]
+    print(f"word lengths: {words.count(16)} values of 16 bits, {words.count(32)} of 32 "
+          f"(constants of 16 bits not listed)", file=out)
     for r in doc["runs"]:
         print(f"payload {r['payload_kg']:g} kg: overflows {r['overflows']}, max |dD/A| "
               f"{r['max_abs_dac_delta']} codes, tracking RMS {r['tracking_rms_rad']} rad "
@@ -109,10 +112,11 @@ def main(argv=None) -> int:
         if args.duration is not None:
             from dataclasses import replace
             cfg = replace(cfg, scenario=replace(cfg.scenario, duration_s=args.duration))
-        scaling, program, max_abs, traces = propose_scaling(
-            cfg, args.word_bits, args.margin_bits, args.scenario)
-        unit = FixedFormat(args.word_bits, args.margin_bits, args.rounding, args.overflow,
-                           scaling)
+        base = fixed_unit(args)
+        if base.scaling is not None:
+            raise ConfigError("--scaling", "no scaling file: smc68k scale proposes one", args.scaling)
+        scaling, program, max_abs, traces = propose_scaling(cfg, base, args.scenario)
+        unit = base.with_scaling(scaling)
         doc = report(cfg, unit, scaling, program, max_abs, traces)
         with open(args.out, "w") as f:
             json.dump(doc, f, indent=1)

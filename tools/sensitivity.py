@@ -27,7 +27,7 @@ from tools.report import Report, Table
 
 __all__ = ["ARITHS", "SHAPES", "CODES", "BOARDS", "variants", "measure", "report"]
 
-ARITHS = ("ffp", "ieee32", "fixed")
+ARITHS = ("ffp", "ieee32", "fixed", "fixed16", "fixed32")
 SHAPES = {"as written": {"factored": False, "trajectory_table": False},
           "factored + ROM trajectory": {"factored": True, "trajectory_table": True}}
 # (label, code, range checks, the shapes it is run for)
@@ -57,11 +57,15 @@ def _config(base, arith, shape, code, checks, ws, irq, log):
 
 
 def _unit_of(base, arith):
-    """The unit a row of format ``arith`` runs: ``base``'s own when it is of that format
-    (a configured one, e.g. ``--word-bits 16``, prices the fixed-point rows), else the
-    format's name."""
-    own = base.scenario.arith
-    return own if formats.get(own).name == arith else arith
+    """The unit a row of ``arith`` runs: ``base``'s own when it is of that format (a
+    configured one, e.g. ``--rounding floor``, prices the fixed-point rows), or that unit's
+    variant of the name (``fixed16``), else the format or variant of the name."""
+    own = formats.get(base.scenario.arith)
+    if own.name == arith:
+        return base.scenario.arith
+    if arith in own.variants():
+        return own.variants()[arith]
+    return formats.get(arith) if arith in formats.variant_names() else arith
 
 
 def measure(base=None, rows=None, advance=None) -> list[dict]:
@@ -78,7 +82,8 @@ def measure(base=None, rows=None, advance=None) -> list[dict]:
         cfg = _config(base, arith, shape, code, checks, ws, irq, log)
         d = budget_report(cfg).data
         wcet, clock, period = d["wcet_cycles"], d["clock_hz"], d["period_s"]
-        out.append({"arith": arith, "firmware": shape, "code": code_label,
+        out.append({"arith": arith, "label": formats.get(cfg.scenario.arith).label,
+                    "firmware": shape, "code": code_label,
                     "code_profile": code, "range_checks": checks, "board": board_label,
                     "wait_states": ws, "interrupt": irq, "logging": log,
                     "wcet_cycles": wcet, "utilization": d["utilization"],
@@ -92,9 +97,6 @@ def measure(base=None, rows=None, advance=None) -> list[dict]:
     return out
 
 
-_NAMES = {"ffp": "FFP", "ieee32": "lb1sf68 (IEEE)", "fixed": "fixed point"}
-
-
 def report(rows: list[dict]) -> Report:
     """The table of :func:`measure`'s rows."""
     clock = rows[0]["clock_hz"] if rows else 8e6
@@ -103,7 +105,7 @@ def report(rows: list[dict]) -> Report:
             "observed mean / max", "fits", "rate (Hz)", "fits from (MHz)"]
     table = Table(f"worst case and mean per assumption ({clock / 1e6:g} MHz, "
                   f"{period * 1e3:g} ms)", cols,
-                  [[_NAMES.get(r["arith"], r["arith"]), r["firmware"], r["code"], r["board"],
+                  [[r.get("label", r["arith"]), r["firmware"], r["code"], r["board"],
                     r["wcet_cycles"], f"{100 * r['utilization']:.1f} %",
                     f"{round(r['observed_mean']):,} / {r['observed_max']:,}",
                     "yes" if r["fits"] else "no", round(r["max_sample_rate_hz"], 1),
@@ -123,8 +125,9 @@ def report(rows: list[dict]) -> Report:
              "for cmp, neg, abs, f2i; for the others the models' bound, as at 0 wait "
              "states); ieee32: exact per run (lb1sf68's code replayed), worst case the "
              "largest the calibration's search found, with wait states plus the largest "
-             "routine bus count measured; fixed point: exact per statement."]
-    described = {_NAMES.get(r["arith"], r["arith"]): r["arith_description"] for r in rows
+             "routine bus count measured; fixed point: exact per statement (the native code: the "
+             "slowest path of each statement, every multiplier bit and DIVU.W at its worst)."]
+    described = {r.get("label", r["arith"]): r["arith_description"] for r in rows
                  if r.get("arith_description")}
     if described:
         notes.append("number formats: " + "; ".join(f"{k}: {v}" for k, v in described.items()))

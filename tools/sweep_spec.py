@@ -38,19 +38,17 @@ from itertools import product
 
 import numpy as np
 
+from emulator import formats
 from emulator.errors import ConfigError, require
 from hostsim.config import Config
 
 __all__ = ["Study", "load_spec", "parse_spec", "field_default", "run_key", "apply_settings",
-           "SIMULATE_KEYWORDS", "DISTRIBUTIONS", "MAX_RUNS", "FIXED_NAMES", "arith_unit"]
+           "SIMULATE_KEYWORDS", "DISTRIBUTIONS", "MAX_RUNS", "arith_unit"]
 
 SIMULATE_KEYWORDS = {"delay_s": None, "delay_of": None}     # keyword -> simulate's default
 DISTRIBUTIONS = ("uniform", "log_uniform", "choice")
 TABLES = ("sweep", "base", "grid", "sample")
 MAX_RUNS = 1_000_000          # a study's runs are listed in memory up front
-# a fixed-point word length by name: "fixed16" is FixedFormat(word_bits=16) (tools.scale's
-# --word-bits), so that a study can sweep the word length beside the other formats
-FIXED_NAMES = {"fixed16": 16, "fixed32": 32}
 _DEFAULT = Config()
 
 
@@ -307,17 +305,11 @@ def load_spec(path) -> Study:
     return parse_spec(doc)
 
 
-_UNITS: dict = {}
-
-
 def arith_unit(name):
-    """The format a column value names: a registered name, or ``fixed16``/``fixed32`` (one
-    FixedFormat per word length and process, so its prepared tables are kept)."""
-    if name in FIXED_NAMES:
-        if name not in _UNITS:
-            from emulator.formats.fixed.unit import FixedFormat
-            _UNITS[name] = FixedFormat(word_bits=FIXED_NAMES[name])
-        return _UNITS[name]
+    """The format a column value names: a registered name as it is, or a format's variant
+    (``fixed16``, ``fixed32``: emulator.formats.variant_names) as its unit."""
+    if name in formats.variant_names():
+        return formats.get(name)
     return name
 
 
@@ -352,6 +344,6 @@ def apply_settings(base: Config, settings: dict):
     rest = {p: v for p, v in settings.items() if p not in SIMULATE_KEYWORDS}
     if "scenario.arith" in rest:
         rest["scenario.arith"] = arith_unit(rest["scenario.arith"])
-    if kw.get("delay_of") in FIXED_NAMES:
+    if "delay_of" in kw:
         kw["delay_of"] = arith_unit(kw["delay_of"])
     return _replaced(base, _tree(rest)), kw

@@ -5,9 +5,11 @@ words, its jitted kernels, its cost model, its capabilities and exception flags.
 The rest of the emulator reaches a format only through :func:`get`.
 
 Built in: ``float64`` (the host, the ideal reference), ``ffp`` (Motorola Fast
-Floating Point, the project's own 68000 runtime) and ``ieee32`` (binary32 as
-libgcc's lb1sf68 computes it).  A user's format registers itself with
-:func:`register`.
+Floating Point, the project's own 68000 runtime), ``ieee32`` (binary32 as
+libgcc's lb1sf68 computes it) and ``fixed`` (fixed point as a 68000 programmer
+writes it).  A user's format registers itself with :func:`register`.  A format may
+name variants of itself (``fixed16``: 16-bit words throughout), which :func:`get`
+also gives (:meth:`~emulator.formats.unit.NumberFormat.variants`).
 
 >>> from emulator import formats
 >>> formats.get("ffp").capabilities
@@ -21,8 +23,8 @@ from emulator.errors import ConfigError
 
 from .unit import NumberFormat
 
-__all__ = ["NumberFormat", "get", "register", "unregister", "names", "is_registered",
-           "available", "BUILTIN"]
+__all__ = ["NumberFormat", "get", "register", "unregister", "names", "variant_names",
+           "is_registered", "available", "BUILTIN"]
 
 # name -> module whose ``UNIT`` is the format (imported on first use)
 BUILTIN = {"float64": "emulator.formats.float64.unit", "ffp": "emulator.formats.ffp.unit",
@@ -56,15 +58,28 @@ def names() -> tuple:
     return tuple(BUILTIN) + tuple(n for n in _REGISTRY if n not in BUILTIN)
 
 
-def get(name) -> NumberFormat:
-    """The format called ``name`` (a NumberFormat passes through)."""
-    if isinstance(name, NumberFormat):
-        return name
+def _load(name) -> NumberFormat:
     if name not in _REGISTRY:
-        if name not in BUILTIN:
-            raise ConfigError("arith", f"one of {', '.join(names())}", name)
         _REGISTRY[name] = importlib.import_module(BUILTIN[name]).UNIT
     return _REGISTRY[name]
+
+
+def variant_names() -> dict:
+    """``{variant name: the format it is a variant of}`` over the formats available."""
+    return {v: name for name in names() for v in _load(name).variants()}
+
+
+def get(name) -> NumberFormat:
+    """The format called ``name``, or a format's variant of that name (a NumberFormat
+    passes through)."""
+    if isinstance(name, NumberFormat):
+        return name
+    if name in _REGISTRY or name in BUILTIN:
+        return _load(name)
+    of = variant_names().get(name)
+    if of is None:
+        raise ConfigError("arith", f"one of {', '.join(names() + tuple(variant_names()))}", name)
+    return _load(of).variants()[name]
 
 
 def is_registered(unit: NumberFormat) -> bool:

@@ -148,6 +148,28 @@ class NumberFormat:
         range-logged float64 run: hostsim.scaling supplies them); False by default."""
         return False
 
+    @property
+    def label(self) -> str:
+        """How a table names this format (its name unless the unit says better)."""
+        return type(self).display or self.name
+
+    display: str = ""
+
+    def variants(self) -> dict:
+        """``{name: unit}``: configurations of this format a study or a table names on their
+        own (fixed point: ``fixed16``, ``fixed32``); none by default.  The same unit each
+        call, so that its prepared tables are kept."""
+        return {}
+
+    def propose(self, program, max_abs):
+        """A scaling of ``program`` from its real slots' largest magnitudes, for a format with
+        a scale per value (fixed point); the others have none to propose."""
+        raise ConfigError("arith", "a format with a scaling per value (fixed)", self.name)
+
+    def with_scaling(self, scaling) -> "NumberFormat":
+        """This format with ``scaling`` (see :meth:`propose`)."""
+        raise ConfigError("arith", "a format with a scaling per value (fixed)", self.name)
+
     # -- what programs may use ------------------------------------------------
     def check(self, program) -> None:
         """Refuse, before any run, a program with a RUNTIME opcode this format lacks."""

@@ -107,6 +107,7 @@ def value(w):
 
 class FFP(WordFormat):
     name = "ffp"
+    display = "FFP"
     description = ("Motorola Fast Floating Point, the board's REAL: the project's 68000 runtime "
                    "(firmware/runtime/ffp), bit- and cycle-exact")
     capabilities = frozenset({"sincos"})

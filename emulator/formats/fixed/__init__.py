@@ -1,5 +1,10 @@
 """Fixed-point arithmetic on 68000 words: Q formats with a rounding mode and an overflow action.
 
+Two codes compute the format in the emulator (the unit's ``code``, :mod:`.unit`):
+``native``, the statements a 68000 programmer writes for each value's word length
+(:mod:`.native`, :mod:`.native_ops`, :mod:`.native_costs`), and ``exact``, the
+exact rational result rounded once (this module's API and the layers below).
+
 A word is held as the integer value of the word (signed or unsigned) and stands
 for ``word · 2^-frac_bits`` (:class:`FixedSpec`).  Every operation computes the
 exact rational result of its operands' values and puts it into ``spec_out``

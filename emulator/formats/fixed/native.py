@@ -82,7 +82,8 @@ KINDS = ("sum-word", "sum-long", "sum", "cmp", "negabs", "i2f", "f2i", "mul16", 
 (K_SUMW, K_SUML, K_SUM, K_CMP, K_NEGABS, K_I2F, K_F2I, K_MUL16, K_MULM, K_DIV,
  K_SINCOS) = range(1, len(KINDS) + 1)
 
-#: Parameters of a statement (columns of the prepared table), the same for every kind.
+#: Parameters of a statement (columns of the prepared table), the same for every kind
+#: ("swap": the operands exchanged, or for a quotient the long division).
 PARAMS = ("kind", "op", "wa", "wb", "wo", "ka", "kb", "s", "rnd", "sat", "vcheck", "check",
           "swap", "k", "jb", "s2", "const")
 (P_KIND, P_OP, P_WA, P_WB, P_WO, P_KA, P_KB, P_S, P_RND, P_SAT, P_V, P_CHECK, P_SWAP, P_K,
@@ -353,7 +354,9 @@ def _high_word(s, needs):
         out += (_branch("bvc.s 1f", C_SAT, False)
                 + _on(C_SAT, [_i("tst.l d1", "tst.l dn")] + _saturate(16, C_HI)
                       + [_i("bra.s 9f", "bra")]) + [_i("1:", None)])
-    return out + [_i("swap d0", "swap")] + ([_i("9:", None)] if needs else [])
+    if needs:
+        return out + _off(C_SAT, [_i("swap d0", "swap")]) + [_i("9:", None)]
+    return out + [_i("swap d0", "swap")]
 
 
 # -- operations ----------------------------------------------------------------------------------
@@ -548,8 +551,9 @@ def _mag_tail(hi, s, wo, rnd, sat):
     if not (sat and hi > limit):
         return out + shift, CHECK_NONE, done
     top = (1 << (wo - 1)) - 1
+    over = [_i("bra.s 2f", "bra")] if shift else []      # over the left shift, if any
     out += ([_i(f"cmp.l #{limit:#x},d0", "cmp.l #,dn")] + _branch("bls.s 1f", C_MSAT, False)
-            + _on(C_MSAT, [_i(f"move.l #{top:#x},d0", "move.l #,dn"), _i("bra.s 2f", "bra")])
+            + _on(C_MSAT, [_i(f"move.l #{top:#x},d0", "move.l #,dn")] + over)
             + [_i("1:", None)] + _off(C_MSAT, shift) + [_i("2:", None)])
     return out, (CHECK_AFTER if s > 0 else CHECK_BEFORE), done
 
@@ -607,23 +611,30 @@ def _mulmag(wa, fa, wb, fb, wo, fo, rnd, sat, ca, cb):
 
 
 def _div(wa, fa, wb, fb, wo, fo, rnd, sat):
+    """A quotient of magnitudes by DIVU.W: for 16-bit dividend and result one DIVU.W of the
+    pre-shifted dividend (its V the overflow); else long division, the 32-bit quotient of
+    the dividend (two DIVU.W that cannot overflow), then one DIVU.W of the remainder for
+    the fraction the result's scaling asks (at most 16 bits of it)."""
     p = _params(K_DIV, O.DIV, wa, wb, wo, rnd, sat)
     jb = 16 if wb == 32 else 0           # a long divisor by its high word
-    k = max(min(fo - fa + fb - jb, 32), -32)
-    p[P_JB], p[P_K] = jb, k
+    k = max(min(fo - fa + fb - jb, 31), -31)
+    short = wa == 16 and wo == 16
+    p[P_JB], p[P_K], p[P_SWAP] = jb, k, int(not short)
+    nearest = rnd in (NEAREST, EVEN)     # a quotient's ties-to-even rounds as nearest
     out = _load("in_a", wa, "d0") + _mask("d0", "d4") + _load("in_b", wb, "d1") + _mask("d1", "d5")
     out += [_i("eor.l d5,d4", "eor.l dn,dn")]
     if jb:
         out += [_i("clr.w d1", "clr.w dn"), _i("swap d1", "swap")]
-    out += _lsl("d0", k) if k > 0 else _lsr("d0", -k)
-    if rnd in (NEAREST, EVEN):           # half the divisor first: the quotient rounds to nearest
-        out += [_i("moveq #0,d3", "moveq"), _i("move.w d1,d3", "move.w dn,dn"),
-                _i("lsr.l #1,d3", "shift.l #1"), _i("add.l d3,d0", "add.l dn,dn")]
     top = (1 << (wo - 1)) - 1
-    out += [_i("tst.w d1", "tst.w dn")] + _branch("beq.s 7f", C_BZ, True)
-    if wo == 16:
+    half = [_i("moveq #0,d2", "moveq"), _i("move.w d1,d2", "move.w dn,dn"),
+            _i("lsr.l #1,d2", "shift.l #1")]
+    if short:
+        out += _lsl("d0", k) if k > 0 else _lsr("d0", -k)
+        if nearest:                      # half the divisor first: the quotient rounds
+            out += half + [_i("add.l d2,d0", "add.l dn,dn")]
+        out += [_i("tst.w d1", "tst.w dn")] + _branch("beq.s 7f", C_BZ, True)
         body = [_i("divu.w d1,d0", "divu.w dn,dn")]
-        p[P_V] = 1 if sat else 0
+        p[P_V] = int(bool(sat))
         if sat:                          # V: the destination is left as it was
             body += _branch("bvs.s 6f", C_DV, True)
             body += _off(C_DV, [_i("cmp.w #0x7fff,d0", "cmp.w #,dn")]
@@ -631,41 +642,56 @@ def _div(wa, fa, wb, fb, wo, fo, rnd, sat):
             p[P_CHECK] = CHECK_AFTER
         else:
             body += [_i("bra.s 9f", "bra")]
-    else:                                # a 32-bit quotient: two DIVU.W that cannot overflow
+        reach = [((1 << C_BZ) | (1 << C_DV), 1 << C_DV),
+                 ((1 << C_BZ) | (1 << C_DV) | (1 << C_DSAT), 1 << C_DSAT)]
+    else:
+        out += [_i("tst.w d1", "tst.w dn")] + _branch("beq.s 7f", C_BZ, True)
         body = [_i("move.l d0,d3", "move.l dn,dn"), _i("clr.w d3", "clr.w dn"),
-                _i("swap d3", "swap"), _i("divu.w d1,d3", "divu.w dn,dn", times=1),
+                _i("swap d3", "swap"), _i("divu.w d1,d3", "divu.w dn,dn"),
                 _i("move.l d3,d6", "move.l dn,dn"), _i("move.w d0,d3", "move.w dn,dn"),
                 _i("divu.w d1,d3", "divu.w dn,dn"), _i("swap d6", "swap"),
-                _i("move.w d3,d6", "move.w dn,dn"), _i("move.l d6,d0", "move.l dn,dn")]
-        if sat:
-            body += [_i("tst.l d0", "tst.l dn")] + _branch("bpl.s 9f", C_DSAT, False)
-            p[P_CHECK] = CHECK_AFTER
+                _i("move.w d3,d6", "move.w dn,dn")]        # D6 = |a| / D, D3.h the remainder
+        checks = []
+        if k >= 0:
+            kk = min(k, 16)
+            body += [_i("clr.w d3", "clr.w dn"), _i("swap d3", "swap")] + _lsl("d3", kk)
+            if nearest:
+                body += half + [_i("add.l d2,d3", "add.l dn,dn")]
+            body += [_i("divu.w d1,d3", "divu.w dn,dn")]
+            if sat:                      # the integer part must leave room for the shift
+                checks.append(C_DSAT)
+                body += ([_i(f"cmp.l #{top >> k:#x},d6", "cmp.l #,dn")]
+                         + _branch("bhi.s 6f", C_DSAT, True))
+            body += _off(C_DSAT, _lsl("d6", k) + [_i("swap d3", "swap"), _i("clr.w d3", "clr.w dn"),
+                                                  _i("swap d3", "swap")] + _lsl("d3", k - kk)
+                         + [_i("move.l d6,d0", "move.l dn,dn"), _i("add.l d3,d0", "add.l dn,dn")])
+            second = sat and nearest     # the rounding's carry may reach one past the top
         else:
-            body += [_i("bra.s 9f", "bra")]
+            body += [_i("move.l d6,d0", "move.l dn,dn")]
+            if nearest:
+                body += _addi(1 << (-k - 1), "d0")
+            body += _lsr("d0", -k)
+            second = bool(sat)
+        if second:
+            body += _off(C_DSAT, [_i(f"cmp.l #{top:#x},d0", "cmp.l #,dn")]
+                         + _branch("bls.s 9f", C_DV, False))
+            checks.append(C_DV)
+        else:
+            body += _off(C_DSAT, [_i("bra.s 9f", "bra")])
+        p[P_CHECK] = CHECK_AFTER if checks else CHECK_NONE
+        reach = [((1 << C_BZ) | (1 << C_DSAT), 1 << C_DSAT),
+                 ((1 << C_BZ) | (1 << C_DSAT) | (1 << C_DV), 1 << C_DV)]
     out += _off(C_BZ, body)
     sat_value = (_i(f"move.w #{top:#x},d0", "move.w #,dn") if wo == 16
                  else _i(f"move.l #{top:#x},d0", "move.l #,dn"))
-    # reached from the checks above (fall-through) or from a zero divisor (a != 0)
-    out += [_i("6:", None), _when([sat_value], 0, 0)[0], _i("bra.s 9f", "bra")]
+    # reached from the checks above or from a zero divisor (a != 0): the extreme
+    block = [sat_value, _i("bra.s 9f", "bra")]
+    out += [_i("6:", None)]
+    for j, (mask, value) in enumerate([((1 << C_BZ) | (1 << C_AZ), 1 << C_BZ)] + reach):
+        out += _when(block if j == 0 else [("",) + e[1:] for e in block], mask, value)
     # zero divisor: 0 / 0 is 0, else the extreme of the dividend's sign
     out += _on(C_BZ, [_i("7: tst.l d0", "tst.l dn")] + _branch("bne.s 6b", C_AZ, False))
-    out = _div_paths(out)
     return out + [_i("9:", None)] + _signed_out(wo) + _store("d0", "in_r", wo), p
-
-
-def _div_paths(out):
-    """Put the saturation block of a quotient (``6:`` to its ``bra``) on the paths that reach
-    it: a zero divisor with a non-zero dividend, a V overflow, a failed compare."""
-    i = next(j for j, e in enumerate(out) if e[0] == "6:")
-    block = out[i + 1:i + 3]
-    reach = []
-    for j, (mask, value) in enumerate((((1 << C_BZ) | (1 << C_AZ), 1 << C_BZ),   # a / 0, a != 0
-                                       ((1 << C_BZ) | (1 << C_DV), 1 << C_DV),   # V
-                                       ((1 << C_BZ) | (1 << C_DV) | (1 << C_DSAT),
-                                        1 << C_DSAT))):
-        copy = block if j == 0 else [("",) + e[1:] for e in block]
-        reach += _when(copy, mask, value)
-    return out[:i + 1] + reach + out[i + 3:]
 
 
 def _sin_read(odd, neg, ub):

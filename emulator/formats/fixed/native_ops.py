@@ -214,44 +214,63 @@ def _mulmag(a, b, wo, s, rnd, swap, k, check):
 
 
 @njit(cache=True)
-def _div(a, b, wo, rnd, sat, vcheck, check, k, jb):
-    """``(word, condition bits, overflowed, divided by zero, DIVU.W clocks)``."""
+def _div(a, b, wo, rnd, sat, vcheck, check, k, jb, long):
+    """``(word, condition bits, overflowed, divided by zero, DIVU.W clocks)``, as
+    :func:`.native._div`'s code computes them (one DIVU.W, or the long division)."""
     mask = (M32 if a < 0 else 0) ^ (M32 if b < 0 else 0)
     ma, d = abs(a), abs(b) >> jb
-    over = False
-    if k > 0:
-        n = 0 if k >= 32 else (ma << k) & M32
-        over = (ma << k) > M32 if k < 32 else ma != 0
-    else:
-        n = ma >> min(-k, 32)
-    if rnd == NEAREST or rnd == EVEN:
-        n = (n + (d >> 1)) & M32
+    nearest = rnd == NEAREST or rnd == EVEN
     top = (1 << (wo - 1)) - 1
+    over = False
+    if not long:                        # the dividend pre-shifted (16 bits, k <= 16: exact)
+        if k > 0:
+            n = (ma << k) & M32
+            over = (ma << k) > M32
+        else:
+            n = ma >> -k
+        if nearest:
+            n = (n + (d >> 1)) & M32
+    else:
+        n = ma
     if d == 0:                          # the extreme of the dividend's sign, 0 for 0 / 0
-        if n == 0:
+        if n == 0:                      # (a long divisor below 2^16 counts as zero too)
             return 0, (1 << N.C_BZ) | (1 << N.C_AZ), over, True, 0
-        return _signed(top, mask & (M32 if a < 0 else 0), wo), 1 << N.C_BZ, True, True, 0
-    if wo == 16:
+        return _signed(top, mask, wo), 1 << N.C_BZ, True, True, 0
+    if not long:
+        clocks = divu(n, d)
         if n >> 16 >= d:                # DIVU.W's V: the destination left as it was
             if vcheck:
-                return _signed(top, mask, wo), 1 << N.C_DV, True, False, divu(n, d)
-            return _signed(n, mask, wo), 0, True, False, divu(n, d)
+                return _signed(top, mask, wo), 1 << N.C_DV, True, False, clocks
+            return _signed(n, mask, wo), 0, True, False, clocks
         q = n // d
         reg = ((n % d) << 16) | q
         if q > top:
             if check == CHECK_AFTER:
-                return _signed(top, mask, wo), 1 << N.C_DSAT, True, False, divu(n, d)
-            return _signed(reg, mask, wo), 0, True, False, divu(n, d)
-        return _signed(reg, mask, wo), 0, over, False, divu(n, d)
-    nh = n >> 16
-    qh, rh = nh // d, nh % d
-    low = (rh << 16) | (n & M16)
-    q = (qh << 16) | (low // d)
+                return _signed(top, mask, wo), 1 << N.C_DSAT, True, False, clocks
+            return _signed(reg, mask, wo), 0, True, False, clocks
+        return _signed(reg, mask, wo), 0, over, False, clocks
+    nh = ma >> 16
+    low = ((nh % d) << 16) | (ma & M16)
     clocks = divu(nh, d) + divu(low, d)
-    if q > top:
-        if check == CHECK_AFTER:
+    q1, r = ma // d, ma % d
+    if k >= 0:
+        kk = min(k, 16)
+        num = r << kk
+        if nearest:
+            num += d >> 1
+        clocks += divu(num, d)
+        if check == CHECK_AFTER and q1 > top >> k:
             return _signed(top, mask, wo), 1 << N.C_DSAT, True, False, clocks
-        return _signed(q, mask, wo), 0, True, False, clocks
+        over = over or (q1 << k) > M32
+        q = (((q1 << k) & M32) + ((num // d) << (k - kk))) & M32
+        second = check == CHECK_AFTER and nearest
+    else:
+        q = ((q1 + (1 << (-k - 1))) if nearest else q1) >> -k
+        second = check == CHECK_AFTER
+    if q > top:
+        if second:
+            return _signed(top, mask, wo), 1 << N.C_DV, True, False, clocks
+        over = True
     return _signed(q, mask, wo), 0, over, False, clocks
 
 
@@ -350,7 +369,7 @@ def native_op(table, k, base, x, y, n, sine_col, ub):
     elif kind == K_DIV:
         word, cond, over, zero, clocks = _div(x, y, wo, rnd, table[k, base + N.P_SAT], vcheck,
                                               check, table[k, base + N.P_K],
-                                              table[k, base + N.P_JB])
+                                              table[k, base + N.P_JB], table[k, base + N.P_SWAP])
     elif kind == K_SINCOS:
         word, second, cond, over, changes = _sincos(
             table, x, table[k, base + N.P_WA], table[k, base + N.P_KA], s,

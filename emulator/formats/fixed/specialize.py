@@ -1,8 +1,14 @@
 """The implementation-defined choices of the fixed-point format, in one place.
 
-Everything else in the package follows from "the exact rational result, rounded
-per ``rounding`` and fitted per ``overflow``"; what that sentence leaves open is
-decided here, each item used at one place:
+The ``exact`` code follows from "the exact rational result, rounded per
+``rounding`` and fitted per ``overflow``"; what that sentence leaves open is
+decided here, each item used at one place.  The ``native`` code (the default,
+:mod:`.native`) is defined by the 68000 code itself, and its own choices are in
+that module's docstring: the mode names the rounding code around the shift
+(``floor`` the bare shift, ``nearest`` half an lsb added first, ties toward +inf
+in two's complement and away from zero on a magnitude), saturation is symmetric
+on a magnitude, a long divisor is used by its high word, a quotient's ``even``
+rounds as ``nearest``.  Items 3 and 6 hold for both codes.
 
   1. Rounding codes.  ``floor`` rounds toward -inf (what ``ASR`` does to the
      bits it shifts out), ``zero`` toward 0 (what ``DIVS``/``DIVU`` do to a

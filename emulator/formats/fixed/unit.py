@@ -232,12 +232,22 @@ class FixedFormat(NumberFormat):
 
     @property
     def label(self) -> str:
-        """A short name of this configuration (for tables)."""
-        parts = [f"fixed{self.word_bits}" if self.word_bits else "fixed"]
+        """How a table names this configuration: its word length and any modes set."""
+        parts = [f"fixed point {self.word_bits}-bit" if self.word_bits else "fixed point mixed"]
         parts += [m for m in (self.rounding, self.overflow) if m]
         if self.code != "native":
-            parts.append(self.code)
+            parts.append(f"{self.code} code")
         return " ".join(parts)
+
+    def variants(self) -> dict:
+        """``fixed16`` and ``fixed32``: this unit with 16- or 32-bit words throughout."""
+        if self.word_bits is not None:
+            return {}
+        if not hasattr(self, "_variants"):
+            self._variants = {f"fixed{w}": FixedFormat(w, self.margin_bits, self.rounding,
+                                                       self.overflow, None, self.sine, self.code)
+                              for w in (16, 32)}
+        return self._variants
 
     # -- the scaling ------------------------------------------------------------
     def wants_ranges(self, program) -> bool:
@@ -352,18 +362,30 @@ class FixedFormat(NumberFormat):
             m = d if spec.writes == O.REAL else (a if real_a else d)
             r, v, sv = (rnd[m], ovf[m], sat[m]) if spec.writes == O.REAL or real_a else (
                 rnd[0], ovf[0], True)
-            t[k, OPC:OVF + 1] = (op, fa, fb, fo, fc, wo, r, v)
-            t[k, MODE], t[k, WA], t[k, WB], t[k, WC], t[k, SAT] = mode, wa, wb, wc, int(sv)
-            t[k, CA] = const_word.get(int(a), NOT_CONST) if real_a else NOT_CONST
-            t[k, CB] = const_word.get(int(b), NOT_CONST) if real_b else NOT_CONST
-            shape = self._shape_of(t, k)
-            instrs = self._statement(shape, mode)
-            if mode == NATIVE:
-                t[k, NP:NP + native.N_PARAMS] = _native_shape(shape, self.sine.index_bits)[1]
-                t[k, COST:COST + native_costs.ROW] = native_costs.row(instrs)
-            else:
-                t[k, COST:COST + costs.N_WHEN] = costs.cost_row(instrs)
+            ca = const_word.get(int(a)) if real_a else None
+            cb = const_word.get(int(b)) if real_b else None
+            self.fill_row(t, k, (op, int(wa), int(fa), int(wb), int(fb), int(wo), int(fo),
+                                 int(wc), int(fc), int(r), int(v), bool(sv), ca, cb))
         return t
+
+    def fill_row(self, table, k, shape) -> list:
+        """Row ``k`` of a prepared ``table`` for one operation of ``shape`` ``(op, wa, fa,
+        wb, fb, wo, fo, wc, fc, rnd, ovf, sat, ca, cb)`` in this unit's code; its
+        instructions.  (Row 0 must hold the sine table's parameters.)"""
+        op, wa, fa, wb, fb, wo, fo, wc, fc, rnd, ovf, sat, ca, cb = shape
+        mode = NATIVE if self.code == "native" else EXACT
+        table[k, OPC:OVF + 1] = (op, fa, fb, fo, fc, wo, rnd, ovf)
+        table[k, MODE], table[k, WA], table[k, WB], table[k, WC] = mode, wa, wb, wc
+        table[k, SAT] = int(sat)
+        table[k, CA] = NOT_CONST if ca is None else ca
+        table[k, CB] = NOT_CONST if cb is None else cb
+        instrs = self._statement(shape, mode)
+        if mode == NATIVE:
+            table[k, NP:NP + native.N_PARAMS] = _native_shape(shape, self.sine.index_bits)[1]
+            table[k, COST:COST + native_costs.ROW] = native_costs.row(instrs)
+        else:
+            table[k, COST:COST + costs.N_WHEN] = costs.cost_row(instrs)
+        return instrs
 
     def _statement(self, shape, mode) -> list:
         """The instructions of one operation's statement (``shape`` as :meth:`_prepare` makes it)."""

@@ -94,6 +94,7 @@ def value(w):
 
 class IEEE32(WordFormat):
     name = "ieee32"
+    display = "lb1sf68 (IEEE)"
     bus_model = ("wait states: the routines' bus cycles counted as their code runs (exact per "
                  "run), the statements' measured (lb1sf68_bus.json); the static worst case "
                  "adds the largest routine bus count measured (a bound)")
