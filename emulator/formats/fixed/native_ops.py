@@ -76,7 +76,7 @@ def shift32(x, k):
     return x >> min(-k, 31)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def round_signed(x, s, rnd):
     """``(x', negative?, wrapped?)``: the rounding code before ``ASR`` by ``s`` >= 1."""
     if rnd == NEAREST:
@@ -93,7 +93,7 @@ def round_signed(x, s, rnd):
     return s32(y), False, y > INT32_MAX
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def tail(x, s, wo, rnd, check):
     """``(word, condition bits, overflowed)``: the long ``x`` rescaled by ``s`` (right > 0,
     left < 0) and fitted into ``wo`` bits as :func:`.native._tail`'s code does."""
@@ -125,7 +125,7 @@ def tail(x, s, wo, rnd, check):
     return (s16(x) if wo == 16 else x), cond, over
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _sum(kind, op, a, b, wo, ka, kb, s, rnd, sat, vcheck, check):
     t = a + b if op == O.ADD else a - b
     if kind == K_SUMW or kind == K_SUML:
@@ -146,7 +146,7 @@ def _sum(kind, op, a, b, wo, ka, kb, s, rnd, sat, vcheck, check):
     return w, cond, over or o
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _negabs(op, a, wo, s, rnd, vcheck, check):
     cond = 0
     if op == O.NEG:
@@ -168,7 +168,7 @@ def _negabs(op, a, wo, s, rnd, vcheck, check):
     return w, cond | c, over or o
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _mag_tail(m, s, wo, rnd, check):
     """The magnitude ``m`` rescaled and fitted as :func:`.native._mag_tail`'s code does:
     ``(magnitude, saturated?, overflowed?)``."""
@@ -197,7 +197,7 @@ def _signed(m, mask, wo):
     return s16(r) if wo == 16 else s32(r)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _mulmag(a, b, wo, s, rnd, swap, k, check):
     x, y = (b, a) if swap else (a, b)
     mask = (M32 if x < 0 else 0) ^ (M32 if y < 0 else 0)
@@ -213,7 +213,7 @@ def _mulmag(a, b, wo, s, rnd, swap, k, check):
     return _signed(m, mask, wo), (1 << N.C_MSAT) if saturated else 0, over, ones
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _div(a, b, wo, rnd, sat, vcheck, check, k, jb, long):
     """``(word, condition bits, overflowed, divided by zero, DIVU.W clocks)``, as
     :func:`.native._div`'s code computes them (one DIVU.W, or the long division)."""
@@ -274,7 +274,7 @@ def _div(a, b, wo, rnd, sat, vcheck, check, k, jb, long):
     return _signed(q, mask, wo), 0, over, False, clocks
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def sin_read(p, table, sine_col, ub):
     """``(sin · 2^14, odd quadrant?, negative half?, bit changes of u)`` of the binary
     angle ``p`` (16 bits a turn) from the ROM table column, as the read's code does."""
@@ -296,29 +296,27 @@ def sin_read(p, table, sine_col, ub):
     return v, odd, neg, changes
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
+def _read_rounded(q, table, sine_col, ub, s, w, rnd, j):
+    """One table read and its tail: ``(word, condition bits, overflowed, MULS.W changes)``;
+    ``j`` 0 for the sine, 1 for the cosine (its condition bits)."""
+    v, odd, neg, changes = sin_read(q, table, sine_col, ub)
+    word, c, over = tail(v, s, w, rnd, N.CHECK_NONE)
+    cond = (1 << (2 * j)) if odd else 0        # C_ODD_S, C_NEG_S or C_ODD_C, C_NEG_C
+    if neg:
+        cond |= 1 << (2 * j + 1)
+    if c & B_NEG:
+        cond |= 1 << (N.C_RND_S + j)
+    return word, cond, over, changes
+
+
+@njit(cache=True, inline="always")
 def _sincos(table, a, wa, ka, s, s2, wo, wc, rnd, sine_col, ub):
     xw = s16(a >> 16) if wa == 32 else a
     p = (shift32(xw * SIN_K, ka) >> 16) & M16
-    cond = 0
-    changes = 0
-    out = [0, 0]
-    over = False
-    for j in range(2):
-        q = p if j == 0 else (p + 0x4000) & M16
-        v, odd, neg, ch = sin_read(q, table, sine_col, ub)
-        changes += ch
-        w, c, o = tail(v, s if j == 0 else s2, wo if j == 0 else wc, rnd, N.CHECK_NONE)
-        over = over or o
-        out[j] = w
-        base = 2 * j                    # C_ODD_S, C_NEG_S or C_ODD_C, C_NEG_C
-        if odd:
-            cond |= 1 << base
-        if neg:
-            cond |= 1 << (base + 1)
-        if c & B_NEG:
-            cond |= 1 << (N.C_RND_S + j)
-    return out[0], out[1], cond, over, changes
+    sin, c1, o1, ch1 = _read_rounded(p, table, sine_col, ub, s, wo, rnd, 0)
+    cos, c2, o2, ch2 = _read_rounded((p + 0x4000) & M16, table, sine_col, ub, s2, wc, rnd, 1)
+    return sin, cos, c1 | c2, o1 or o2, ch1 + ch2
 
 
 @njit(cache=True)
