@@ -70,6 +70,8 @@ def simulate_iss(config=None, *, dac_timing: str = "store", progress=None, **sce
     real_names = [n for n, (kind, _) in prog.probes.items() if kind == "real"]
     int_names = [n for n, (kind, _) in prog.probes.items() if kind != "real"]
     real_addr = [step.real_address(prog.probes[n][1]) for n in real_names]
+    table = unit.prepare(prog)
+    real_slots = [prog.probes[n][1] for n in real_names]
     int_addr = [step.int_address(prog.probes[n][1]) for n in int_names]
     plants, phase_tick = _plant_phases(cfg)
     home = np.array(cfg.firmware.home, dtype=float)
@@ -111,8 +113,9 @@ def simulate_iss(config=None, *, dac_timing: str = "store", progress=None, **sce
         else:
             nxt = iss.next_tick()
         out.codes[n] = codes
-        for i, a in enumerate(real_addr):
-            out.real_probes[n, i] = iss.read_long(a)
+        if real_addr:           # the format says how its words sit in their variables
+            out.real_probes[n] = unit.words_from_memory(
+                table, real_slots, [iss.read_long(a) for a in real_addr])
         for i, a in enumerate(int_addr):
             w = iss.read_long(a)
             out.int_probes[n, i] = w - (1 << 32) if w & 0x80000000 else w

@@ -146,3 +146,30 @@ def test_propose_rejects_bad_margins(proposal):
         propose(program, max_abs, 16, 15)
     with pytest.raises(ConfigError, match="word_bits"):
         FixedFormat(word_bits=24)
+
+
+def test_a_scaling_file_carries_every_value_and_old_files_load(proposal, tmp_path):
+    import json
+    sc = proposal[0]
+    doc = sc.to_json()
+    assert len(doc["words"]) == len(doc["frac"]) == len(doc["why"]) == len(doc["saturates"])
+    assert Scaling.from_json(json.loads(json.dumps(doc))) == sc
+    old = {"word_bits": 32, "frac": list(sc.frac), "fingerprint": sc.fingerprint}
+    assert Scaling.from_json(old).words == (32,) * len(sc.frac)
+    bad = dict(doc, words=[24] * len(sc.frac))
+    with pytest.raises(ConfigError, match="words"):
+        Scaling.from_json(bad)
+
+
+def test_the_variants_are_units_of_their_word_length():
+    assert formats.get("fixed16").word_bits == 16 and formats.get("fixed32").word_bits == 32
+    assert formats.get("fixed16") is formats.get("fixed16")
+    assert formats.variant_names() == {"fixed16": "fixed", "fixed32": "fixed"}
+    with pytest.raises(ConfigError, match="fixed16"):
+        formats.get("fixed24")
+
+
+def test_scale_refuses_a_scaling_file(capsys):
+    from tools.scale import main
+    assert main(["--scaling", "x.json", "--duration", "0.1"]) == 2
+    assert "--scaling" in capsys.readouterr().err

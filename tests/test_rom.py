@@ -163,6 +163,21 @@ def test_iss_engine_is_the_emulators_run_in_ieee32(payload_kg):
 
 
 @needs_iss
+@pytest.mark.parametrize("word_bits", [None, 16])
+def test_iss_engine_is_the_emulators_run_in_fixed_point(word_bits):
+    """The paper's 4-s run in native fixed point (word variables beside longs): every
+    probe read from the EPROM's RAM equals the emulator's, at the step end and at the
+    store clocks."""
+    from emulator.formats.fixed.unit import FixedFormat
+    from hostsim.iss_loop import simulate_iss
+    from hostsim.simulate import simulate
+    cfg = _config(arith=FixedFormat(word_bits))
+    _same(simulate(cfg), simulate_iss(cfg, dac_timing="step-end"))
+    cfg = _with_interrupt(cfg)
+    _same(simulate(cfg), simulate_iss(cfg, dac_timing="store"))
+
+
+@needs_iss
 def test_iss_engine_pascal_profile():
     from hostsim.iss_loop import simulate_iss
     from hostsim.simulate import simulate

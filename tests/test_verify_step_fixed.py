@@ -34,6 +34,17 @@ def test_every_word_length_and_mode_on_the_68000_equals_the_executor(name):
 
 
 @needs_iss
+@pytest.mark.parametrize("wait_states", [2, 3])
+def test_wait_states_are_priced_as_the_68000_runs_them(wait_states):
+    """Each statement's bus cycles, per path, times the wait states (0 and 1 cannot tell a
+    product from a sum of them)."""
+    from dataclasses import replace
+    c = Config(scenario=Scenario(arith=FixedFormat(16)))
+    r = V.verify(replace(c, board=replace(c.board, wait_states=wait_states)), samples=SAMPLES)
+    assert r["ok"] and r["op_cycle_mismatches"] == 0, r["examples"]
+
+
+@needs_iss
 def test_fixed_step_on_the_68000_equals_the_executor():
     r = V.verify(Config(scenario=Scenario(arith="fixed")), samples=SAMPLES)
     assert r["ok"] and r["exact_costs"] and r["samples"] == SAMPLES, r["examples"]

@@ -112,9 +112,10 @@ def main(argv=None) -> int:
         if args.duration is not None:
             from dataclasses import replace
             cfg = replace(cfg, scenario=replace(cfg.scenario, duration_s=args.duration))
+        if args.scaling is not None:
+            raise ConfigError("--scaling", "no scaling file: smc68k scale proposes one",
+                              args.scaling)
         base = fixed_unit(args)
-        if base.scaling is not None:
-            raise ConfigError("--scaling", "no scaling file: smc68k scale proposes one", args.scaling)
         scaling, program, max_abs, traces = propose_scaling(cfg, base, args.scenario)
         unit = base.with_scaling(scaling)
         doc = report(cfg, unit, scaling, program, max_abs, traces)

@@ -108,6 +108,11 @@ class NumberFormat:
         """Words of real ``slots`` to host floats (see :meth:`encode_slots`)."""
         return self.decode(w)
 
+    def words_from_memory(self, table, slots, longs) -> np.ndarray:
+        """The words of real ``slots`` from the longs their variables hold in the 68000's
+        memory (unsigned 32-bit patterns: as they are, by default)."""
+        return np.asarray(longs, np.int64)
+
     def slot_word_bits(self, table, n_slots: int) -> np.ndarray:
         """The bits of the variable that holds each real slot (32: a long; a format with word
         variables says which are 16 bits, held in a long's low word)."""

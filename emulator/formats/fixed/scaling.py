@@ -14,7 +14,6 @@ value needs 32).
 """
 from __future__ import annotations
 
-import hashlib
 import json
 import math
 from dataclasses import dataclass

@@ -302,6 +302,13 @@ class FixedFormat(NumberFormat):
                         for v, s in zip(xs, idx)], np.int64)
         return out.reshape(np.shape(x))
 
+    def words_from_memory(self, table, slots, longs) -> np.ndarray:
+        """Each slot's signed word from its long: the low 16 bits of a word variable's long,
+        or the whole long, sign-extended."""
+        bits = np.asarray(table[np.asarray(slots, np.int64), SLOT_W], np.int64)
+        w = np.asarray(longs, np.int64) & ((np.int64(1) << bits) - 1)
+        return np.where(w >> (bits - 1) != 0, w - (np.int64(1) << bits), w)
+
     def slot_word_bits(self, table, n_slots: int) -> np.ndarray:
         """Each real slot's word length (a 16-bit value lives in its long's low word)."""
         return np.asarray(table[:n_slots, SLOT_W], np.int64)
