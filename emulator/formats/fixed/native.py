@@ -19,11 +19,12 @@ What the code does, and so what the format computes (bit for bit):
   result's fraction and fitted to its word.
 - **Sign-magnitude pipeline** (products with a 32-bit operand, quotients): the
   magnitudes from a branch-free sign mask (``ADD.L``/``SUBX.L``), ``MULU.W``
-  partial products (32 x 16: both, exact to 2^-16 of the product; 32 x 32: three,
-  the low x low product dropped, so the product's top long is short by less than
-  two units), or ``DIVU.W`` (one for a 16-bit quotient, whose V flag is the
-  overflow; two for a 32-bit one, which cannot overflow); the mask's sign applied
-  at the end.
+  partial products (32 x 16: both, the product floored to 2^-16 of it; 32 x 32:
+  three, the low x low product dropped, so the product's top long is short of its
+  floor by at most one unit), or ``DIVU.W`` (one of the pre-shifted dividend for a
+  16-bit dividend and result, whose V flag is the overflow; else a long division:
+  two that cannot overflow for the dividend's integer quotient, one more for up to
+  16 fraction bits of the remainder); the mask's sign applied at the end.
 - **Rounding** is the code around the right shift: ``floor`` is the bare shift
   (toward -inf in two's complement, toward 0 on a magnitude), ``nearest`` adds
   half an lsb first (ties toward +inf in two's complement, away from 0 on a
