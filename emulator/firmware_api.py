@@ -30,6 +30,7 @@ A plain function ``f(fw, board)`` becomes a firmware with :class:`FunctionFirmwa
 from __future__ import annotations
 
 import importlib
+import inspect
 from dataclasses import dataclass
 from typing import Callable, Protocol, runtime_checkable
 
@@ -113,6 +114,13 @@ def load(spec: str):
         if is_firmware(made):
             return made
     if callable(obj):
+        try:
+            inspect.signature(obj).bind(None, None)
+        except TypeError:
+            raise ConfigError("firmware", "a firmware object or a function f(fw, board) of "
+                                          "two arguments", spec) from None
+        except ValueError:          # a builtin without a signature: the trace will tell
+            pass
         return FunctionFirmware(obj)
     raise ConfigError("firmware", "a firmware object or a function f(fw, board)", spec)
 
@@ -122,8 +130,13 @@ def build(firmware, board, capabilities=frozenset()) -> Program:
     fw = Tracer(capabilities=capabilities)
     try:
         firmware.trace(fw, board)
-    except TraceError:
+    except (TraceError, ConfigError):
         raise
+    except (TypeError, AttributeError, ValueError, ArithmeticError) as exc:
+        # a callable that is not written against the tracer (os:getcwd, operator:add)
+        raise ConfigError("firmware", "a firmware written against the tracer's API "
+                                      "(emulator.firmware_api)",
+                          f"{firmware.name}: {type(exc).__name__}: {exc}") from None
     prog = fw.program()
     extra = sorted(set(prog.inputs) - set(INPUTS))
     if extra:

@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import json
+import zipfile
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -9,9 +10,13 @@ import numpy as np
 from emulator.formats.unit import FLAGS
 from emulator.program import Program
 
-__all__ = ["Trace", "OpCycles", "ARRAYS"]
+__all__ = ["Trace", "OpCycles", "ARRAYS", "TraceFileError"]
 
 ARRAYS = ("t", "ticks", "q", "qdot", "qd", "error", "counts", "codes", "volts", "cycles")
+
+
+class TraceFileError(ValueError):
+    """A file that is not a readable trace saved by ``smc68k run --out``."""
 
 
 @dataclass
@@ -153,8 +158,26 @@ class Trace:
 
     @classmethod
     def load(cls, path) -> "Trace":
-        with np.load(path, allow_pickle=False) as z:
-            arrays = {k: z[k] for k in z.files}
+        """The trace saved at ``path``; :class:`TraceFileError` (a ValueError) for a file
+        that is not one (missing, truncated, damaged, of another kind)."""
+        try:
+            z = np.load(path, allow_pickle=False)
+        except OSError as exc:
+            raise TraceFileError(f"{path}: {exc.strerror or exc}") from None
+        except (ValueError, EOFError, zipfile.BadZipFile):
+            raise TraceFileError(f"{path}: not a numpy archive (.npz) of a trace") from None
+        if not isinstance(z, np.lib.npyio.NpzFile):
+            raise TraceFileError(f"{path}: a single numpy array, not a trace archive (.npz)")
+        try:
+            with z:
+                arrays = {k: z[k] for k in z.files}
+            return cls._from_arrays(arrays)
+        except (zipfile.BadZipFile, EOFError, OSError, KeyError, ValueError, TypeError) as exc:
+            raise TraceFileError(f"{path}: a damaged or incomplete trace "
+                                 f"({type(exc).__name__}: {exc})") from None
+
+    @classmethod
+    def _from_arrays(cls, arrays) -> "Trace":
         meta = json.loads(str(arrays.pop("meta")))
         probes = {k: arrays[f"probe.{k}"] for k in meta.pop("probes", [])}
         program = Program.from_arrays(arrays) if "program.code" in arrays else None

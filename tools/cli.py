@@ -5,7 +5,7 @@ import sys
 
 from emulator.errors import ConfigError
 
-__all__ = ["main", "version", "PASSTHROUGH"]
+__all__ = ["main", "version", "PASSTHROUGH", "PIPE_CLOSED", "pipe_closed"]
 
 
 # commands with their own option parsers: (module, help)
@@ -61,6 +61,8 @@ def main(argv=None) -> int:
         except ConfigError as exc:        # one that the command's own parser let through
             sys.stderr.write(f"smc68k {argv[0]}: error: {for_the_command_line(exc)}\n")
             return 2
+        except BrokenPipeError:
+            return pipe_closed()
     parser = _parser()
     args = parser.parse_args(argv)
     if args.command is None:
@@ -73,6 +75,21 @@ def main(argv=None) -> int:
     except ConfigError as exc:
         sys.stderr.write(f"smc68k {args.command}: error: {for_the_command_line(exc)}\n")
         return 2
+    except BrokenPipeError:
+        return pipe_closed()
+
+
+#: The exit status when the reader of the output went away (128 + SIGPIPE, as a shell's).
+PIPE_CLOSED = 141
+
+
+def pipe_closed() -> int:
+    """The reader of stdout went away (``smc68k listing | head -1``): say nothing more and
+    send what is still buffered nowhere, so that the interpreter's exit does not fail."""
+    import os
+    devnull = os.open(os.devnull, os.O_WRONLY)
+    os.dup2(devnull, sys.stdout.fileno())
+    return PIPE_CLOSED
 
 
 if __name__ == "__main__":

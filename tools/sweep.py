@@ -187,6 +187,9 @@ def main(args) -> int:
     """``smc68k sweep``."""
     from tools.paths import readable_file
     readable_file(args.spec, "SPEC")
+    if args.scheduler:                  # a malformed address is told before any work
+        from tools.sweep_cluster import scheduler_address
+        scheduler_address(args.scheduler)
     study = load_spec(args.spec)
     try:
         result = run_sweep(study, args.out, scheduler=args.scheduler, workers=args.workers,

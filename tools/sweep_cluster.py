@@ -6,14 +6,16 @@ dashboard: the default sweep opens nothing beyond this machine.
 from __future__ import annotations
 
 import logging
+import re
 from contextlib import contextmanager
 
 import dask
 from distributed import Client, LocalCluster, WorkerPlugin
 
+from emulator.errors import ConfigError
 from tools.sweep_run import warm_up
 
-__all__ = ["client_for", "WarmUp", "LOCALHOST"]
+__all__ = ["client_for", "scheduler_address", "WarmUp", "LOCALHOST", "CONNECT_TIMEOUT_S"]
 
 LOCALHOST = "127.0.0.1"
 
@@ -30,13 +32,35 @@ class WarmUp(WorkerPlugin):
         warm_up(self.base, self.variants)
 
 
+#: Seconds to wait for an existing scheduler to answer.
+CONNECT_TIMEOUT_S = 10
+_ADDRESS = re.compile(r"^(?:tcp://)?(\[[0-9a-fA-F:]+\]|[A-Za-z0-9_.-]+):(\d+)$")
+
+
+def scheduler_address(text: str) -> str:
+    """``text`` as a scheduler address ``tcp://HOST:PORT``, or a ConfigError naming
+    ``--scheduler`` and the form."""
+    m = _ADDRESS.match(str(text).strip())
+    if not m or not 1 <= int(m.group(2)) <= 65535:
+        raise ConfigError("--scheduler", "an address tcp://HOST:PORT (PORT 1 to 65535)", text)
+    return f"tcp://{m.group(1)}:{m.group(2)}"
+
+
 @contextmanager
 def client_for(scheduler=None, workers: int = 2):
     """A Dask client: on the cluster at ``scheduler`` (an address such as
     ``tcp://10.0.0.5:8786``), else on a local cluster of ``workers`` processes, one thread
-    each (the loop holds the GIL), closed at the end."""
+    each (the loop holds the GIL), closed at the end.  A scheduler that does not answer
+    within :data:`CONNECT_TIMEOUT_S` is a ConfigError naming it."""
     if scheduler:
-        with Client(scheduler) as client:
+        address = scheduler_address(scheduler)
+        try:
+            client = Client(address, timeout=CONNECT_TIMEOUT_S)
+        except (OSError, TimeoutError) as exc:
+            raise ConfigError("--scheduler", f"a Dask scheduler answering within "
+                                             f"{CONNECT_TIMEOUT_S} s",
+                              f"{address}: {type(exc).__name__}: {exc}") from None
+        with client:
             yield client
         return
     # the workers' statistical profiler samples the task thread every 10 ms and takes the

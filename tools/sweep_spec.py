@@ -168,13 +168,22 @@ def _check_path_in(where, path):
         raise ConfigError(f"{where}: {exc.name}", exc.allowed, exc.got) from None
 
 
-def _grid(i: int, block: dict) -> list:
+def _grid_factors(i: int, block: dict) -> dict:
     where = f"grid[{i}]"
     factors = _flatten(block, where)
     require(bool(factors), where, "at least one factor (PATH = [values])")
     for path, values in factors.items():
         require(isinstance(values, list) and len(values) > 0, f"{where}: {path}",
                 "a non-empty list of values (a grid lists its values)", values)
+    return factors
+
+
+def _grid_size(i: int, block: dict) -> int:
+    return math.prod(len(v) for v in _grid_factors(i, block).values())
+
+
+def _grid(i: int, block: dict) -> list:
+    factors = _grid_factors(i, block)
     names = list(factors)
     return [dict(zip(names, combo)) for combo in product(*factors.values())]
 
@@ -255,6 +264,11 @@ def parse_spec(doc: dict) -> Study:
     for kind, make in (("grid", _grid), ("sample", _sample)):
         tables = doc.get(kind, [])
         require(isinstance(tables, list), kind, f"an array of tables ([[{kind}]])", tables)
+        if kind == "grid":      # a grid's size is known before it is listed: check it first
+            total = sum(_grid_size(i, t) for i, t in enumerate(tables))
+            require(total <= MAX_RUNS, "grid", f"at most {MAX_RUNS:,} runs over the grids "
+                                               f"(the product of each grid's value counts)",
+                    f"{total:,}")
         blocks += [(kind, make(i, t)) for i, t in enumerate(tables)]
     require(bool(blocks), "spec", "at least one [[grid]] or [[sample]] block")
     runs, keys, seen = [], [], set()
