@@ -350,7 +350,6 @@ class FixedFormat(NumberFormat):
         t[:len(entries), SINE] = entries
         t[0, P_INDEX], t[0, P_QUARTER], t[0, P_TF] = (self.sine.index_bits, int(self.sine.quarter),
                                                       self.sine.frac_bits)
-        mode = NATIVE if self.code == "native" else EXACT
         # the constants' words, which the assembler folds into immediates
         consts = np.nonzero(program.real_is_const)[0]
         const_word = dict(zip(consts.tolist(), self.encode_slots(
@@ -365,10 +364,10 @@ class FixedFormat(NumberFormat):
             fb, wb = (frac[b], words[b]) if real_b else (0, 16)
             fo, wo = (frac[d], words[d]) if spec.writes == O.REAL else (0, 32)
             fc, wc = (frac[c], words[c]) if spec.second == "c" else (0, 16)
-            # a result rounds and overflows as its value says; an integer result per F2I
-            m = d if spec.writes == O.REAL else (a if real_a else d)
-            r, v, sv = (rnd[m], ovf[m], sat[m]) if spec.writes == O.REAL or real_a else (
-                rnd[0], ovf[0], True)
+            # a result rounds and overflows as its value says (every runtime opcode writes a
+            # real or reads one; CMP and F2I have their own rules, the modes unused)
+            m = d if spec.writes == O.REAL else a
+            r, v, sv = rnd[m], ovf[m], sat[m]
             ca = const_word.get(int(a)) if real_a else None
             cb = const_word.get(int(b)) if real_b else None
             self.fill_row(t, k, (op, int(wa), int(fa), int(wb), int(fb), int(wo), int(fo),
