@@ -79,10 +79,9 @@ def test_a_callable_that_is_no_firmware_is_one_line_and_exit_2(capsys, spec):
 
 def test_a_closed_pipe_ends_the_output_quietly():
     cmd = [sys.executable, "-m", "tools.cli", "listing", "--asm", "--format", "json",
-           "--duration", "0.1"]
+           "--duration", "1"]
     p = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE)
-    p.stdout.read(10)                  # the reader takes a little and goes away
-    p.stdout.close()
+    p.stdout.close()                   # the reader goes away before the output is written
     err = p.stderr.read().decode()
     assert p.wait(timeout=600) == PIPE_CLOSED, err
     assert "Traceback" not in err and "BrokenPipe" not in err, err
