@@ -118,3 +118,20 @@ def test_a_huge_grid_is_refused_before_it_is_listed():
     with pytest.raises(ConfigError, match="grid"):
         parse_spec({"grid": [grid]})
     assert time.perf_counter() - t0 < 5
+
+
+def _commands():
+    from tools import commands
+    from tools.cli import PASSTHROUGH
+    return sorted(set(commands.COMMANDS) | set(PASSTHROUGH))
+
+
+@pytest.mark.parametrize("command", _commands())
+def test_the_help_text_shows_no_rst_literals(capsys, command):
+    try:
+        code = main([command, "--help"])
+    except SystemExit as exc:           # argparse's way out of --help
+        code = exc.code
+    assert code in (0, None)
+    out = capsys.readouterr().out
+    assert "``" not in out and f"smc68k {command}" in out

@@ -464,7 +464,9 @@ def main(argv=None) -> int:
     """Run the calibration; 0 on success, 2 on bad options or if the ISS is not installed."""
     from emulator.iss import toolchain
 
-    p = argparse.ArgumentParser(prog="smc68k calibrate", description=__doc__.splitlines()[0])
+    from tools.options import summary
+
+    p = argparse.ArgumentParser(prog="smc68k calibrate", description=summary(__doc__))
     p.add_argument("--samples", type=int, default=4000, help="random operand pairs per op")
     p.add_argument("--seed", type=int, default=1, help="seed of the operand sample")
     p.add_argument("--search", type=int, default=200_000,

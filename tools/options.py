@@ -23,7 +23,7 @@ from hostsim.arm_params import ArmParams
 from hostsim.config import DEFAULT_ARITH, Config, Scenario
 from hostsim.drive import DriveParams
 
-__all__ = ["OneLineParser", "integer_range", "add_arith_arg", "add_code_args", "add_payload_args", "add_scenario_args", "add_board_args",
+__all__ = ["OneLineParser", "integer_range", "summary", "add_arith_arg", "add_code_args", "add_payload_args", "add_scenario_args", "add_board_args",
            "add_firmware_args", "add_world_args", "world_from_args", "add_config_args", "add_delay_args", "delay_from_args", "refuse",
            "config_from_args",
            "join_negative_values", "option_name", "for_the_command_line", "FIRMWARE_RANGES"]
@@ -91,6 +91,12 @@ def integer_range(lo: int, hi: int):
                                              f"(got {text!r})")
         return n
     return parse
+
+
+def summary(doc: str) -> str:
+    """A module docstring's first line as a command's ``--help`` shows it: the
+    reStructuredText literals (````smc68k scale````) as plain text."""
+    return re.sub(r"``([^`]+)``", r"\1", doc.strip().splitlines()[0])
 
 
 def join_negative_values(argv):

@@ -29,7 +29,9 @@ def main(argv=None) -> int:
     from tools.options import add_config_args, config_from_args, for_the_command_line
     from tools.report import FORMATS, Report, Table
 
-    p = argparse.ArgumentParser(prog="smc68k rom", description=__doc__.splitlines()[0])
+    from tools.options import summary
+
+    p = argparse.ArgumentParser(prog="smc68k rom", description=summary(__doc__))
     add_config_args(p, arith_default="ffp")
     p.add_argument("--out", required=True, metavar="DIR", help="the folder to write the files to")
     p.add_argument("--compare", action="store_true",

@@ -99,7 +99,8 @@ def _print(doc, out) -> None:
 def main(argv=None) -> int:
     from hostsim.config import Config
     from hostsim.scaling import propose_scaling, report
-    p = argparse.ArgumentParser(prog="smc68k scale", description=__doc__.split("\n")[0])
+    from tools.options import summary
+    p = argparse.ArgumentParser(prog="smc68k scale", description=summary(__doc__))
     add_fixed_args(p)
     p.add_argument("--scenario", type=_scenario, action="append", default=[],
                    help="one more float64 run to log, FIELD=VALUE of a Scenario "

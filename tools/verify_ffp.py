@@ -362,10 +362,10 @@ def _routines(text):
 
 
 def main(argv=None) -> int:
-    from tools.options import OneLineParser, integer_range, join_negative_values
+    from tools.options import OneLineParser, integer_range, join_negative_values, summary
     from tools.progress import progress_bar
 
-    p = OneLineParser(prog="smc68k verify-ffp", description=__doc__.split("\n")[0])
+    p = OneLineParser(prog="smc68k verify-ffp", description=summary(__doc__))
     p.add_argument("--samples", type=integer_range(1, MAX_SAMPLES), default=2000,
                    help=f"typical operands per routine (1 to {MAX_SAMPLES:,}; default %(default)s)")
     p.add_argument("--seed", type=int, default=1)

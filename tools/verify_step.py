@@ -461,7 +461,9 @@ def main(argv=None) -> int:
     from emulator.errors import ConfigError, integer_within
     from tools.options import add_config_args
 
-    p = argparse.ArgumentParser(prog="smc68k verify-step", description=__doc__.splitlines()[0])
+    from tools.options import summary
+
+    p = argparse.ArgumentParser(prog="smc68k verify-step", description=summary(__doc__))
     add_config_args(p, duration=False)
     p.add_argument("--samples", type=int, default=50, help="steps of the closed loop to check (default %(default)s; "
                         "the paper's 4 s at 15 ms are 267)")
