@@ -55,12 +55,15 @@ def _clocks(path: str, mtime: float) -> dict:
 
 
 def clocks_of(instr, c=None) -> int:
-    """Clocks of one entry of a statement (:mod:`.code`): its form, per bit, times."""
+    """Clocks of one entry of a statement (:mod:`.code`, :mod:`.native`): its form, per bit
+    of a register-count shift, times (a rate's entry: its units; a form whose clocks are a
+    rule of the operands, :data:`.forms.DATA_FORMS`: none, the kernel adds them)."""
     _, form, count, _, times = instr
-    if form is None:
+    if form is None or form in forms.DATA_FORMS:
         return 0
     c = clocks() if c is None else c
-    per = c.get(form.replace(" dn", " per bit"), 0) if form.startswith("shift.") else 0
+    per = c[form.replace(" dn", " per bit")] if form.startswith("shift.") and form.endswith(
+        " dn") else 0
     return times * (c[form] + per * count)
 
 

@@ -14,24 +14,43 @@ two ``DIVU.W``), which the format's exact operations rely on.
 """
 from numba import njit
 
-__all__ = ["muls_w", "mulu_w", "mulu_l64", "divs_w", "divu_w", "divu_l_w",
+__all__ = ["sext", "lsl_long", "shift_long", "muls_w", "mulu_w", "mulu_l64", "divs_w", "divu_w", "divu_l_w",
            "shift_count", "asl", "asr", "lsr"]
 
 M16 = 0xFFFF
 M32 = 0xFFFFFFFF
 
 
-@njit(cache=True)
-def _sext(x, bits):
-    """The signed value of the low ``bits`` bits of ``x``."""
+@njit(cache=True, inline="always")
+def sext(x, bits):
+    """The signed value of the low ``bits`` bits of ``x`` (``EXT``; what ``MOVE.W`` of a
+    register leaves in a word variable)."""
     x &= (1 << bits) - 1
     return x - (1 << bits) if x >> (bits - 1) else x
+
+
+@njit(cache=True, inline="always")
+def lsl_long(x, k):
+    """LSL.L of the signed long ``x`` by ``k`` (0 from 32 on: the code's ``MOVEQ #0``), as
+    the signed long it leaves."""
+    if k >= 32:
+        return 0
+    return sext(x << k, 32)
+
+
+@njit(cache=True, inline="always")
+def shift_long(x, k):
+    """The signed long ``x`` shifted left by ``k`` > 0 (LSL.L, wrapped) or arithmetically
+    right by ``-k`` (ASR.L: floor, at most 31 bits)."""
+    if k > 0:
+        return lsl_long(x, k)
+    return x >> min(-k, 31)
 
 
 @njit(cache=True)
 def muls_w(a, b):
     """MULS.W: signed 16 x 16 -> signed 32-bit product (PRM 4-139; never overflows)."""
-    return _sext(a, 16) * _sext(b, 16)
+    return sext(a, 16) * sext(b, 16)
 
 
 @njit(cache=True)
@@ -69,8 +88,8 @@ def divs_w(dividend, divisor):
     Otherwise the destination is remainder:quotient (high:low words), returned
     as its signed 32-bit value.  A zero divisor traps (vector 5): raised here.
     """
-    dividend = _sext(dividend, 32)
-    divisor = _sext(divisor, 16)
+    dividend = sext(dividend, 32)
+    divisor = sext(divisor, 16)
     if divisor == 0:
         raise ZeroDivisionError("DIVS.W: zero divide trap (vector 5)")
     q = abs(dividend) // abs(divisor)
@@ -78,8 +97,8 @@ def divs_w(dividend, divisor):
         q = -q
     r = dividend - q * divisor
     if q < -32768 or q > 32767:
-        return _sext(dividend, 16), _sext(dividend >> 16, 16), 1, dividend
-    return q, r, 0, _sext(((r & M16) << 16) | (q & M16), 32)
+        return sext(dividend, 16), sext(dividend >> 16, 16), 1, dividend
+    return q, r, 0, sext(((r & M16) << 16) | (q & M16), 32)
 
 
 @njit(cache=True)
@@ -136,7 +155,7 @@ def asr(value, count, size):
     the result is returned as the unsigned ``size``-bit pattern.
     """
     mask = (1 << size) - 1
-    s = _sext(value, size)
+    s = sext(value, size)
     if count == 0:
         return s & mask, 0, 0
     if count >= size:

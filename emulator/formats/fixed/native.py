@@ -59,19 +59,24 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
+
 from emulator import ops as O
 from emulator.errors import ConfigError
 
-from . import forms
-from .costs import clocks
+from emulator.formats.clocks68k import changes16, ones16
+
+from .costs import clocks, clocks_of
+from .m68k import shift_long
 from .specialize import EVEN, FLOOR, NEAREST, ZERO
 
-__all__ = ["entry_clocks", "worst_clocks", "shifted_word", "KINDS", "PARAMS", "N_PARAMS", "N_COND", "N_PATHS", "CONDITIONS", "SIN_K",
-           "ALWAYS", "shape", "text", "interval_of", "bit_changes"]
+__all__ = ["path_clocks", "worst_clocks", "shifted_word", "KINDS", "PARAMS", "N_PARAMS", "N_COND", "N_PATHS", "CONDITIONS", "SIN_K",
+           "ALWAYS", "shape", "text", "interval_of"]
 
 #: Condition bits a statement may branch on; its clocks are tabulated per combination.
 N_COND = 6
 N_PATHS = 1 << N_COND
+_COMBOS = np.arange(N_PATHS)
 ALWAYS = (0, 0)
 
 #: 2^17 / (2 pi): MULS.W of an angle's word by this, shifted, is the binary angle (2^16 a turn).
@@ -83,12 +88,11 @@ KINDS = ("sum-word", "sum-long", "sum", "cmp", "negabs", "i2f", "f2i", "mul16", 
 (K_SUMW, K_SUML, K_SUM, K_CMP, K_NEGABS, K_I2F, K_F2I, K_MUL16, K_MULM, K_DIV,
  K_SINCOS) = range(1, len(KINDS) + 1)
 
-#: Parameters of a statement (columns of the prepared table), the same for every kind
-#: ("swap": the operands exchanged, or for a quotient the long division).
+#: Parameters of a statement (columns of the prepared table), the same for every kind.
 PARAMS = ("kind", "op", "wa", "wb", "wo", "ka", "kb", "s", "rnd", "sat", "vcheck", "check",
-          "swap", "k", "jb", "s2", "const")
+          "swap", "k", "jb", "s2", "const", "long")
 (P_KIND, P_OP, P_WA, P_WB, P_WO, P_KA, P_KB, P_S, P_RND, P_SAT, P_V, P_CHECK, P_SWAP, P_K,
- P_JB, P_S2, P_CONST) = range(len(PARAMS))
+ P_JB, P_S2, P_CONST, P_LONG) = range(len(PARAMS))
 N_PARAMS = len(PARAMS)
 
 # condition bits, by kind
@@ -126,30 +130,22 @@ def _when(instrs, mask, value):
     return [(t, f, n, (m | mask, v | value), x) for t, f, n, (m, v), x in instrs]
 
 
-def entry_clocks(entry, c) -> int:
-    """Clocks of one instruction of a statement (``c``: the measured clocks of the forms and
-    rates, :func:`.costs.clocks`), its data-dependent part left out."""
-    _, form, count, _, times = entry
-    if form is None or form in forms.DATA_FORMS:
-        return 0
-    if form in forms.RATES:                      # a constant's share of a rate (MULS #K)
-        return c[form] * count
-    per = c[form.replace(" dn", " per bit")] if form.startswith("shift.") and " dn" in form else 0
-    return times * (c[form] + per * count)
+def path_clocks(instrs, value_of) -> np.ndarray:
+    """``value_of(instruction)`` summed over the instructions on each path (int64, one per
+    combination of the condition bits)."""
+    out = np.zeros(N_PATHS, np.int64)
+    for entry in instrs:
+        v = value_of(entry)
+        if v:
+            mask, want = entry[3]
+            out[(_COMBOS & mask) == want] += v
+    return out
 
 
 def worst_clocks(instrs) -> int:
     """The clocks of the slowest path of ``instrs`` (the data-dependent parts left out)."""
     c = clocks()
-    total = [0] * N_PATHS
-    for e in instrs:
-        v = entry_clocks(e, c)
-        if v:
-            mask, want = e[3]
-            for p in range(N_PATHS):
-                if p & mask == want:
-                    total[p] += v
-    return max(total)
+    return int(path_clocks(instrs, lambda e: clocks_of(e, c)).max())
 
 
 def _i(text, form, count=0, times=1):
@@ -169,13 +165,6 @@ def _scc(text, cond, true_when_set):
     """``Scc Dn`` (6 clocks when true, 4 when false) on condition bit ``cond``."""
     t, f = (_on, _off) if true_when_set else (_off, _on)
     return t(cond, [_i(text, "scc true")]) + f(cond, [_i("", "scc false")])
-
-
-def bit_changes(x):
-    """Bit changes of a 16-bit word with a 0 appended below bit 0 (MULS.W's data-dependent
-    count: 38 + 2n clocks)."""
-    x &= 0xFFFF
-    return bin((x ^ (x << 1)) & 0xFFFF).count("1")
 
 
 def interval_of(w):
@@ -351,13 +340,12 @@ def _high_word(s, needs):
     n = 16 - s
     out = [_i("move.l d0,d1", "move.l dn,dn")] if needs else []
     out += _count_shift("asl", n, "d0")
-    if needs:
-        out += (_branch("bvc.s 1f", C_SAT, False)
-                + _on(C_SAT, [_i("tst.l d1", "tst.l dn")] + _saturate(16, C_HI)
-                      + [_i("bra.s 9f", "bra")]) + [_i("1:", None)])
-    if needs:
-        return out + _off(C_SAT, [_i("swap d0", "swap")]) + [_i("9:", None)]
-    return out + [_i("swap d0", "swap")]
+    if not needs:
+        return out + [_i("swap d0", "swap")]
+    return (out + _branch("bvc.s 1f", C_SAT, False)
+            + _on(C_SAT, [_i("tst.l d1", "tst.l dn")] + _saturate(16, C_HI)
+                  + [_i("bra.s 9f", "bra")])
+            + [_i("1:", None)] + _off(C_SAT, [_i("swap d0", "swap")]) + [_i("9:", None)])
 
 
 # -- operations ----------------------------------------------------------------------------------
@@ -369,11 +357,9 @@ def _align(fa, wa, fb, wb):
 
 
 def shifted_word(x, k):
-    """A word ``x`` aligned by ``k`` as the code does it (left wraps the long, right floors)."""
-    if k > 0:
-        v = (x << k) & 0xFFFFFFFF if k < 32 else 0
-        return v - (1 << 32) if v >> 31 else v
-    return x >> min(-k, 31)
+    """A constant word ``x`` aligned by ``k`` as the code would (left wraps the long, right
+    floors): the assembler's immediate."""
+    return int(shift_long(x, k))
 
 
 def _imm_long(x, reg):
@@ -509,7 +495,7 @@ def _mul16(fa, fb, wo, fo, rnd, sat, ca, cb):
     if cb is not None:
         p[P_CONST] = 1
         out += [_i(f"muls.w #{cb & 0xFFFF:#x},d0", "muls.w #,dn"),
-                _i("", "muls.w per bit change", bit_changes(cb))]
+                _i("", "muls.w per bit change", times=changes16(cb))]
         lo, hi = sorted((cb * -(1 << 15), cb * ((1 << 15) - 1)))
     else:
         out += [_i("muls.w in_b+2,d0", "muls.w abs,dn")]
@@ -582,7 +568,7 @@ def _mulmag(wa, fa, wb, fb, wo, fo, rnd, sat, ca, cb):
         if cy is None:
             return [_i(f"mulu.w {src_reg},{dst}", "mulu.w dn,dn")]
         return [_i(f"mulu.w {imm},{dst}", "mulu.w #,dn"),
-                _i("", "mulu.w per one", bin(part).count("1"))]
+                _i("", "mulu.w per one", times=ones16(part))]
 
     if wy == 16:                         # |x| . |y| / 2^16, exactly (floor)
         k = 16
@@ -620,7 +606,7 @@ def _div(wa, fa, wb, fb, wo, fo, rnd, sat):
     jb = 16 if wb == 32 else 0           # a long divisor by its high word
     k = max(min(fo - fa + fb - jb, 31), -31)
     short = wa == 16 and wo == 16
-    p[P_JB], p[P_K], p[P_SWAP] = jb, k, int(not short)
+    p[P_JB], p[P_K], p[P_LONG] = jb, k, int(not short)
     nearest = rnd in (NEAREST, EVEN)     # a quotient's ties-to-even rounds as nearest
     out = _load("in_a", wa, "d0") + _mask("d0", "d4") + _load("in_b", wb, "d1") + _mask("d1", "d5")
     out += [_i("eor.l d5,d4", "eor.l dn,dn")]
@@ -723,7 +709,7 @@ def _sincos(wa, fa, wo, fo, wc, fc, rnd, sat, index_bits):
     out = [_i("lea fix_sine_tab,a0", "lea abs,an"),
            _i("move.w in_a,d0" if wa == 32 else "move.w in_a+2,d0", "move.w abs,dn"),
            _i(f"muls.w #{SIN_K},d0", "muls.w #,dn"),
-           _i("", "muls.w per bit change", bit_changes(SIN_K))]
+           _i("", "muls.w per bit change", times=changes16(SIN_K))]
     out += _shift("d0", 15 - fx) + [_i("swap d0", "swap"), _i("move.w d0,d7", "move.w dn,dn")]
     parts = []
     for var, w, f, odd, neg, rnd_cond, s_col in (("in_r", wo, fo, C_ODD_S, C_NEG_S, C_RND_S, P_S),

@@ -20,27 +20,16 @@ import numpy as np
 from emulator.formats.clocks68k import DIVU_MAX
 
 from . import forms
-from .costs import clocks
-from .native import N_PATHS, entry_clocks
+from .costs import clocks, clocks_of
+from .native import N_PATHS, path_clocks
 
 __all__ = ["PER_ONE", "PER_CHANGE", "MAX_ONES", "MAX_CHANGES", "N_DIVU", "ROW", "row", "bus_row",
            "wcet"]
 
 PER_ONE, PER_CHANGE, MAX_ONES, MAX_CHANGES, N_DIVU = range(N_PATHS, N_PATHS + 5)
 ROW = N_DIVU + 1
-_COMBOS = np.arange(N_PATHS)
 # the multiplies whose source is data (a constant source's bits are in the paths)
 _MUL_DATA = {"mulu.w dn,dn": MAX_ONES, "muls.w dn,dn": MAX_CHANGES, "muls.w abs,dn": MAX_CHANGES}
-
-
-def _paths(instrs, value_of) -> np.ndarray:
-    out = np.zeros(N_PATHS, np.int64)
-    for entry in instrs:
-        v = value_of(entry)
-        if v:
-            mask, want = entry[3]
-            out[(_COMBOS & mask) == want] += v
-    return out
 
 
 def row(instrs) -> np.ndarray:
@@ -52,7 +41,7 @@ def row(instrs) -> np.ndarray:
 def _row(instrs: tuple, c: tuple) -> np.ndarray:
     c = dict(c)
     out = np.zeros(ROW, np.int64)
-    out[:N_PATHS] = _paths(instrs, lambda e: entry_clocks(e, c))
+    out[:N_PATHS] = path_clocks(instrs, lambda e: clocks_of(e, c))
     out[PER_ONE], out[PER_CHANGE] = c["mulu.w per one"], c["muls.w per bit change"]
     for _, form, _, _, times in instrs:
         if form in _MUL_DATA:
@@ -68,8 +57,8 @@ def bus_row(instrs) -> np.ndarray:
     from emulator.costs import bus_counts
     bus = bus_counts.load()["fixed_forms"]
     out = np.zeros(ROW, np.int64)
-    out[:N_PATHS] = _paths(tuple(instrs), lambda e: e[4] * bus[e[1]] if e[1] in forms.FORMS
-                           else 0)
+    out[:N_PATHS] = path_clocks(instrs, lambda e: e[4] * bus[e[1]] if e[1] in forms.FORMS
+                                else 0)
     return out
 
 

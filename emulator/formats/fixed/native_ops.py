@@ -18,9 +18,10 @@ from emulator import ops as O
 from emulator.formats.clocks68k import changes16, divu, ones16
 
 from . import native as N
+from .m68k import lsl_long, sext, shift_long
 from .specialize import EVEN, NEAREST, ZERO
 
-__all__ = ["s16", "s32", "native_op", "tail", "sin_read"]
+__all__ = ["native_op", "tail", "sin_read"]
 
 M16 = 0xFFFF
 M32 = 0xFFFFFFFF
@@ -36,20 +37,6 @@ SIN_K = N.SIN_K
 
 
 @njit(cache=True, inline="always")
-def s32(v):
-    """The signed value of the low 32 bits of ``v``."""
-    v &= M32
-    return v - (1 << 32) if v >> 31 else v
-
-
-@njit(cache=True, inline="always")
-def s16(v):
-    """The signed value of the low 16 bits of ``v`` (what ``MOVE.W`` stores)."""
-    v &= M16
-    return v - (1 << 16) if v >> 15 else v
-
-
-@njit(cache=True, inline="always")
 def fits(x, k):
     """``x`` is a signed ``k``-bit value (``k`` >= 1)."""
     return -(1 << (k - 1)) <= x <= (1 << (k - 1)) - 1
@@ -61,22 +48,6 @@ def extreme(w, positive):
 
 
 @njit(cache=True, inline="always")
-def lsl32(x, k):
-    """LSL.L (SWAP/CLR.W from 16, MOVEQ #0 from 32): the long ``x`` << ``k``, wrapped."""
-    if k >= 32:
-        return 0
-    return s32(x << k)
-
-
-@njit(cache=True, inline="always")
-def shift32(x, k):
-    """Left by ``k`` > 0, arithmetically right (floor, at most 31) by ``-k``."""
-    if k > 0:
-        return lsl32(x, k)
-    return x >> min(-k, 31)
-
-
-@njit(cache=True, inline="always")
 def round_signed(x, s, rnd):
     """``(x', negative?, wrapped?)``: the rounding code before ``ASR`` by ``s`` >= 1."""
     if rnd == NEAREST:
@@ -85,12 +56,12 @@ def round_signed(x, s, rnd):
         if x >= 0:
             return x, False, False
         y = x + (1 << s) - 1
-        return s32(y), True, False
+        return sext(y, 32), True, False
     elif rnd == EVEN:
         y = x + (((x & M32) >> s) & 1) + (1 << (s - 1)) - 1
     else:
         return x, False, False
-    return s32(y), False, y > INT32_MAX
+    return sext(y, 32), False, y > INT32_MAX
 
 
 @njit(cache=True, inline="always")
@@ -119,10 +90,10 @@ def tail(x, s, wo, rnd, check):
                 return extreme(wo, x >= 0), cond, True
         if n > 0 and not fits(x, 32 - n if n < 32 else 1):
             over = True
-        x = lsl32(x, n)
+        x = lsl_long(x, n)
         if not fits(x, wo):
             over = True
-    return (s16(x) if wo == 16 else x), cond, over
+    return sext(x, wo), cond, over
 
 
 @njit(cache=True, inline="always")
@@ -133,14 +104,14 @@ def _sum(kind, op, a, b, wo, ka, kb, s, rnd, sat, vcheck, check):
             return t, 0, False
         if sat:
             return extreme(wo, t > 0), B_V | (B_HI if t > 0 else 0), True
-        return (s16(t) if wo == 16 else s32(t)), 0, True
-    xa, xb = shift32(a, ka), shift32(b, kb)
+        return sext(t, wo), 0, True
+    xa, xb = shift_long(a, ka), shift_long(b, kb)
     over = (ka > 0 and xa != a << ka) or (kb > 0 and xb != b << kb)
     t = xa + xb if op == O.ADD else xa - xb
     if not fits(t, 32):
         if vcheck:
             return extreme(wo, t > 0), B_V | (B_HI if t > 0 else 0), True
-        t = s32(t)
+        t = sext(t, 32)
         over = True
     w, cond, o = tail(t, s, wo, rnd, check)
     return w, cond, over or o
@@ -163,7 +134,7 @@ def _negabs(op, a, wo, s, rnd, vcheck, check):
             cond |= B_V
             t = INT32_MAX
         else:
-            t = s32(t)
+            t = sext(t, 32)
     w, c, o = tail(t, s, wo, rnd, check)
     return w, cond | c, over or o
 
@@ -193,8 +164,8 @@ def _mag_tail(m, s, wo, rnd, check):
 
 @njit(cache=True, inline="always")
 def _signed(m, mask, wo):
-    r = ((m ^ mask) - mask) & M32
-    return s16(r) if wo == 16 else s32(r)
+    """The magnitude ``m`` with the sign mask applied (EOR, SUB), as the word stores it."""
+    return sext((m ^ mask) - mask, wo)
 
 
 @njit(cache=True, inline="always")
@@ -287,12 +258,12 @@ def sin_read(p, table, sine_col, ub):
     v = table[i, sine_col]
     changes = 0
     if ub:
-        diff = s16(table[i + 1, sine_col] - v)
-        v = s16(v + ((diff * u) >> ub))
+        diff = sext(table[i + 1, sine_col] - v, 16)
+        v = sext(v + ((diff * u) >> ub), 16)
         changes = changes16(u)
     neg = p & 0x8000 != 0
     if neg:
-        v = s16(-v)
+        v = sext(-v, 16)
     return v, odd, neg, changes
 
 
@@ -312,8 +283,8 @@ def _read_rounded(q, table, sine_col, ub, s, w, rnd, j):
 
 @njit(cache=True, inline="always")
 def _sincos(table, a, wa, ka, s, s2, wo, wc, rnd, sine_col, ub):
-    xw = s16(a >> 16) if wa == 32 else a
-    p = (shift32(xw * SIN_K, ka) >> 16) & M16
+    xw = sext(a >> 16, 16) if wa == 32 else a
+    p = (shift_long(xw * SIN_K, ka) >> 16) & M16
     sin, c1, o1, ch1 = _read_rounded(p, table, sine_col, ub, s, wo, rnd, 0)
     cos, c2, o2, ch2 = _read_rounded((p + 0x4000) & M16, table, sine_col, ub, s2, wc, rnd, 1)
     return sin, cos, c1 | c2, o1 or o2, ch1 + ch2
@@ -344,7 +315,7 @@ def native_op(table, k, base, x, y, n, sine_col, ub):
                                 table[k, base + N.P_KB], s, rnd, table[k, base + N.P_SAT],
                                 vcheck, check)
     elif kind == K_CMP:
-        xa, xb = shift32(x, table[k, base + N.P_KA]), shift32(y, table[k, base + N.P_KB])
+        xa, xb = shift_long(x, table[k, base + N.P_KA]), shift_long(y, table[k, base + N.P_KB])
         if xa < xb:
             integer, cond = -1, 1 << N.C_LT
         elif xa > xb:
@@ -367,7 +338,7 @@ def native_op(table, k, base, x, y, n, sine_col, ub):
     elif kind == K_DIV:
         word, cond, over, zero, clocks = _div(x, y, wo, rnd, table[k, base + N.P_SAT], vcheck,
                                               check, table[k, base + N.P_K],
-                                              table[k, base + N.P_JB], table[k, base + N.P_SWAP])
+                                              table[k, base + N.P_JB], table[k, base + N.P_LONG])
     elif kind == K_SINCOS:
         word, second, cond, over, changes = _sincos(
             table, x, table[k, base + N.P_WA], table[k, base + N.P_KA], s,
