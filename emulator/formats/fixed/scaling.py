@@ -163,7 +163,13 @@ CONST_REL_16 = 2.0 ** -12
 
 
 def _frac(m, w, margin):
+    """The fraction length that holds magnitudes up to ``m`` in ``w`` bits with ``margin``."""
     return w - 1 - integer_bits(m) - margin
+
+
+def _word_frac(m, w, margin):
+    """:func:`_frac` within the fraction lengths a ``w``-bit word admits (specialize item 5)."""
+    return min(max(_frac(m, w, margin), FRAC_MIN_WORDS * w), FRAC_MAX_WORDS * w)
 
 
 def _counts(program, max_abs, margin_bits) -> dict:
@@ -193,7 +199,7 @@ def _word_lengths(program, max_abs, margin_bits) -> tuple:
         if s in counts:
             words.append(32), why.append(counts[s])
         elif program.real_is_const[s] and m > 0:
-            f = min(max(_frac(m, 16, 0), 16 * FRAC_MIN_WORDS), 16 * FRAC_MAX_WORDS)
+            f = _word_frac(m, 16, 0)
             err = abs(round(m * 2.0 ** f) * 2.0 ** -f - m) / m
             if err > CONST_REL_16:
                 words.append(32), why.append(f"a constant 16 bits hold to {err:.1e} of its value")
@@ -246,8 +252,7 @@ def propose(program, max_abs, word_bits=None, margin_bits: int = 2, rounding=Non
     frac = []
     for s in range(n):
         w = words[s]
-        f = _frac(max_abs[s], w, 0 if program.real_is_const[s] else margin_bits)
-        f = min(max(f, FRAC_MIN_WORDS * w), FRAC_MAX_WORDS * w)
+        f = _word_frac(max_abs[s], w, 0 if program.real_is_const[s] else margin_bits)
         frac.append(min(f, w - 2) if s in trig else f)
     best = {}
     for s, g in enumerate(groups):
