@@ -34,7 +34,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from emulator import ops
+from emulator import formats, ops
 from emulator.costs import bus_counts, inline, profiles
 from emulator.errors import ConfigError
 
@@ -195,12 +195,19 @@ def _frame_bus_cycles(program, wait_states: int) -> np.ndarray:
     return wait_states * profiles.frame_cycles(program, code, bus_counts.frame_bus(code))
 
 
+def _in_words(names) -> str:
+    """``a, b and c`` (at least one name)."""
+    return names[0] if len(names) == 1 else f"{', '.join(names[:-1])} and {names[-1]}"
+
+
 def _check_priced(unit, wait_states: int) -> None:
-    """ConfigError unless ``unit``'s runtime has a bus-cycle model."""
-    if getattr(unit, "with_wait_states", None) is None:
+    """ConfigError unless ``unit`` has a bus-cycle model (``prices_wait_states``), naming
+    the registered formats that have one."""
+    if not unit.prices_wait_states:
+        priced = [n for n in formats.names() if formats.get(n).prices_wait_states]
         raise ConfigError("wait_states", f"0 with --arith {unit.name} (its unit has no "
-                                         "bus-cycle model, with_wait_states; ffp, ieee32 and "
-                                         "fixed have one)", wait_states)
+                                         f"bus-cycle model, with_wait_states; "
+                                         f"{_in_words(priced)} have one)", wait_states)
 
 
 def op_wcet(unit, program, wait_states: int = 0) -> np.ndarray:

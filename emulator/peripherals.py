@@ -11,11 +11,13 @@ from dataclasses import dataclass
 
 import numpy as np
 from numba import njit
+from numba.extending import register_jitable
 
 __all__ = ["BoardConfig", "CLOCK_HZ_RANGE", "PERIOD_S_RANGE", "MIN_COUNTS_PER_TURN", "GEAR_RANGE",
            "DAC_VOLTS_RANGE", "DAC_BITS", "ENCODER_BITS", "DAC_OFFSET_SHARE", "DAC_GAIN_ERROR_RANGE",
-           "encoder_port", "wrap_diff", "encoder16", "diff16", "dac_volts", "dac12_volts",
-           "dac12_code", "next_tick"]
+           "MAX_WAIT_STATES", "MAX_LOGGED", "PERIOD_TOLERANCE", "encoder_port", "wrap_diff",
+           "encoder_count", "count_difference", "dac_volts", "ideal_dac_volts", "nearest_dac_code",
+           "next_tick", "periods_to_reach"]
 
 from emulator.errors import integer_within, require, within
 
@@ -49,8 +51,13 @@ DAC_OFFSET_SHARE = 0.1
 DAC_GAIN_ERROR_RANGE = (-0.1, 0.1)
 
 
-MAX_WAIT_STATES = 15     # as emulator.iss.target.Board
+# Bus wait states: a DTACK* delay of more than 15 clocks is no memory a board would use
+# (the ISS's board, emulator.iss.target.Board, takes the same bound).
+MAX_WAIT_STATES = 15
 MAX_LOGGED = 64          # values logged per sample
+# A time within this fraction of a period below a whole number of periods is at that
+# number: t / T of a time written as k * T may round to just under k.
+PERIOD_TOLERANCE = 1e-9
 
 
 @dataclass(frozen=True)
@@ -153,14 +160,15 @@ def wrap_diff(new, old, bits):
 
 
 @njit(cache=True)
-def encoder16(theta, theta_home, counts_per_rad):
-    """The paper's 16-bit port (:func:`encoder_port` with 16 bits)."""
+def encoder_count(theta, theta_home, counts_per_rad):
+    """The reading of the paper's port, 16 bits wide (:func:`encoder_port` for any width)."""
     return encoder_port(theta, theta_home, counts_per_rad, 16)
 
 
 @njit(cache=True)
-def diff16(new, old):
-    """:func:`wrap_diff` of the paper's 16-bit port."""
+def count_difference(new, old):
+    """The wrap-safe difference of two readings of the paper's 16-bit port
+    (:func:`wrap_diff` for any width)."""
     return wrap_diff(new, old, 16)
 
 
@@ -175,13 +183,13 @@ def dac_volts(code, mid, volts_full, offset_lsb, gain_error):
 
 
 @njit(cache=True)
-def dac12_volts(code, mid, volts_full):
+def ideal_dac_volts(code, mid, volts_full):
     """Output voltage of an ideal offset-binary D/A for ``code`` (code ``mid`` = 0 V)."""
     return dac_volts(code, mid, volts_full, 0.0, 0.0)
 
 
 @njit(cache=True)
-def dac12_code(volts, mid, code_max, volts_full):
+def nearest_dac_code(volts, mid, code_max, volts_full):
     """Nearest code for ``volts``, saturated to [0, code_max] (host-side reference quantizer)."""
     c = math.floor(volts * (mid / volts_full) + mid + 0.5)
     if c < 0:
@@ -197,3 +205,16 @@ def next_tick(cycles, budget_cycles):
     if cycles <= budget_cycles:
         return np.int64(1)
     return np.int64((cycles + budget_cycles - 1) // budget_cycles)
+
+
+@register_jitable
+def periods_to_reach(t, period):
+    """The fewest whole periods that reach time ``t``: ``ceil(t / period)``, a ``t`` within
+    :data:`PERIOD_TOLERANCE` of a period below a multiple taken as that multiple.
+
+    The timer tick at which a time lands (the first at or after it), the ticks of a run of
+    ``t`` seconds, and the RK4 steps of at most ``period`` over an interval ``t`` long.
+    Plain Python on the host (an integer of any size), compiled into the kernels that
+    call it.
+    """
+    return math.ceil(t / period - PERIOD_TOLERANCE)

@@ -4,7 +4,7 @@ The firmware is written once in plain arithmetic over :class:`Real` and
 :class:`Int` values handed to it by a :class:`Tracer`.  Running it once records
 every operation (opcode, operands, result slot, firmware block, source line) in
 a :class:`Program`; the executor, the static worst case, the listing and the
-range logging all read that one list (ARCHITECTURE.md, "One representation").
+range logging all read that one list (docs/ARCHITECTURE.md, "The program").
 
 Reals live in the slots of the active number format, integers in 32-bit
 integer slots.  Python control flow on a traced value is refused: a data
@@ -484,8 +484,9 @@ class Tracer:
         integer_within("bits", bits, *ENCODER_BITS)
         return self.emit_int(O.IDIFF, self.int_(new).slot, self.int_(old).slot, int(bits))
 
-    def diff16(self, new, old) -> Int:
-        """:meth:`diff` of 16-bit counts (the paper's encoder ports)."""
+    def count_difference(self, new, old) -> Int:
+        """The wrap-safe difference of two readings of the paper's 16-bit encoder port
+        (:meth:`diff` for any width)."""
         return self.diff(new, old, 16)
 
     def clamp(self, n, lo: int, hi: int) -> Int:

@@ -15,8 +15,10 @@ import numpy as np
 from numba import njit
 
 from emulator import ops as O
+from emulator.costs.profiles import C_FRAME
 from emulator.costs.statements import inline_path
 from emulator.peripherals import wrap_diff
+from emulator.program import C_A, C_B, C_C, C_DST, C_OP
 
 __all__ = ["execute", "execute_ops"]
 
@@ -99,8 +101,8 @@ def execute_ops(table, code, k0, k1, rw, iv, inline_cost, acc):
 def _execute(table, code, k0, k1, rw, iv, inline_cost, acc):
     total = 0
     for k in range(k0, k1):
-        op = code[k, 0]
-        d, a, b, c = code[k, 1], code[k, 2], code[k, 3], code[k, 4]
+        op = code[k, C_OP]
+        d, a, b, c = code[k, C_DST], code[k, C_A], code[k, C_B], code[k, C_C]
         if _RUNTIME >> op & 1:
             x = rw[a] if _READS_X >> op & 1 else ZERO  # noqa: F821
             y = rw[b] if _READS_Y >> op & 1 else ZERO  # noqa: F821
@@ -131,8 +133,8 @@ def _execute(table, code, k0, k1, rw, iv, inline_cost, acc):
                 path = inline_path(op, iv[a], iv[b], iv[c])
                 iv[d] = _integer_op(op, iv[a], iv[b], iv[c])
             cy = inline_cost[op, path]          # the branch path this operation takes
-        if code.shape[1] > 7:                   # a code profile's procedure entry / exit clocks
-            cy += code[k, 7]
+        if code.shape[1] > C_FRAME:             # a code profile's procedure entry / exit clocks
+            cy += code[k, C_FRAME]
         if LOG_RANGES:  # noqa: F821  (bound per copy)
             if _WRITES_INT >> op & 1:
                 _log_int(acc, d, iv[d])

@@ -13,7 +13,8 @@ def phi_transpose_s(phi, s):
 def switching(fw, varphi, beta_hat, delta, law="smooth"):
     """ψ_i = β̂_i φ_i / (|φ_i| + δ_i) (Eq. 36) or β̂_i sgn φ_i (Eq. 16).
 
-    The sign is the standard-Φ convention of PAPER-NOTES: u = −Φψ − Kd s.
+    Φ is the standard regressor, Φ (α, β, η)ᵀ = D q̈r + B q̇r + G (the paper's Eq. 12 defines
+    it with the opposite sign), so the law reads u = −Φψ − Kd s.
     """
     psi = []
     for v, b, d in zip(varphi, beta_hat, delta):

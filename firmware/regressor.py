@@ -1,6 +1,7 @@
-"""The regressor Φ (2×3) of the two-link arm, Eq. 45 with the corrections of PAPER-NOTES.
+"""The regressor Φ (2×3) of the two-link arm (Eq. 45), the paper's misprint in Φ11 corrected.
 
-With parameters (α, β, η) and e = g/l1:
+With parameters (α, β, η) and e = g/l1 (the standard sign: the paper's Eq. 12 defines Φ
+with a minus, D q̈r + B q̇r + G = −Φ α):
     Φ11 = q̈r1 + e cos θ1          (the paper prints cos θ2)
     Φ12 = Φ22 = q̈r1 + q̈r2,  Φ21 = 0
     Φ13 = (2 q̈r1 + q̈r2) cos θ2 − (θ̇2 q̇r1 + (θ̇1 + θ̇2) q̇r2) sin θ2 + e cos(θ1+θ2)

@@ -12,6 +12,7 @@ import math
 
 import numpy as np
 
+from emulator.peripherals import periods_to_reach
 from firmware.trajectory import evaluate
 from hostsim.arm_params import rigid_body_parameters
 from hostsim.config import Config
@@ -24,7 +25,7 @@ def _payload_changes_after_the_end(cfg: Config) -> list[str]:
     n, period = cfg.n_samples(), cfg.board.period_s
     out = []
     for i, (t, kg) in enumerate(cfg.scenario.payload_changes):
-        if math.ceil(t / period - 1e-9) >= n:       # the tick it lands at (hostsim.simulate)
+        if periods_to_reach(t, period) >= n:        # the tick it lands at (hostsim.simulate)
             out.append(f"--payload-change {t:g}:{kg:g} comes after the last sample "
                        f"(t = {(n - 1) * period:g} s): it never applies")
     return out

@@ -13,7 +13,7 @@ import numpy as np
 from emulator.errors import ConfigError, nonnegative, positive, require
 from emulator import formats
 from emulator.firmware_api import is_firmware
-from emulator.peripherals import PERIOD_S_RANGE, BoardConfig
+from emulator.peripherals import PERIOD_S_RANGE, BoardConfig, periods_to_reach
 from firmware.config import FirmwareConfig, ModelMismatch
 from hostsim.arm_params import ArmParams, gravity_coefficients_k
 from hostsim.drive import DriveParams, derived
@@ -31,8 +31,8 @@ DEFAULT_ARITH = "ffp"    # the board's own REAL: Motorola Fast Floating Point
 PROBE_COLUMNS = 20
 TRACE_BYTES_PER_SAMPLE = 2 * 8 * (11 + 2 * PROBE_COLUMNS)
 # A fixed limit, not a share of the memory found, so that a configuration is accepted or
-# refused alike on every machine: a third of this project's 24-GiB machines, which several
-# processes share (27 h of simulated time at 15 ms).
+# refused alike on every host: 8 GiB lets three runs share 24 GiB of memory (27 h of
+# simulated time at 15 ms).
 TRACE_LIMIT_BYTES = 8 * 2**30
 # The longest run any configuration allows (the most samples at the longest period): a
 # payload change later than this can land in no run.
@@ -212,7 +212,7 @@ class Config:
 
     def n_samples(self) -> int:
         """Timer ticks in the run: the most samples its trace can hold (overruns take fewer)."""
-        return int(math.ceil(self.scenario.duration_s / self.board.period_s - 1e-9))
+        return periods_to_reach(self.scenario.duration_s, self.board.period_s)
 
     def trace_bytes(self, n_probes: int = PROBE_COLUMNS) -> int:
         """Upper bound of the memory the run's trace takes (see ``TRACE_BYTES_PER_SAMPLE``)."""

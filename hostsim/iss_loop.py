@@ -6,8 +6,10 @@ Per timer tick k: the encoder models latch the plant's angles (emulator.peripher
 timer interrupt and runs the handler, which reads the encoder registers, runs the step
 and stores the D/A registers; each store changes that joint's voltage at the clock the
 ISS executed it (``dac_timing="store"``).  The plant is integrated between those instants
-by the emulator loop's own ``_advance`` (hostsim.plant.rk4_advance), and the next sample
-is the tick the board's timer raises next.
+by the emulator loop's own :func:`hostsim.loop_kernel.advance` (hostsim.plant.rk4_advance),
+and the next sample is the tick the board's timer raises next.  The run is set up as the
+emulator's is (:func:`hostsim.simulate.prepare`) and made a trace the same way
+(:meth:`hostsim.trace.Trace.from_run`).
 
 ``dac_timing="step-end"`` applies the emulator's law instead: both codes at the end of the
 step body (t_k + body clocks / f_clk) and the next sample ``next_tick(body)`` ticks on; with
@@ -20,22 +22,18 @@ the ``"store"`` run bit for bit; ``trace.meta["iss"]`` gives the clocks per samp
 from __future__ import annotations
 
 import time
-from dataclasses import replace
 from types import SimpleNamespace
 
 import numpy as np
 
-from emulator import formats
-from emulator.costs import profiles
-from emulator.errors import ConfigError
+from emulator.errors import ConfigError, require
 from emulator.peripherals import dac_volts, encoder_port, next_tick
-from firmware.config import ModelMismatch
 from hostsim import loop
-from hostsim.loop_kernel import _advance, _diverged
-from hostsim.simulate import (_config, _plant_phases, _substeps, _trace, program_for,
-                              ranged_program)
+from hostsim.loop_kernel import advance, diverged
+from hostsim.simulate import Setup, configure, prepare
+from hostsim.trace import Run, Trace
 
-__all__ = ["simulate_iss", "DAC_TIMINGS"]
+__all__ = ["simulate_iss", "run_iss", "DAC_TIMINGS"]
 
 DAC_TIMINGS = ("store", "step-end")
 
@@ -43,48 +41,74 @@ DAC_TIMINGS = ("store", "step-end")
 def simulate_iss(config=None, *, dac_timing: str = "store", progress=None, **scenario):
     """Run the closed loop with the EPROM image on the ISS; returns a hostsim Trace.
 
-    ``dac_timing``: ``"store"`` (each D/A register changes at the clock of its store) or
-    ``"step-end"`` (the emulator's law, for comparison).  ``trace.meta["iss"]`` holds per
-    sample the interrupt's clock, the step's start and body, the D/A stores' clocks (from
-    the tick) and the wall time.  A sample's ``cycles``: the step body's (``"step-end"``)
-    or the handler's from the interrupt's acceptance to ``RTE`` (``"store"``, as the
-    emulator's loop with the interrupt on).
+    Parameters
+    ----------
+    config : Config, optional
+        The whole configuration (default: the paper's experiment).
+    dac_timing : str
+        ``"store"`` (each D/A register changes at the clock of its store) or
+        ``"step-end"`` (the emulator's law, for comparison).
+    progress : callable, optional
+        ``progress(samples_done, samples_total)`` after each sample.
+    **scenario
+        :class:`hostsim.config.Scenario` fields applied to the config.
+
+    Returns
+    -------
+    Trace
+        ``trace.meta["iss"]`` holds per sample the interrupt's clock, the step's start and
+        body, the D/A stores' clocks (from the tick) and the wall time.  A sample's
+        ``cycles``: the step body's (``"step-end"``) or the handler's from the interrupt's
+        acceptance to ``RTE`` (``"store"``, as the emulator's loop with the interrupt on).
+    """
+    if dac_timing not in DAC_TIMINGS:
+        raise ConfigError("dac_timing", f"one of {', '.join(DAC_TIMINGS)}", dac_timing)
+    setup = prepare(configure(config, **scenario))
+    return Trace.from_run(setup, run_iss(setup, dac_timing, progress))
+
+
+def run_iss(setup: Setup, dac_timing: str = "store", progress=None) -> Run:
+    """Run ``setup``'s closed loop with its program in the EPROM image on the ISS.
+
+    Parameters
+    ----------
+    setup : hostsim.simulate.Setup
+        What :func:`hostsim.simulate.prepare` set up (without a delay or range logging:
+        the ISS times the image's own code).
+    dac_timing : str
+        One of :data:`DAC_TIMINGS` (see :func:`simulate_iss`).
+    progress : callable, optional
+        ``progress(samples_done, samples_total)`` after each sample.
+
+    Returns
+    -------
+    hostsim.trace.Run
+        Its ``meta`` holds ``engine`` and the per-sample clocks under ``iss``.
     """
     from emulator.rom import build_rom
     from emulator.rom.board import RomBoard
 
-    if dac_timing not in DAC_TIMINGS:
-        raise ConfigError("dac_timing", f"one of {', '.join(DAC_TIMINGS)}", dac_timing)
-    cfg = _config(config, None, scenario)
-    world_meta = cfg.world()
-    if cfg.model != ModelMismatch():
-        cfg = replace(cfg, firmware=cfg.controller(), model=ModelMismatch())
-    sc, board = cfg.scenario, cfg.board
-    unit = formats.get(sc.arith)
-    prog = ranged_program(cfg, unit, program_for(cfg.firmware, board, unit.capabilities))
-    prog = profiles.attach(prog, sc.code_profile)
-    rom = build_rom(prog, unit, sc.code_profile, board)
+    require(setup.delay_of is None and setup.delay_s is None and not setup.log_ranges,
+            "delay_of / delay_s / log_ranges", "none on the ISS (it runs the image's own code)",
+            (setup.delay_of, setup.delay_s, setup.log_ranges))
+    cfg, unit, prog, plant = setup.config, setup.unit, setup.program, setup.plant
+    board = cfg.board
+    rom = build_rom(prog, unit, cfg.scenario.code_profile, board)
     t0 = time.perf_counter()
     iss = RomBoard(rom)
     step = rom.step
-    real_names = [n for n, (kind, _) in prog.probes.items() if kind == "real"]
-    int_names = [n for n, (kind, _) in prog.probes.items() if kind != "real"]
-    real_addr = [step.real_address(prog.probes[n][1]) for n in real_names]
-    table = unit.prepare(prog)
-    real_slots = [prog.probes[n][1] for n in real_names]
-    int_addr = [step.int_address(prog.probes[n][1]) for n in int_names]
-    plants, phase_tick = _plant_phases(cfg)
-    home = np.array(cfg.firmware.home, dtype=float)
-    dist = np.asarray(sc.disturbance, dtype=float)
-    substeps = _substeps(cfg)
+    table = setup.machine.table
+    real_addr = [step.real_address(prog.probes[n][1]) for n in setup.real_probes]
+    real_slots = [prog.probes[n][1] for n in setup.real_probes]
+    int_addr = [step.int_address(prog.probes[n][1]) for n in setup.int_probes]
+    plants, phase_tick, dist = plant.world
+    home = plant.home
     T, f, P = board.period_s, board.clock_hz, board.budget_cycles
-    h = T / substeps
-    n_ticks = cfg.n_samples()
-    x0 = [home[0] + sc.initial_offset[0], home[1] + sc.initial_offset[1], 0.0, 0.0]
-    if cfg.drive.electrics:
-        x0 += [0.0, 0.0]
-    out = loop.new_outputs(n_ticks, len(real_names), len(int_names), unit.word_dtype, len(x0))
-    state = loop.new_state(x0, [0.0, 0.0])
+    h = T / plant.substeps
+    n_ticks = plant.n_samples
+    out = loop.new_outputs(n_ticks, len(real_addr), len(int_addr), unit.word_dtype,
+                           len(plant.x0))
+    state = loop.new_state(plant.x0, [0.0, 0.0])
     x, v = state.x, state.v
     n_ops = prog.n_ops
     op_sum, op_min = np.zeros(n_ops, np.int64), np.full(n_ops, np.iinfo(np.int64).max)
@@ -138,35 +162,31 @@ def simulate_iss(config=None, *, dac_timing: str = "store", progress=None, **sce
         state.x_prev[:] = x
         t_from, volts = t_k, v.copy()
         for t_w, ch, code in writes:       # each joint's new voltage from its store on
-            _advance(p, dist, x, volts, t_from, min(t_w, t_next), h)
+            advance(p, dist, x, volts, t_from, min(t_w, t_next), h)
             volts = volts.copy()
             volts[ch] = dac_volts(code, board.dac_mid, board.dac_volts, board.dac_offset_lsb,
                                   board.dac_gain_error)
             t_from = t_w
-        _advance(p, dist, x, volts, t_from, t_next, h)
+        advance(p, dist, x, volts, t_from, t_next, h)
         v[:] = volts
         n += 1
         tick = nxt
         if progress is not None:
             progress(min(tick, n_ticks), n_ticks)
-        if _diverged(x):
+        if diverged(x):
             x[:] = state.x_prev
             status = loop.DIVERGED
             break
     wall = time.perf_counter() - t0
-    state.counters[:] = [tick, n, overruns, phase, 1, iss.clock]
-    m = SimpleNamespace(table=unit.prepare(prog), acc=SimpleNamespace(
-        op_sum=op_sum, op_min=np.where(n > 0, op_min, 0), op_max=op_max, op_flags=None))
-    tr = _trace(cfg, unit, prog, m, out, state, n, status, real_names, int_names, False,
-                substeps)
-    tr.meta["world"] = world_meta
-    tr.meta["engine"] = "iss"
-    tr.meta["iss"] = {"dac_timing": dac_timing, "wall_s": wall,
-                      "startup_clocks": iss.startup_clocks, "rom_bytes": len(rom.image.data),
-                      "rom_intact": iss.rom_intact(),
-                      "taken": np.array(log["taken"], np.int64),
-                      "step_start": np.array(log["step_start"], np.int64),
-                      "body": np.array(log["body"], np.int64),
-                      "dac_stores": np.array(log["dac"], np.int64),
-                      "end": np.array(log["end"], np.int64)}
-    return tr
+    acc = SimpleNamespace(op_sum=op_sum, op_min=np.where(n > 0, op_min, 0), op_max=op_max,
+                          op_flags=None)
+    meta = {"engine": "iss",
+            "iss": {"dac_timing": dac_timing, "wall_s": wall,
+                    "startup_clocks": iss.startup_clocks, "rom_bytes": len(rom.image.data),
+                    "rom_intact": iss.rom_intact(),
+                    "taken": np.array(log["taken"], np.int64),
+                    "step_start": np.array(log["step_start"], np.int64),
+                    "body": np.array(log["body"], np.int64),
+                    "dac_stores": np.array(log["dac"], np.int64),
+                    "end": np.array(log["end"], np.int64)}}
+    return Run(out, n, int(tick), overruns, x.copy(), status == loop.DIVERGED, acc, meta)

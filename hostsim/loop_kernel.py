@@ -33,17 +33,16 @@ interval is integrated in three pieces; the next sample is the tick pending when
 returns (one after the timer's flag was cleared) or the next one.  ``cycles`` is the
 handler's time from the interrupt's acceptance to ``RTE``.
 """
-import math
 
 import numpy as np
 from numba import njit
 
-from emulator.peripherals import dac_volts as dac_output, encoder_port, next_tick
+from emulator.peripherals import dac_volts as dac_output, encoder_port, next_tick, periods_to_reach
 from emulator.program import latched
 from hostsim.plant import rk4_advance
 
-__all__ = ["closed_loop", "OK", "DIVERGED", "FULL", "DIVERGENCE_BOUND", "OWN", "DELAY_OF",
-           "DELAY_FIXED"]
+__all__ = ["closed_loop", "advance", "diverged", "OK", "DIVERGED", "FULL", "DIVERGENCE_BOUND",
+           "OWN", "DELAY_OF", "DELAY_FIXED", "TICK", "N", "OVERRUNS", "PHASE", "POWERED", "IDLE"]
 
 OK, DIVERGED, FULL = 0, 1, 2      # FULL: the chunk's stop tick or the output rows reached
 DIVERGENCE_BOUND = 1e6   # |angle| (rad) or |speed| (rad/s) beyond which the plant has diverged
@@ -53,15 +52,19 @@ TICK, N, OVERRUNS, PHASE, POWERED, IDLE = range(6)
 
 
 @njit(cache=True)
-def _advance(p, dist, x, v, t0, t1, h):
-    """RK4 from t0 to t1 in equal steps no longer than h (nothing for an empty interval)."""
+def advance(p, dist, x, v, t0, t1, h):
+    """RK4 from t0 to t1 in equal steps no longer than h (nothing for an empty interval).
+
+    ``p``: the plant's parameter vector, ``dist`` the disturbance, ``x`` the state (advanced
+    in place), ``v`` the D/A voltages held over the interval.
+    """
     if t1 > t0:
-        n = max(1, int(math.ceil((t1 - t0) / h - 1e-9)))
-        rk4_advance(p, dist, x, v, t0, t1, n)
+        rk4_advance(p, dist, x, v, t0, t1, max(1, periods_to_reach(t1 - t0, h)))
 
 
 @njit(cache=True)
-def _diverged(x):
+def diverged(x):
+    """The plant state ``x`` has an angle or speed beyond DIVERGENCE_BOUND (or not finite)."""
     for i in range(4):
         if not (abs(x[i]) < DIVERGENCE_BOUND):    # catches NaN and inf too
             return True
@@ -186,13 +189,13 @@ def closed_loop(machine, ports, world, board, out, state, stop_tick, timing):
         # the old volts until D/A1 lands, D/A1's new one with D/A2's old until D/A2 lands
         # (an empty interval when both land together), then both new ones
         v_one[0], v_one[1] = v_new[0], v[1]
-        _advance(p, dist, x, v, t_k, min(t_1, t_next), h)
-        _advance(p, dist, x, v_one, t_1, min(t_2, t_next), h)
-        _advance(p, dist, x, v_new, t_2, t_next, h)
+        advance(p, dist, x, v, t_k, min(t_1, t_next), h)
+        advance(p, dist, x, v_one, t_1, min(t_2, t_next), h)
+        advance(p, dist, x, v_new, t_2, t_next, h)
         v[:] = v_new
         n += 1
         tick += step
-        if _diverged(x):
+        if diverged(x):
             x[:] = x_prev
             status = DIVERGED
             break

@@ -5,7 +5,7 @@ from float64 runs of the same firmware and board over the default scenarios (the
 configured experiment with and without the 2-kg load).  :func:`attach` returns the
 program with those ranges attached when the format asks for them
 (``unit.wants_ranges(program)``), computing them once per configuration with the
-``log`` function it is given (:func:`hostsim.simulate.log_ranges`, passed in by
+``log`` function it is given (:func:`hostsim.simulate.range_logs`, passed in by
 ``simulate``, so that this module needs nothing above it).
 """
 from __future__ import annotations

@@ -25,10 +25,10 @@ import numpy as np
 from numba import njit
 
 from emulator.errors import ConfigError, require
-from emulator.peripherals import dac12_volts, encoder16, next_tick
+from emulator.peripherals import encoder_count, ideal_dac_volts, next_tick
 from firmware.config import FirmwareConfig
 from firmware.trajectory import joint_coefficients
-from hostsim.loop_kernel import DIVERGED, OK, _advance, _diverged
+from hostsim.loop_kernel import DIVERGED, OK, advance, diverged
 
 __all__ = ["LawConstants", "law_constants", "law_step", "power_up", "reference_codes",
            "ReferenceRun", "reference_run", "MEMORY"]
@@ -147,7 +147,7 @@ def law_step(c, k, dk, ddk, mem, count1, count2, tick, codes, rounded):
         qr_dot[j] = qd_dot - lam * e[j]                     # Eq. 5
         qr_ddot[j] = qd_ddot - lam * e_dot
         s[j] = e_dot + lam * e[j]                           # Eq. 8
-    # the regressor (Eq. 45 as corrected in PAPER-NOTES)
+    # the regressor: the paper's Eq. 45 with its corrections (firmware.regressor lists them)
     if c[FACTORED] != 0.0:
         s1, c1 = math.sin(theta[0]), math.cos(theta[0])
         s2, c2 = math.sin(theta[1]), math.cos(theta[1])
@@ -216,24 +216,24 @@ def _loop_kernel(c, k, dk, ddk, p, dist, counts_per_rad, dac_mid, dac_volts, per
     while tick < n_ticks:
         t_k = tick * period_s
         for j in range(2):
-            o_counts[n, j] = encoder16(x[j], c[HOME1 + j], counts_per_rad)
+            o_counts[n, j] = encoder_count(x[j], c[HOME1 + j], counts_per_rad)
         if n == 0:
             power_up(mem, o_counts[0, 0], o_counts[0, 1], tick)
         law_step(c, k, dk, ddk, mem, o_counts[n, 0], o_counts[n, 1], tick, o_codes[n], rounded)
         for j in range(2):
-            v_new[j] = dac12_volts(o_codes[n, j], dac_mid, dac_volts)
+            v_new[j] = ideal_dac_volts(o_codes[n, j], dac_mid, dac_volts)
         o_t[n] = t_k
         o_ticks[n] = tick
         o_x[n, :] = x
         t_write = t_k + delay / clock_hz
         t_next = (tick + step) * period_s
         x_prev[:] = x
-        _advance(p, dist, x, v, t_k, min(t_write, t_next), h)
-        _advance(p, dist, x, v_new, t_write, t_next, h)
+        advance(p, dist, x, v, t_k, min(t_write, t_next), h)
+        advance(p, dist, x, v_new, t_write, t_next, h)
         v[:] = v_new
         n += 1
         tick += step
-        if _diverged(x):
+        if diverged(x):
             x[:] = x_prev
             return n, DIVERGED
     return n, OK
@@ -249,10 +249,12 @@ def reference_run(cfg=None, delay_cycles: int = 0, substeps: int | None = None) 
     the hand-written law, the D/A write ``delay_cycles`` clocks after each sample.
 
     ``substeps``: RK4 steps per period (default: what :func:`hostsim.simulate.simulate`
-    takes for ``cfg``).  One payload for the whole run (no ``payload_changes``).
+    takes for ``cfg``).  One payload for the whole run (no ``payload_changes``).  The
+    plant, its start and the run's samples are :func:`hostsim.simulate.plant_setup`'s,
+    as the emulator's run sets them up.
     """
     from hostsim.config import Config
-    from hostsim.simulate import MAX_DELAY_PERIODS, _substeps
+    from hostsim.simulate import MAX_DELAY_PERIODS, plant_setup
 
     cfg = Config() if cfg is None else cfg
     board, sc = cfg.board, cfg.scenario
@@ -268,16 +270,16 @@ def reference_run(cfg=None, delay_cycles: int = 0, substeps: int | None = None) 
     require(isinstance(delay_cycles, (int, np.integer)) and 0 <= delay_cycles <= most,
             "delay_cycles", f"an integer from 0 to {most}", delay_cycles)
     lc = law_constants(cfg.firmware, board)
-    n_ticks = cfg.n_samples()
-    home = np.array(cfg.firmware.home)
-    x = np.array([home[0] + sc.initial_offset[0], home[1] + sc.initial_offset[1], 0.0, 0.0])
+    plant = plant_setup(cfg)
+    (p,), _, dist = plant.world                        # one phase: no payload changes
+    n_ticks = plant.n_samples
+    x = plant.x0.copy()
     o_t, o_ticks, o_x = np.zeros(n_ticks), np.zeros(n_ticks, np.int64), np.zeros((n_ticks, 4))
     o_counts, o_codes = np.zeros((n_ticks, 2), np.int64), np.zeros((n_ticks, 2), np.int64)
     n, status = _loop_kernel(
-        lc.c, lc.k, lc.dk, lc.ddk, cfg.arm.with_payload(sc.payload_kg).as_array(),
-        np.asarray(sc.disturbance, dtype=float), float(board.counts_per_rad),
+        lc.c, lc.k, lc.dk, lc.ddk, p, dist, float(board.counts_per_rad),
         np.int64(board.dac_mid), float(board.dac_volts), float(board.period_s),
         np.int64(board.budget_cycles), float(board.clock_hz),
-        np.int64(_substeps(cfg) if substeps is None else substeps), np.int64(delay_cycles), x,
+        np.int64(plant.substeps if substeps is None else substeps), np.int64(delay_cycles), x,
         np.int64(n_ticks), o_t, o_ticks, o_x, o_counts, o_codes)
     return ReferenceRun(o_t[:n], o_ticks[:n], o_x[:n], o_counts[:n], o_codes[:n], int(status))

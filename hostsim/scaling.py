@@ -1,6 +1,6 @@
 """Fixed-point scaling from range logs: float64 runs over scenarios, a proposal, its report.
 
-:func:`log_ranges` runs the closed loop in float64 with range logging over a set
+:func:`range_logs` runs the closed loop in float64 with range logging over a set
 of scenarios (default: the configured experiment with and without the 2-kg
 load; a user adds disturbances, gains, ... as Scenario overrides) and keeps each
 real slot's largest magnitude.  :func:`propose_scaling` asks the format unit to turn
@@ -9,7 +9,7 @@ length per value, emulator.formats.fixed.scaling says how).  :func:`report` runs
 format with it, closed loop (overflows per value) and open loop on the float64
 run's port readings (each value's error against float64 on the same readings,
 and the D/A codes), and gives the JSON document ``smc68k scale`` writes.
-(:func:`hostsim.simulate.log_ranges` and :mod:`hostsim.ranges` give the range logs,
+(:func:`hostsim.simulate.range_logs` and :mod:`hostsim.ranges` give the range logs,
 which ``simulate`` itself attaches for a format that asks for them.)
 """
 from __future__ import annotations
@@ -20,15 +20,15 @@ import numpy as np
 
 from emulator.executor import machine
 from hostsim.ranges import DEFAULT_PAYLOADS, REFERENCE, scenario_configs
-from hostsim.simulate import log_ranges, simulate
+from hostsim.simulate import range_logs, simulate
 
-__all__ = ["DEFAULT_PAYLOADS", "scenario_configs", "log_ranges", "propose_scaling",
+__all__ = ["DEFAULT_PAYLOADS", "scenario_configs", "range_logs", "propose_scaling",
            "open_loop_errors", "report", "overflows_by_value"]
 
 def propose_scaling(cfg, unit, extra=()):
     """``(scaling, program, max_abs, traces)``: ``unit``'s proposal (``unit.propose``) from
     the float64 runs of :func:`scenario_configs`."""
-    program, max_abs, traces = log_ranges(scenario_configs(cfg, extra))
+    program, max_abs, traces = range_logs(scenario_configs(cfg, extra))
     return unit.propose(program, max_abs), program, max_abs, traces
 
 

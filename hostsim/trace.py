@@ -3,14 +3,17 @@ from __future__ import annotations
 
 import json
 import zipfile
-from dataclasses import dataclass, field
+from dataclasses import asdict, dataclass, field
 
 import numpy as np
 
+from emulator import formats, overheads
+from emulator.firmware_api import TRACKING_PROBES
 from emulator.formats.unit import FLAGS
 from emulator.program import Program
+from hostsim.drive import N_STATE_ELECTRIC
 
-__all__ = ["Trace", "OpCycles", "ARRAYS", "TraceFileError"]
+__all__ = ["Trace", "Run", "OpCycles", "ARRAYS", "TraceFileError"]
 
 ARRAYS = ("t", "ticks", "q", "qdot", "qd", "error", "counts", "codes", "volts", "cycles")
 
@@ -30,6 +33,43 @@ class OpCycles:
     @property
     def mean(self) -> np.ndarray:
         return self.sum / max(self.steps, 1)
+
+
+@dataclass(frozen=True, eq=False)
+class Run:
+    """A finished run of the closed loop, as an engine leaves it: what
+    :meth:`Trace.from_run` builds the trace from.
+
+    Attributes
+    ----------
+    out : hostsim.loop.Outputs
+        The rows written, one per sample (the first ``n``).
+    n : int
+        Samples taken.
+    tick : int
+        The timer tick of the sample that would have come next.
+    overruns : int
+        Samples whose computation missed the next tick.
+    final_state : ndarray
+        The plant state after the last sample (the last finite one when it diverged).
+    diverged : bool
+        The plant left the bound (hostsim.loop.DIVERGENCE_BOUND) and the run stopped.
+    acc : emulator.executor.Accumulators or alike
+        The clocks of each operation over the samples (``op_sum``, ``op_min``,
+        ``op_max``), its exception events (``op_flags``, None: not counted) and, when the
+        run logged them, every slot's range (``real_lo``, ``real_hi``, ``int_lo``,
+        ``int_hi``).
+    meta : dict
+        The engine's own entries of ``Trace.meta``.
+    """
+    out: tuple
+    n: int
+    tick: int
+    overruns: int
+    final_state: np.ndarray
+    diverged: bool
+    acc: object
+    meta: dict = field(default_factory=dict)
 
 
 def _pair(probes, a, b, n):
@@ -132,6 +172,43 @@ class Trace:
             name = p.slot_name(kind, int(p.code[k, 1]))
             out[name] = out.get(name, 0) + int(self.op_flags[k, bit])
         return out
+
+    # -- from a run ----------------------------------------------------------------
+    @classmethod
+    def from_run(cls, setup, run: Run) -> "Trace":
+        """The trace of ``run``, a finished run of ``setup``.
+
+        Parameters
+        ----------
+        setup : hostsim.simulate.Setup
+            What the run was set up from: its configuration, number format, program
+            and the machine whose table decodes the probed words.
+        run : Run
+            What the engine left.
+
+        Returns
+        -------
+        Trace
+        """
+        cfg, unit, prog, n = setup.config, setup.unit, setup.program, run.n
+        board, out, acc = cfg.board, run.out, run.acc
+        probes = _probes(setup, run)
+        q = out.x[:n, :2]
+        qd = np.stack([probes[p] for p in TRACKING_PROBES], axis=1) if all(
+            p in probes for p in TRACKING_PROBES) else np.full((n, 2), np.nan)
+        codes = out.codes[:n]
+        # priced before the run's range log is attached: a fixed-point unit without a scaling
+        # would propose one from those ranges (in its words), not the one it ran with
+        wcet = overheads.op_wcet(unit, prog, board.wait_states)
+        if setup.log_ranges:
+            prog = prog.with_ranges(acc.real_lo, acc.real_hi, acc.int_lo, acc.int_hi)
+        return cls(
+            t=out.t[:n], ticks=out.ticks[:n], q=q, qdot=out.x[:n, 2:4], qd=qd, error=q - qd,
+            current=out.x[:n, 4:] if out.x.shape[1] == N_STATE_ELECTRIC else None,
+            counts=out.counts[:n], codes=codes, volts=board.volts(codes), cycles=out.cycles[:n],
+            probes=probes, program=prog, op_cycles=OpCycles(acc.op_sum, acc.op_min, acc.op_max, n),
+            op_wcet=wcet, op_flags=acc.op_flags, final_state=run.final_state,
+            overruns=run.overruns, status=_status(setup, run), meta={**_meta(setup), **run.meta})
 
     # -- file ------------------------------------------------------------------
     def save(self, path) -> None:
@@ -238,3 +315,45 @@ class Trace:
             "overflows_by_value": self.events_by_value("overflow"),
             "world": self.meta.get("world"),
         }
+
+
+def _status(setup, run: Run) -> str:
+    """"ok", or when and where the plant diverged (and why, if the step size was the cause)."""
+    if not run.diverged:
+        return "ok"
+    x, n, period = run.final_state, run.n, setup.config.board.period_s
+    text = (f"plant diverged at t = {run.tick * period:.3f} s (after sample {n - 1} at t = "
+            f"{run.out.t[n - 1]:.3f} s); last finite state, at that sample: q = ({x[0]:.4g}, "
+            f"{x[1]:.4g}) rad, q' = ({x[2]:.4g}, {x[3]:.4g}) rad/s")
+    numerical = setup.numerical_instability()
+    return f"{text}; {numerical}" if numerical else text
+
+
+def _probes(setup, run: Run) -> dict:
+    """Every probe of the run per name, decoded from its number format (integers as floats)."""
+    out, n, prog = run.out, run.n, setup.program
+    probes = {name: np.asarray(setup.unit.decode_slots(setup.machine.table, prog.probes[name][1],
+                                                       out.real_probes[:n, i]), dtype=float)
+              for i, name in enumerate(setup.real_probes)}
+    probes.update({name: out.int_probes[:n, i].astype(float)
+                   for i, name in enumerate(setup.int_probes)})
+    return probes
+
+
+def _meta(setup) -> dict:
+    """What a trace records of its configuration (the engine adds its own entries)."""
+    cfg, unit = setup.config, setup.unit
+    board, sc, fw = cfg.board, cfg.scenario, cfg.firmware
+    speed_estimate = getattr(fw, "speed_estimate", None)
+    return {"arith": unit.name, "arith_description": unit.description,
+            "arith_registered": formats.is_registered(unit),
+            "firmware": fw.name, "payload_kg": sc.payload_kg,
+            "period_s": board.period_s, "clock_hz": board.clock_hz,
+            "budget_cycles": board.budget_cycles, "transient_s": sc.transient_s,
+            "dac_max": board.dac_max, "dac_volts": board.dac_volts,
+            "switching": getattr(fw, "switching", None), "factored": getattr(fw, "factored", None),
+            "profile": setup.program.code_profile, "range_checks": sc.code_profile.range_checks,
+            "substeps": setup.plant.substeps, "board": asdict(board),
+            "speed_estimate": speed_estimate,
+            "speed_filter_s": fw.speed_filter_s if speed_estimate == "filtered" else None,
+            "world": setup.world}

@@ -1,22 +1,25 @@
 """Import the project first, so numba's cache is keyed to the source before any test imports numba.
 
-Hypothesis profiles (the property suite, tests/test_props_*.py, takes its example counts
-from them; tests that set their own ``max_examples`` keep it):
+Hypothesis profiles: every hypothesis test of the suite takes its example count from the
+active profile unless it sets its own ``max_examples``.  In the property suite
+(tests/test_props_*.py) only the closed-loop properties set one, a quarter of the
+profile's (``LOOP`` in tests/test_props_loop.py).
 
-- ``ci`` (the default): 100 examples a property, derandomized (the same examples every run,
-  as CI needs), no deadline (the first example of a test may compile numba kernels).
-  The whole property suite (24 properties): 8 s on this 2-core machine with
-  numba's cache warm (add 10-20 s when the loops' kernels must first compile).
+- ``ci`` (the default): 100 examples a property, 25 for the closed-loop ones,
+  derandomized (the same examples every run, as CI needs), no deadline (the first
+  example of a test may compile numba kernels).
 - ``thorough``: ``SMC68K_HYPOTHESIS=thorough python3 -m pytest -q tests/test_props_*.py``;
-  1000 examples a property (the closed-loop properties take a quarter of it), random
-  seeds, no deadline.  Measured: 96 s on this machine.
+  1000 examples a property, 250 for the closed-loop ones, random seeds, no deadline.
 
-Both apply to every hypothesis test of the suite (derandomized in ci), not only to the
-property suite.
+README.md ("Property tests of quantization") states the same counts and the suite's times.
 
-A test that needs a part of the m68k cross toolchain this machine lacks skips with the
-reason the project gives (``ToolMissing``: ieee32's costs run libgcc's code;
-``ToolchainMissing``: an assembler or linker), instead of failing.
+The m68k cross toolchain.  Off CI, a test that needs a part of it the machine lacks
+skips with the reason the project gives (``ToolMissing``: ieee32's costs run libgcc's
+code; ``ToolchainMissing``: an assembler or linker; a ``skipif`` on
+``emulator.iss.toolchain.missing()``).  On CI (the environment variable ``CI`` set to
+1, true, yes or on, as CI services set it) each of these is a failure instead: CI
+installs the toolchain, so a skip there means its detection is broken, and a suite that
+skipped would pass unchecked.
 """
 import os
 
@@ -27,14 +30,56 @@ import emulator  # noqa: F401
 from emulator.errors import ToolMissing
 from emulator.iss.toolchain import ToolchainMissing
 
+ON_CI = os.environ.get("CI", "").strip().lower() in ("1", "true", "yes", "on")
+# words every skip reason for a missing tool carries (toolchain.missing()'s messages name
+# the tool and how to install it; the tests' own reasons name what they need)
+_TOOL_WORDS = ("m68k", "machine68k", "libgcc", "lb1sf68", "toolchain")
+
+
+def _for_a_tool(reason: str) -> bool:
+    """Whether a skip's reason is a missing part of the cross toolchain."""
+    return any(w in reason.lower() for w in _TOOL_WORDS)
+
+
+def _skip_reason(report) -> str:
+    """The reason of a skipped report (its long representation is (path, line, reason))."""
+    longrepr = report.longrepr
+    if isinstance(longrepr, tuple) and len(longrepr) == 3:
+        return str(longrepr[2]).removeprefix("Skipped: ")
+    return str(longrepr)
+
+
+def _fail_on_ci(report) -> None:
+    """On CI, a report skipped for a missing tool becomes a failure that says why."""
+    if not ON_CI or not report.skipped or hasattr(report, "wasxfail"):
+        return
+    reason = _skip_reason(report)
+    if _for_a_tool(reason):
+        report.outcome = "failed"
+        report.longrepr = f"CI needs the cross toolchain, and this test skipped: {reason}"
+
 
 @pytest.hookimpl(hookwrapper=True)
 def pytest_pyfunc_call(pyfuncitem):
     outcome = yield
     exc = outcome.excinfo[1] if outcome.excinfo else None
     if isinstance(exc, (ToolMissing, ToolchainMissing)):
-        outcome.force_exception(pytest.skip.Exception(f"needs the cross toolchain: {exc}",
-                                                      _use_item_location=True))
+        if ON_CI:
+            outcome.force_exception(pytest.fail.Exception(
+                f"CI needs the cross toolchain: {exc}", pytrace=False))
+        else:
+            outcome.force_exception(pytest.skip.Exception(f"needs the cross toolchain: {exc}",
+                                                          _use_item_location=True))
+
+
+@pytest.hookimpl(hookwrapper=True)
+def pytest_runtest_makereport(item, call):
+    _fail_on_ci((yield).get_result())
+
+
+@pytest.hookimpl(hookwrapper=True)
+def pytest_make_collect_report(collector):
+    _fail_on_ci((yield).get_result())
 
 
 @pytest.fixture(scope="module")

@@ -192,8 +192,7 @@ def test_angle_is_within_half_a_count_of_the_counts_middle(bits, home, rel):
 @pytest.mark.parametrize("argv", [["--encoder-bits", "12"],
                                   ["--encoder-bits", "24", "--speed-estimate", "filtered"]])
 def test_verify_step_at_other_widths_has_no_mismatch(argv, capsys):
-    from tools import verify_step
-    assert verify_step.main(["--samples", "20", "--format", "json"] + argv) == 0
+    assert main(["verify-step", "--samples", "20", "--format", "json"] + argv) == 0
     r = json.loads(capsys.readouterr().out)
     assert r["ok"] and r["code_mismatches"] == r["op_cycle_mismatches"] == 0
 

@@ -15,7 +15,7 @@ from emulator.costs import inline
 from emulator.costs.statements import DIFF_BITS, INLINE, inline_path
 from emulator.iss import toolchain
 from emulator.peripherals import next_tick
-from tools.calibrate import inline_routine
+from emulator.calibration.harness import inline_routine
 
 # ----------------------------------------------------------------- the overrun rule
 BUDGET = 120_000        # 15 ms at 8 MHz, the paper's board
@@ -116,8 +116,8 @@ def test_every_inline_sequence_has_boundary_cases():
 @pytest.fixture(scope="module")
 def board():
     from emulator.iss import target
-    from tools.calibrate import _inline_source
-    img = toolchain.assemble([("inline.s", _inline_source())])
+    from emulator.calibration.harness import inline_source
+    img = toolchain.assemble([("inline.s", inline_source())])
     return img, target.Board(img)
 
 

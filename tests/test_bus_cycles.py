@@ -447,12 +447,14 @@ def test_lb1sf68_wait_states_and_musashi_accesses():
 @needs_iss
 def test_wait_states_tool(capsys):
     from tools import wait_states
-    assert wait_states.main(["--samples", "2", "--wait-states", "2"]) == 0
+    from tools.cli import main
+    assert main(["wait-states", "--samples", "2", "--wait-states", "2"]) == 0
     out = capsys.readouterr().out
     assert "ffp sincos" in out and "mismatches" in out
     rows = wait_states.measure(samples=2, seed=4, wait_states=2)
     for r in rows:
         assert r["mismatches"] == 0
         assert r["mean_ws"] == pytest.approx(r["mean_0"] + 2 * r["bus_mean"], abs=0.11)
-    assert wait_states.main(["--wait-states", "16"]) == 2
-    assert "wait-states" in capsys.readouterr().err
+    with pytest.raises(SystemExit) as exc:        # argparse's one line
+        main(["wait-states", "--wait-states", "16"])
+    assert exc.value.code == 2 and "wait-states" in capsys.readouterr().err

@@ -159,7 +159,8 @@ def test_each_command_offers_only_what_it_uses(capsys):
 
 
 def test_the_console_script_path_prints_no_traceback():
-    """The real entry (``python3 -m tools.cli``) on the issue's traceback cases."""
+    """The real entry (``python3 -m tools.cli``) on inputs that once ended in a traceback: an
+    impossible clock, a run too long to hold, an output path that cannot be written."""
     for argv in (["run", "--clock-hz", "1"], ["run", "--duration", "1e9"],
                  ["run", "--out", "/proc/nope"]):
         p = subprocess.run([sys.executable, "-m", "tools.cli", *argv], capture_output=True,

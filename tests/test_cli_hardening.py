@@ -122,8 +122,7 @@ def test_a_huge_grid_is_refused_before_it_is_listed():
 
 def _commands():
     from tools import commands
-    from tools.cli import PASSTHROUGH
-    return sorted(set(commands.COMMANDS) | set(PASSTHROUGH))
+    return sorted(commands.COMMANDS)
 
 
 @pytest.mark.parametrize("command", _commands())

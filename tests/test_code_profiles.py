@@ -191,7 +191,7 @@ def test_the_trace_carries_its_profile(tmp_path):
 @needs_iss
 @pytest.mark.parametrize("profile", [PASCAL, UNCHECKED], ids=["checked", "unchecked"])
 def test_the_pascal_inline_table_is_what_calibrate_measures(profile):
-    from tools.calibrate import calibrate_inline
+    from emulator.calibration.inline import table as calibrate_inline
     fresh = calibrate_inline(log=lambda *_: None, profile=profile)
     stored = inline.load_json(profile=profile)
     assert fresh["ops"] == stored["ops"] and fresh["frame"] == stored["frame"]
@@ -199,7 +199,8 @@ def test_the_pascal_inline_table_is_what_calibrate_measures(profile):
 
 @needs_iss
 def test_the_pascal_call_tables_are_what_calibrate_measures():
-    from tools.calibrate import calibrate_ffp_calls, calibrate_ieee32_calls
+    from emulator.calibration.ffp import calls_table as calibrate_ffp_calls
+    from emulator.calibration.ieee32 import calls_table as calibrate_ieee32_calls
     assert calibrate_ffp_calls(log=lambda *_: None, profile=PASCAL)["ops"] == \
         ffp_costs.load_json(profile=PASCAL)["ops"]
     if toolchain.missing(libgcc=True) is None:
@@ -259,7 +260,7 @@ def test_verify_step_ieee32_at_one_wait_state_is_exact(code):
                   board=BoardConfig(wait_states=1))
     r = V.verify(V._long_enough(cfg, 2), samples=2)
     assert r["ok"] and r["real_word_mismatches"] == r["int_word_mismatches"] == 0
-    assert r["exact_costs"] and r["op_cycle_mismatches"] == 0
+    assert r["op_cycle_mismatches"] == 0
     assert r["cycles"]["executor_rel_error_max"] == 0
 
 

@@ -197,13 +197,13 @@ def test_worst_cases_reproduce(bench, TABLE):
 
 @needs_iss
 def test_inline_sequences_reproduce():
-    from tools.calibrate import calibrate_inline
+    from emulator.calibration.inline import table as calibrate_inline
     fresh = calibrate_inline(log=lambda *_: None)
     assert fresh["ops"] == inline.load_json()["ops"]
 
 
 def _mismatches(op, a, b, got):
-    from tools.calibrate import compare_results
+    from emulator.calibration.ieee32 import compare_results
     n = compare_results(op, a, b, got)
     if not n:
         return ""
@@ -234,7 +234,7 @@ def test_ieee32_equals_lb1sf68_bit_for_bit(bench, op):
 def test_ffp_call_statements_reproduce():
     """The statement around each FFP routine, re-measured, equals the stored table."""
     from emulator.formats.ffp import costs as ffp_model
-    from tools.calibrate import calibrate_ffp_calls
+    from emulator.calibration.ffp import calls_table as calibrate_ffp_calls
     fresh = calibrate_ffp_calls(log=lambda *_: None)
     assert fresh["ops"] == ffp_model.load_json()["ops"]
     for entry in fresh["ops"].values():

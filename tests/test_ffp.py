@@ -336,10 +336,12 @@ def test_runtime_equals_model_on_the_68000():
 @pytest.mark.iss
 @pytest.mark.skipif(_iss_missing() is not None, reason=str(_iss_missing()))
 def test_verify_command_exit_status(capsys):
-    from tools import verify_ffp
-    assert verify_ffp.main(["--samples", "5", "--routines", "neg,cmp", "--seed", "3"]) == 0
+    from tools.cli import main
+    assert main(["verify-ffp", "--samples", "5", "--routines", "neg,cmp", "--seed", "3"]) == 0
     assert "0 mismatches" in capsys.readouterr().out
-    assert verify_ffp.main(["--routines", "sqrt"]) == 2
+    with pytest.raises(SystemExit) as exc:        # a bad option: argparse's one line
+        main(["verify-ffp", "--routines", "sqrt"])
+    assert exc.value.code == 2
 
 
 def test_cycles_is_the_executors_charge_statement_plus_routine():

@@ -58,7 +58,7 @@ def test_sign_convention_makes_lyapunov_derivative_negative():
 def test_table_iv_satisfies_eq37(payload):
     abe = rigid_body_parameters(ArmParams(payload_kg=payload))
     assert FirmwareConfig().eq37_holds(abe)
-    # and the margin is where PAPER-NOTES says: little room on the third parameter with the load
+    # with the load the margin is smallest on the third parameter (β̂3 = 1 against about 0.98)
     need = [(1 + d / e) * a for d, e, a in zip(FirmwareConfig().delta, FirmwareConfig().epsilon, abe)]
     assert all(b >= n for b, n in zip(FirmwareConfig().beta_hat, need))
     assert not FirmwareConfig(beta_hat=(4.0, 1.0, 0.5)).eq37_holds(rigid_body_parameters(ArmParams()))

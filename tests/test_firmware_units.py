@@ -33,7 +33,7 @@ def hold(fw, board):
             count = fw.input(f"encoder{j}")
             previous = fw.state_int(latch=f"encoder{j}")
             position = fw.state_int(latch=f"encoder{j}", signed_bits=16)
-            total = position + fw.diff16(count, previous)
+            total = position + fw.count_difference(count, previous)
             fw.store(previous, count)
             fw.store(position, total)
             theta.append(fw.to_real(total) * (1.0 / board.counts_per_rad))   # from home

@@ -6,7 +6,8 @@ from hypothesis import given, settings, strategies as st
 
 from emulator.evaluate import evaluate
 from emulator.executor import machine
-from emulator.peripherals import BoardConfig, dac12_code, dac12_volts, diff16, encoder16
+from emulator.peripherals import (BoardConfig, count_difference, encoder_count, ideal_dac_volts,
+                                  nearest_dac_code)
 from emulator.program import Tracer, latched
 from firmware import output, sensors
 
@@ -33,12 +34,12 @@ def test_wrap_safe_difference_reconstructs_motion_exactly(start, steps):
         m.step()
         slot = prog.probes["th1"][1]
         assert rf[slot] == (latched(start, 16) + true) * (1.0 / BOARD.counts_per_rad)
-        assert diff16((start + true) & 0xFFFF, (start + true - d) & 0xFFFF) == d
+        assert count_difference((start + true) & 0xFFFF, (start + true - d) & 0xFFFF) == d
 
 
 @given(st.floats(-20.0, 20.0), st.floats(-3.0, 3.0))
 def test_encoder_counts_whole_counts_modulo_2_16(theta, home):
-    c = encoder16(theta, home, BOARD.counts_per_rad)
+    c = encoder_count(theta, home, BOARD.counts_per_rad)
     assert 0 <= c <= 0xFFFF
     assert c == math.floor((theta - home) * BOARD.counts_per_rad) % 65536
 
@@ -47,7 +48,7 @@ def test_encoder_counts_whole_counts_modulo_2_16(theta, home):
 @given(st.floats(-30.0, 30.0), st.floats(-30.0, 30.0))
 def test_dac_is_monotone_and_saturates(v1, v2):
     mid, top, fs = BOARD.dac_mid, BOARD.dac_max, BOARD.dac_volts
-    c1, c2 = dac12_code(v1, mid, top, fs), dac12_code(v2, mid, top, fs)
+    c1, c2 = nearest_dac_code(v1, mid, top, fs), nearest_dac_code(v2, mid, top, fs)
     assert 0 <= c1 <= top
     if v1 <= v2:
         assert c1 <= c2
@@ -61,16 +62,16 @@ def test_dac_is_monotone_and_saturates(v1, v2):
 @given(st.floats(-10.0, 10.0 - 10.0 / 2048))
 def test_dac_quantization_error_at_most_half_a_code(v):
     mid, top, fs = BOARD.dac_mid, BOARD.dac_max, BOARD.dac_volts
-    c = dac12_code(v, mid, top, fs)
+    c = nearest_dac_code(v, mid, top, fs)
     lsb = fs / mid
-    assert abs(dac12_volts(c, mid, fs) - v) <= 0.5 * lsb + 1e-12
+    assert abs(ideal_dac_volts(c, mid, fs) - v) <= 0.5 * lsb + 1e-12
 
 
 @settings(max_examples=300, deadline=None)
 @given(st.floats(-15.0, 15.0))
 def test_firmware_dac_code_equals_the_reference_quantizer(v):
     fw_code = int(evaluate_code(v))
-    assert fw_code == dac12_code(v, BOARD.dac_mid, BOARD.dac_max, BOARD.dac_volts)
+    assert fw_code == nearest_dac_code(v, BOARD.dac_mid, BOARD.dac_max, BOARD.dac_volts)
 
 
 def evaluate_code(v):

@@ -7,12 +7,13 @@ the plant's own, ``hostsim.plant.TwoLinkArm``; G the regressor's gravity column
     V' = sᵀ (u − D q̈r − B q̇r − G) + ½ sᵀ (Ḋ − 2B) s,
 
 and with ``Φ (α, β, η)ᵀ = D q̈r + B q̇r + G``, ``Ḋ − 2B`` skew and ``u = −Φψ − Kd s``:
-``V' = −sᵀ Kd s − Σ φ_i (ψ_i + α_i)`` (PAPER-NOTES writes the sum as Σ φ_i (−ψ_i − α_i)
-with the minus outside; the same thing).  For ``|φ_i| ≥ ε_i`` the smoothed ψ_i of Eq. 36
-has ``φ_i ψ_i = β̂_i φ_i² / (|φ_i| + δ_i) ≥ β̂_i |φ_i| ε_i / (ε_i + δ_i) ≥ |α_i| |φ_i|``
-by Eq. 37, so every term of the sum is ≤ 0 and ``V' ≤ −sᵀ Kd s``.  The plant's true
-rigid-body gravity differs from G (PAPER-NOTES): that difference is unmodelled dynamics
-(Eq. 21's u_r), outside this theorem, and not used here.
+``V' = −sᵀ Kd s − Σ φ_i (ψ_i + α_i)`` (also written ``+ Σ φ_i (−ψ_i − α_i)``, the same
+sum).  For ``|φ_i| ≥ ε_i`` the smoothed ψ_i of Eq. 36 has
+``φ_i ψ_i = β̂_i φ_i² / (|φ_i| + δ_i) ≥ β̂_i |φ_i| ε_i / (ε_i + δ_i) ≥ |α_i| |φ_i|`` by
+Eq. 37, so every term of the sum is ≤ 0 and ``V' ≤ −sᵀ Kd s``.  The plant's true
+rigid-body gravity differs from G (Eq. 45's gravity column is a point-mass simplification;
+the plant's gravity is the links' own): that difference is unmodelled dynamics (Eq. 21's
+u_r), outside this theorem, and not used here.
 """
 import math
 

@@ -93,10 +93,10 @@ def test_backward_difference_speed_error_bound(case):
 
 @given(encoder_counts(joints=2, max_size=40))
 def test_wrap_safe_difference_reads_the_motion(readings):
-    """Summed, the firmware's per-sample differences (diff16) land on the last reading
+    """Summed, the firmware's per-sample differences (count_difference) land on the last reading
     modulo 2^16, each step read as the shortest way round (|step| < 2^15)."""
     c = np.array(readings)
-    steps = np.array([[peripherals.diff16(b, a) for a, b in zip(r0, r1)]
+    steps = np.array([[peripherals.count_difference(b, a) for a, b in zip(r0, r1)]
                       for r0, r1 in zip(c[:-1], c[1:])]).reshape(-1, 2)
     assert np.all(np.abs(steps) < 1 << 15)
     assert np.array_equal((c[0] + steps.sum(axis=0)) % (1 << 16), c[-1])
@@ -112,7 +112,7 @@ def firmware_code(board, volts):
 def test_dac_error_is_half_a_code_in_range_and_saturates_outside(case):
     """The firmware's code (``firmware.output.dac_code`` in float64) is within ½ code of
     the exact ``x = v · mid / full + mid`` when that rounds into [0, max], else the end code;
-    and it is the host's reference quantizer's code (``dac12_code``).
+    and it is the host's reference quantizer's code (``nearest_dac_code``).
 
     "Within ½" up to the float64 rounding of the sum ``x + ½`` that both take the floor of
     (half an ulp of 2^(bits+1), below 1e-11 code): a voltage a hair below a half code
@@ -129,12 +129,13 @@ def test_dac_error_is_half_a_code_in_range_and_saturates_outside(case):
     else:
         sum_rounding = Fraction(2.0 ** (board.dac_bits + 1 - 53))
         assert abs(code - exact) <= Fraction(1, 2) + sum_rounding, (code, float(exact))
-    assert code == peripherals.dac12_code(volts, board.dac_mid, board.dac_max, board.dac_volts)
+    assert code == peripherals.nearest_dac_code(volts, board.dac_mid, board.dac_max,
+                                                board.dac_volts)
 
 
 @given(ANY_BOARD.flatmap(lambda b: st.tuples(st.just(b), dac_codes(b))))
 def test_every_code_is_reached_by_its_own_voltage(case):
-    """The D/A's voltage for a code (``dac12_volts``) brings the firmware back to that code."""
+    """The D/A's voltage for a code (``ideal_dac_volts``) brings the firmware back to that code."""
     board, code = case
-    volts = peripherals.dac12_volts(code, board.dac_mid, board.dac_volts)
+    volts = peripherals.ideal_dac_volts(code, board.dac_mid, board.dac_volts)
     assert firmware_code(board, volts) == code

@@ -14,7 +14,7 @@ from tools.reproduces_report import CHATTER_FREE_V, chatter_free, shrink
 
 
 def _lambda_max_stretched(arm):
-    """λ_max of D at θ2 = 0 from the closed form of Eq. 45's D (PAPER-NOTES):
+    """λ_max of D at θ2 = 0 from the closed form of Eq. 45's D (with α, β, η of the arm):
     D11 = α + β + 2η cos θ2, D12 = β + η cos θ2, D22 = β; a symmetric 2x2's eigenvalue."""
     a, b, e = rigid_body_parameters(arm)
     d11, d12, d22 = a + b + 2 * e, b + e, b

@@ -2,34 +2,52 @@
 import json
 import subprocess
 import sys
+from dataclasses import replace
 
 import pytest
 
+from emulator import formats, overheads
+from emulator import ops as O
+from emulator.program import C_OP
+from hostsim.config import Config
+from hostsim.simulate import simulate
 from tools import sensitivity as S
-from tools.budget import budget_report
 
 
 def test_the_variants_cover_codes_checks_wait_states_and_overheads():
     rows = S.variants()
-    assert len(rows) == len(S.ARITHS) * 5 * len(S.BOARDS)
+    assert len(rows) == len(S.arith_names()) * 5 * len(S.BOARDS)
     shapes = {(r[1], r[2]) for r in rows}
     # the range checks only where a table is indexed
     assert ("as written", "pascal, checks off") not in shapes
     assert ("factored + ROM trajectory", "pascal, checks off") in shapes
 
 
-def test_a_row_is_the_budget_of_its_configuration():
-    rows = S.variants(ariths=("ffp",), shapes=("factored + ROM trajectory",),
-                      codes=("pascal, checks off",), boards=("1 wait state, interrupt + logging 6",))
-    (row,) = S.measure(rows=rows)
-    from hostsim.config import Config
+def test_a_row_is_its_configuration_run_and_priced_from_its_parts():
+    """One row against the same variant built by hand, run, and priced from the pieces of
+    the budget: each operation's static worst case at the board's wait states plus the
+    board's worst overhead (the handler, the logging, the idle loop's wait); observed, the
+    mean of the run's steps (which hold the overheads the loop ran)."""
+    (row,) = S.measure(rows=S.variants(ariths=("ffp",), shapes=("factored + ROM trajectory",),
+                                       codes=("pascal, checks off",),
+                                       boards=("1 wait state, interrupt + logging 6",)))
     base = Config()
-    cfg = S._config(base, "ffp", "factored + ROM trajectory", "pascal", False, 1, True, 6)
-    d = budget_report(cfg).data
-    assert row["wcet_cycles"] == d["wcet_cycles"] and row["observed_mean"] == d["observed"]["mean"]
-    assert row["max_sample_rate_hz"] == pytest.approx(cfg.board.clock_hz / d["wcet_cycles"])
-    assert row["min_clock_hz"] == pytest.approx(d["wcet_cycles"] / cfg.board.period_s)
-    assert row["fits"] == (d["wcet_cycles"] <= cfg.board.budget_cycles)
+    cfg = replace(base, firmware=replace(base.firmware, factored=True, trajectory_table=True),
+                  scenario=replace(base.scenario, arith="ffp", code="pascal", range_checks=False),
+                  board=replace(base.board, wait_states=1, interrupt=True, logging=6))
+    trace = simulate(cfg)
+    program = trace.program
+    assert program.code_profile == "pascal-unchecked" and O.RLOAD in program.code[:, C_OP]
+    per_op = overheads.op_wcet(formats.get("ffp"), program, wait_states=1)
+    board = overheads.step_overhead(cfg.board, program=program)
+    assert board["in_cycles"] and board["worst"] > 0
+    worst = int(per_op.sum()) + int(board["worst"])
+    assert row["wcet_cycles"] == worst
+    assert row["observed_mean"] == float(trace.cycles.mean())
+    assert row["observed_max"] == int(trace.cycles.max()) <= worst
+    assert row["max_sample_rate_hz"] == pytest.approx(cfg.board.clock_hz / worst)
+    assert row["min_clock_hz"] == pytest.approx(worst / cfg.board.period_s)
+    assert row["fits"] == (worst <= cfg.board.budget_cycles)
     assert "1 wait state(s)" in row["assumed"] and "logging 6" in row["assumed"]
     # each assumption adds cycles: the same row with none of them costs less
     (plain,) = S.measure(rows=S.variants(ariths=("ffp",), shapes=("factored + ROM trajectory",),

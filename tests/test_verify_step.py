@@ -96,9 +96,11 @@ def test_inline_path_names_the_calibration_paths():
 
 def test_missing_iss_exits_2_with_the_reason(monkeypatch, capsys):
     monkeypatch.setattr(toolchain, "missing", lambda **kw: "machine68k is not installed (x)")
-    assert V.main(["--samples", "2"]) == 2
+    from tools.cli import main
+    assert main(["verify-step", "--samples", "2"]) == 2
     assert "machine68k is not installed" in capsys.readouterr().err
-    assert V.main(["--arith", "float64"]) == 2
+    assert main(["verify-step", "--arith", "float64"]) == 2
+    assert "a format with a 68000 form" in capsys.readouterr().err
 
 
 # --- on the instruction-level 68000 ---------------------------------------------------------
@@ -160,7 +162,7 @@ def test_ieee32_step_on_the_68000():
     assert r["samples"] == 5
     assert r["code_mismatches"] == r["real_word_mismatches"] == r["int_word_mismatches"] == 0
     assert r["executor_rerun_mismatches"] == 0 and r["inline_op_cycle_mismatches"] == 0
-    assert r["exact_costs"] and r["op_cycle_mismatches"] == 0      # the routines replayed
+    assert r["op_cycle_mismatches"] == 0      # the routines replayed
     assert r["cycles"]["executor_rel_error_max"] == 0
     assert r["cycles"]["wcet_bounds_every_step"] and r["ok"]
     assert r["cycles"]["musashi_over_exact"] < 1.0

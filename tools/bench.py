@@ -107,7 +107,7 @@ def main(args) -> int:
     law_wall, _ = times.pop("hand-written law")
     ref_per, law_per = ref_wall / ref_steps * 1e6, law_wall / ref_steps * 1e6
     step_per = {name: times.pop(f"step {name}")[0] / ref_steps * 1e6 for name in names}
-    base = times.get("float64")
+    base = times.get(formats.REFERENCE)
     print(f"closed loop, {args.duration:g} s simulated, best of {args.repeats} interleaved "
           f"(one process, one core)")
     print(f"hand-written loop (hostsim.reference_loop, the speed limit): {ref_per:.2f} µs/sample; "

@@ -1,15 +1,58 @@
-"""The subcommands of ``smc68k``: (help, add_arguments, handler) each."""
+"""The subcommands of ``smc68k``: one :class:`Command` each, in :data:`COMMANDS`."""
 from __future__ import annotations
 
 import os
 import sys
-from dataclasses import replace
+from dataclasses import dataclass, replace
+from typing import Callable
 
 from emulator.errors import ConfigError
 from tools.options import add_config_args, add_delay_args, config_from_args, delay_from_args, refuse
+from tools.options import summary as doc_summary
+from tools import (bus_counts, calibrate, ffp_bus, ieee32_bus, rom, scale, verify_ffp,
+                   verify_step, wait_states)
 from tools.report import FORMATS, Report, Table
 
-__all__ = ["COMMANDS", "warn"]
+__all__ = ["Command", "COMMANDS", "nothing_more", "everything", "warn"]
+
+
+def nothing_more(args) -> None:
+    """The needs of a command that runs on the host alone: none."""
+    return None
+
+
+def everything(args) -> dict:
+    """The needs of a command that runs the instruction-level 68000 on both runtimes: the
+    ISS, the cross toolchain and libgcc."""
+    return {}
+
+
+@dataclass(frozen=True)
+class Command:
+    """One subcommand of ``smc68k``.
+
+    Attributes
+    ----------
+    help : str
+        One line, for ``smc68k --help`` and the command's own help.
+    add_args : callable
+        ``add_args(parser)`` adds the command's options.
+    run : callable
+        ``run(args) -> int``: the exit status.
+    needs : callable
+        ``needs(args)``: what of the instruction-level 68000 the command needs with these
+        options, as the keywords of :func:`emulator.iss.toolchain.missing` (``{}``: all of
+        it), or None (nothing). The command line checks it once, before ``run``, and stops
+        with exit status 2 and the reason (what to install) when something is missing.
+    description : str
+        The longer text of the command's ``--help`` (default: ``help``).
+    """
+
+    help: str
+    add_args: Callable
+    run: Callable
+    needs: Callable = nothing_more
+    description: str = ""
 
 
 def warn(command: str, cfgs) -> None:
@@ -186,17 +229,11 @@ def _simulate(cfg, show_progress: bool, **kw):
 
 def _simulate_iss(args, cfg, delay):
     """The run on the ISS (None after writing why it cannot run)."""
-    from emulator import formats
-    from emulator.iss import toolchain
     from hostsim.iss_loop import simulate_iss
     from tools.progress import progress_bar
     if delay:
         sys.stderr.write("smc68k run: error: --engine iss: the D/A write is timed by the ISS; "
                          "--delay-of/--delay-s are the emulator's\n")
-        return None
-    reason = toolchain.missing(libgcc="libgcc" in formats.get(cfg.scenario.arith).runtime_needs)
-    if reason:
-        sys.stderr.write(f"smc68k run: cannot run --engine iss: {reason}\n")
         return None
     try:
         with progress_bar(cfg.n_samples(), "ISS", enabled=not args.json) as advance:
@@ -210,6 +247,15 @@ def _simulate_iss(args, cfg, delay):
         from tools.options import for_the_command_line
         sys.stderr.write(f"smc68k run: error: {for_the_command_line(exc)}\n")
         return None
+
+
+def _run_needs(args):
+    """``--engine iss`` runs the EPROM image on the instruction-level 68000 (with libgcc for
+    a format whose runtime is GCC's); the emulator needs nothing of it."""
+    from emulator import formats
+    if args.engine != "iss":
+        return None
+    return {"libgcc": "libgcc" in formats.get(args.arith).runtime_needs}
 
 
 def _iss_notes(trace, cfg) -> list:
@@ -320,21 +366,17 @@ def _sensitivity(args) -> int:
     if args.trace:
         raise ConfigError("--trace", "not with --sensitivity (the table runs its own "
                                      "configurations)", args.trace)
-    from emulator import formats
     from emulator.iss import toolchain
     base = config_from_args(args)
-    here = formats.available()
-    here += tuple(v for v, of in formats.variant_names().items() if of in here)
-    ariths = tuple(a for a in sensitivity.ARITHS if a in here)
+    ariths, left = sensitivity.available_ariths()
     rows = sensitivity.variants(ariths)
     with progress_bar(len(rows), "budget --sensitivity", enabled=args.format == "text") as advance:
         out = sensitivity.measure(base, rows, advance)
     report = sensitivity.report(out)
-    left = [a for a in sensitivity.ARITHS if a not in here]
-    if left:        # ieee32 runs libgcc's code for its clocks: without it, say so
+    if left:        # a format whose cost tables need the cross toolchain: without it, say so
         report.notes.append(f"left out: {', '.join(left)} (its runtime is not installed "
                             f"here: {toolchain.missing(machine=False)})")
-        report.data["left_out"] = left
+        report.data["left_out"] = list(left)
     print(report.render(args.format))
     return 0
 
@@ -363,7 +405,9 @@ def _compare_args(p):
     from tools.options import add_code_args
     add_code_args(p)
     from emulator import formats
-    p.add_argument("--common-delay", choices=formats.names(), default="ffp", metavar="FORMAT",
+    from hostsim.config import DEFAULT_ARITH
+    p.add_argument("--common-delay", choices=formats.names(), default=DEFAULT_ARITH,
+                   metavar="FORMAT",
                    help="the second table runs every format with this format's computation "
                         "delay (default %(default)s)")
     p.add_argument("--format", choices=FORMATS, default="text", help="report format")
@@ -448,27 +492,55 @@ def _reproduces_report(args) -> int:
 
 
 COMMANDS = {
-    "run": ("run the paper's experiment (2-kg load, Table IV, 15 ms) and print a summary",
-            _run_args, _run),
-    "figures": ("draw Figs. 4-9 (runs with and without the load)", _figures_args, _figures),
-    "budget": ("timing budget: does a step fit the sample period at the clock, and where the "
+    "run": Command("run the paper's experiment (2-kg load, Table IV, 15 ms) and print a summary",
+                   _run_args, _run, _run_needs),
+    "figures": Command("draw Figs. 4-9 (runs with and without the load)", _figures_args, _figures),
+    "budget": Command("timing budget: does a step fit the sample period at the clock, and where the "
                "cycles go (exit 1 if the worst case does not fit)", _budget_command_args, _budget),
-    "listing": ("the program with each operation's cycles, grouped by firmware line",
+    "listing": Command("the program with each operation's cycles, grouped by firmware line",
                 _listing_args, _listing),
-    "compare": ("every number format side by side: tracking, D/A codes, cycles, fit",
+    "compare": Command("every number format side by side: tracking, D/A codes, cycles, fit",
                 _compare_args, _compare),
-    "bench": ("real-time factor of the loop per format and the warm `smc68k run` time",
+    "bench": Command("real-time factor of the loop per format and the warm `smc68k run` time",
               _bench_args, _bench),
-    "sweep": ("a study over factors of the scenario, board and firmware, each run a task on "
+    "sweep": Command("a study over factors of the scenario, board and firmware, each run a task on "
               "Dask, the results a Parquet table (resumable)", _sweep_args, _sweep),
-    "sweep-report": ("plots of a sweep: tracking error and chattering against each factor, "
+    "sweep-report": Command("plots of a sweep: tracking error and chattering against each factor, "
                      "per format", _sweep_report_args, _sweep_report),
-    "quantization": ("the preset study of the paper's choices (encoder, D/A bits, format, "
+    "quantization": Command("the preset study of the paper's choices (encoder, D/A bits, format, "
                      "period): the sweep, then its report", _quantization_args, _quantization),
-    "reproduces": ("the paper's claims against the emulator: δ x period x electrics x format, "
+    "reproduces": Command("the paper's claims against the emulator: δ x period x electrics x format, "
                    "payload and model mismatch; the sweep, then its report", _reproduces_args,
                    _reproduces),
-    "reproduces-report": ("the chatter-free map, ‖s‖ against Theorem 4.3's bound and the "
+    "reproduces-report": Command("the chatter-free map, ‖s‖ against Theorem 4.3's bound and the "
                           "robustness plot of a reproduces sweep", _reproduces_report_args,
                           _reproduces_report),
+    "calibrate": Command("measure the cost tables (lb1sf68, inline code, FFP call statements) "
+                         "on the instruction-level 68000 and write them to a user directory",
+                         calibrate.add_args, calibrate.run, everything, description=doc_summary(calibrate.__doc__)),
+    "rom": Command("write the complete firmware as burnt into the EPROM: S-records, ELF with "
+                   "symbols, the generated assembly", rom.add_args, rom.run, rom.needs, description=doc_summary(rom.__doc__)),
+    "scale": Command("propose a fixed-point scaling from float64 range logs, check it in a "
+                     "fixed run, write it as JSON", scale.add_args, scale.run, description=doc_summary(scale.__doc__)),
+    "verify-ffp": Command("run the FFP runtime on the instruction-level 68000 against its model: "
+                          "result and cycle mismatches", verify_ffp.add_args, verify_ffp.run,
+                          verify_ffp.needs, description=doc_summary(verify_ffp.__doc__)),
+    "verify-step": Command("run the firmware step compiled to 68000 code on the instruction-level "
+                           "68000 against the executor: codes, slot words, clocks",
+                           verify_step.add_args, verify_step.run, verify_step.needs, description=doc_summary(verify_step.__doc__)),
+    "wait-states": Command("what bus wait states cost the REAL runtimes on the instruction-level "
+                           "68000, each case checked against the rule clocks(K) = clocks(0) + "
+                           "K (r + w)", wait_states.add_args, wait_states.run,
+                           wait_states.needs, description=doc_summary(wait_states.__doc__)),
+    # maintainers: the package's bus-cycle tables, measured on the instruction-level 68000
+    "bus-counts": Command("maintainers: measure the bus cycles of the inline statements, the "
+                          "frames, the format statements and the board overheads into the "
+                          "package's bus_counts.json", bus_counts.add_args, bus_counts.run,
+                          bus_counts.needs, description=doc_summary(bus_counts.__doc__)),
+    "ffp-bus": Command("maintainers: solve the bus cycles of every FFP block constant from "
+                       "verify-ffp's cases into the package's ffp_bus.json (--check: compare)",
+                       ffp_bus.add_args, ffp_bus.run, ffp_bus.needs, description=doc_summary(ffp_bus.__doc__)),
+    "ieee32-bus": Command("maintainers: measure the bus cycles of lb1sf68's routines and "
+                          "statements into the package's lb1sf68_bus.json", ieee32_bus.add_args,
+                          ieee32_bus.run, everything, description=doc_summary(ieee32_bus.__doc__)),
 }

@@ -13,6 +13,7 @@ from dataclasses import replace
 import numpy as np
 
 from emulator import formats
+from hostsim.config import DEFAULT_ARITH
 from tools.budget import budget_report, profile
 from tools.report import Report, Table
 
@@ -23,16 +24,18 @@ def available_formats():
     return list(formats.available())
 
 
-def compare_report(cfg, names=None, common_delay="ffp") -> Report:
+def compare_report(cfg, names=None, common_delay=DEFAULT_ARITH) -> Report:
+    """Every format of ``names`` (default: every available one) beside the reference
+    (emulator.formats.REFERENCE), and with ``common_delay``'s computation delay."""
     names = names or available_formats()
-    if "float64" not in names:
-        names = ["float64"] + list(names)
+    if formats.REFERENCE not in names:
+        names = [formats.REFERENCE] + list(names)
     results = {}
     for name in names:
         c = replace(cfg, scenario=replace(cfg.scenario, arith=name))
         prof = profile(c)
         results[name] = (prof[0], budget_report(c, prof).data)
-    ref = results["float64"][0]
+    ref = results[formats.REFERENCE][0]
     rows, data = [], []
     for name, (trace, b) in results.items():
         s = trace.summary()

@@ -1,6 +1,6 @@
 """Measure the bus cycles of every FFP block constant on the instruction-level 68000.
 
-``python3 -m tools.ffp_bus [--samples N] [--seed S] [--check]`` runs the cases of
+``smc68k ffp-bus [--samples N] [--seed S] [--check]`` runs the cases of
 ``verify-ffp`` (typical, uniform and directed operands per routine) on the assembled
 runtime (``Board``: reads + writes per call) and the cycle models in Python with each
 block constant tagged (:mod:`emulator.formats.ffp.bus`), solves for the integer bus
@@ -11,16 +11,19 @@ reproduces every case (a block the models merge differently from the code).
 """
 from __future__ import annotations
 
-import argparse
 import datetime
 import importlib
 import json
-import random
 import sys
 
 import numpy as np
 
-__all__ = ["main", "tagged_visits", "solve"]
+from emulator.formats.ffp import bus as B
+from emulator.iss import target, toolchain
+from tools import verify_ffp as V
+from tools.options import integer_range
+
+__all__ = ["add_args", "needs", "run", "measure", "tagged_visits", "solve"]
 
 _FIELD = 20                       # bits per visit counter
 _BASE = 64                        # counters start above any clock total
@@ -30,11 +33,10 @@ class _Tagged:
     """The model modules with their block constants tagged and their kernels in Python."""
 
     def __init__(self):
-        from emulator.formats.ffp import bus
-        self.bus = bus
-        self.mods = {m: importlib.import_module(f"emulator.formats.ffp.{m}") for m in bus.MODULES}
+        self.bus = B
+        self.mods = {m: importlib.import_module(f"emulator.formats.ffp.{m}") for m in B.MODULES}
         self.keys = [f"{m}.{n}" for m, mod in self.mods.items()
-                     for n in bus.block_names(vars(mod))]
+                     for n in B.block_names(vars(mod))]
 
     def __enter__(self):
         self.saved = []
@@ -116,19 +118,14 @@ def solve(keys, visits, bus):
 
 
 def _cases(samples, seed):
-    from tools import verify_ffp as V
     for routine in V.ROUTINES:
-        rng = random.Random(f"{seed}:{routine}")
-        pairs = ([V._typical(routine, rng) for _ in range(samples)]
-                 + [V._uniform(routine, rng) for _ in range(samples // 2)] + V._directed(routine))
-        for a, b in pairs:
+        typical, rest = V.cases(routine, samples, seed)
+        for a, b in typical + rest:
             yield routine, a, b
 
 
 def measure(samples=300, seed=1):
     """(table, cases, worst residual) over the verify-ffp cases."""
-    from emulator.iss import target, toolchain
-    from tools import verify_ffp as V
     board = target.Board(toolchain.assemble([str(p) for p in V.sources()]))
     cases = list(_cases(samples, seed))
     bus = np.array([board.call(V.SYMBOLS[r], d=[a & 0xFFFFFFFF, b & 0xFFFFFFFF]).bus_cycles
@@ -137,38 +134,34 @@ def measure(samples=300, seed=1):
     return solve(keys, visits, bus), len(cases)
 
 
-def main(argv=None) -> int:
-    from emulator.formats.ffp import bus as B
-    from emulator.iss import toolchain
-    from tools.options import OneLineParser
-    p = OneLineParser(prog="python3 -m tools.ffp_bus", description=__doc__.split("\n")[0])
-    p.add_argument("--samples", type=int, default=300)
+def add_args(p) -> None:
+    """The options of ``smc68k ffp-bus``."""
+    p.add_argument("--samples", type=integer_range(1, V.MAX_SAMPLES), default=300,
+                   help="typical operands per routine, as verify-ffp's (default %(default)s)")
     p.add_argument("--seed", type=int, default=1)
-    p.add_argument("--check", action="store_true")
-    try:
-        args = p.parse_args(sys.argv[1:] if argv is None else argv)
-    except SystemExit as exc:
-        return exc.code
-    reason = toolchain.missing(libgcc=False)
-    if reason:
-        sys.stderr.write(f"tools.ffp_bus: cannot run: {reason}\n")
-        return 2
+    p.add_argument("--check", action="store_true",
+                   help="compare with the stored table instead of writing it")
+
+
+def needs(args) -> dict:
+    """The ISS and the cross assembler (the FFP runtime is ours: no libgcc)."""
+    return {"libgcc": False}
+
+
+def run(args) -> int:
+    """``smc68k ffp-bus``: solve the block counts and write (or check) the table."""
     table, n = measure(args.samples, args.seed)
     if table is None:
-        sys.stderr.write("tools.ffp_bus: no integer bus counts reproduce every case\n")
+        sys.stderr.write("smc68k ffp-bus: no integer bus counts reproduce every case\n")
         return 1
     if args.check:
         same = B.load() == table
         print(f"{n} cases: stored table {'matches' if same else 'DIFFERS'}")
         return 0 if same else 1
-    doc = {"provenance": {"command": f"python3 -m tools.ffp_bus --samples {args.samples} "
+    doc = {"provenance": {"command": f"smc68k ffp-bus --samples {args.samples} "
                                      f"--seed {args.seed}", "cases": n,
                           "date": datetime.date.today().isoformat()},
            "blocks": table}
     B.TABLE_PATH.write_text(json.dumps(doc, indent=1, sort_keys=True) + "\n")
     print(f"{n} cases, {sum(1 for v in table.values() if v)} block counts: {B.TABLE_PATH}")
     return 0
-
-
-if __name__ == "__main__":
-    raise SystemExit(main())

@@ -1,6 +1,6 @@
 """Measure the bus cycles of the ieee32 runtime (lb1sf68) for boards with wait states.
 
-``python3 -m tools.ieee32_bus [--samples N] [--seed S]`` runs every REAL opcode of the
+``smc68k ieee32-bus [--samples N] [--seed S]`` runs every REAL opcode of the
 ieee32 format on the operands ``smc68k calibrate`` samples (seeded, plus the directed
 boundary pairs and the clock search's worst-case pair of ``lb1sf68.json``) on two
 boards, one with zero-wait-state memory and one with one wait state; a wait state adds
@@ -15,41 +15,30 @@ from __future__ import annotations
 
 import datetime
 import json
-import sys
 
 import numpy as np
 
-__all__ = ["measure", "main"]
+from emulator import ops
+from emulator.calibration import harness, ieee32, sampling
+from emulator.calibration import measure as cal
+from emulator.costs import profiles
+from emulator.formats.ieee32 import costs
+from emulator.iss import target
+from tools.options import integer_range
+
+__all__ = ["add_args", "run", "measure"]
 
 
 def _pascal_wrappers(bench0, bench1) -> dict:
     """Bus cycles of each pascal statement (its Pascal entry included), the routine's off."""
-    from emulator import ops
-    from emulator.calibration import sampling
-    from emulator.costs import profiles
-    from emulator.formats import get
-    from emulator.formats.ieee32 import costs
-    from emulator.iss import lb1sf68, target, toolchain
-    from tools import calibrate
-
-    profile = profiles.get("pascal", True)
-    rewritten, _ = lb1sf68.sources()
-    lines = calibrate._harness_data()
-    for op, seq in costs.call_statements(profile=profile).items():
-        lines += calibrate._routine(f"pcall_{ops.NAMES[op]}", seq, profile)
-    img = toolchain.assemble([*rewritten, *lb1sf68.our_sources(),
-                              *profile.runtime_sources(get("ieee32")),
-                              ("sfpcalls.s", "\n".join(lines) + "\n")])
-    board = target.Board(img)
-    regs = (0, 0, 0, 0, 0, img.symbols["pframe"])
+    statements, board, regs = ieee32.calls_board(profiles.get("pascal", True))
     out = {}
-    for op in calibrate.MEASURED_OPS:
-        da, db = sampling.directed(op)
+    for op in ieee32.OPS:
         found = set()
-        for a, b in list(zip(da.tolist(), db.tolist()))[:16]:
+        for a, b in ieee32.directed_pairs(op):
             routine = bench1.one(op, a, b)[1] - bench0.one(op, a, b)[1]
             r = board.call(f"pcall_{ops.NAMES[op]}", a=regs, memory={"in_a": a, "in_b": b})
-            found.add(r.bus_cycles - 4 - routine)          # less the stub's RTS, 16(4/0)
+            found.add(r.bus_cycles - sum(harness.STUB_RTS.bus) - routine)
         if len(found) != 1:
             raise RuntimeError(f"{ops.NAMES[op]}: pascal statement bus cycles vary: {found}")
         out[ops.NAMES[op]] = found.pop()
@@ -58,12 +47,6 @@ def _pascal_wrappers(bench0, bench1) -> dict:
 
 def measure(samples: int = 1000, seed: int = 1, log=print) -> dict:
     """The table :mod:`emulator.formats.ieee32.costs` reads for wait states (a dict)."""
-    from emulator import ops
-    from emulator.calibration import measure as cal, sampling
-    from emulator.formats.ieee32 import costs
-    from emulator.iss import target
-    from tools import calibrate
-
     bench0, bench1 = cal.Bench(), cal.Bench()
     bench1.board = target.Board(bench1.image, wait_states=1)
     clocks = costs.load_json()["ops"]
@@ -75,7 +58,7 @@ def measure(samples: int = 1000, seed: int = 1, log=print) -> dict:
                           "date": datetime.date.today().isoformat()},
            "ops": {}}
     pascal = _pascal_wrappers(bench0, bench1)
-    for op in calibrate.MEASURED_OPS:
+    for op in ieee32.OPS:
         name = ops.NAMES[op]
         ra, rb = sampling.operands(op, samples, seed)
         da, db = sampling.directed(op)
@@ -102,28 +85,16 @@ def measure(samples: int = 1000, seed: int = 1, log=print) -> dict:
     return doc
 
 
-def main(argv=None) -> int:
-    from emulator.formats.ieee32 import costs
-    from emulator.iss import toolchain
-    from tools.options import OneLineParser, integer_range
-
-    p = OneLineParser(prog="python3 -m tools.ieee32_bus", description=__doc__.split("\n")[0])
+def add_args(p) -> None:
+    """The options of ``smc68k ieee32-bus``."""
     p.add_argument("--samples", type=integer_range(1, 100_000), default=1000,
                    help="random operand pairs per opcode (1 to 100,000; default %(default)s)")
     p.add_argument("--seed", type=int, default=1)
-    try:
-        args = p.parse_args(sys.argv[1:] if argv is None else argv)
-    except SystemExit as exc:
-        return exc.code
-    reason = toolchain.missing()
-    if reason:
-        sys.stderr.write(f"tools.ieee32_bus: cannot run: {reason}\n")
-        return 2
+
+
+def run(args) -> int:
+    """``smc68k ieee32-bus``: measure and write the package's table."""
     doc = measure(args.samples, args.seed)
     costs.BUS_PATH.write_text(json.dumps(doc, indent=1, sort_keys=True) + "\n")
     print(f"wrote {costs.BUS_PATH}")
     return 0
-
-
-if __name__ == "__main__":
-    raise SystemExit(main())

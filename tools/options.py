@@ -23,7 +23,7 @@ from hostsim.arm_params import ArmParams
 from hostsim.config import DEFAULT_ARITH, Config, Scenario
 from hostsim.drive import DriveParams
 
-__all__ = ["OneLineParser", "integer_range", "summary", "add_arith_arg", "add_code_args", "add_payload_args", "add_scenario_args", "add_board_args",
+__all__ = ["OneLineParser", "integer_range", "summary", "add_arith_arg", "add_format_options", "add_code_args", "add_payload_args", "add_scenario_args", "add_board_args",
            "add_firmware_args", "add_world_args", "world_from_args", "add_config_args", "add_delay_args", "delay_from_args", "refuse",
            "config_from_args",
            "join_negative_values", "option_name", "for_the_command_line", "FIRMWARE_RANGES"]
@@ -164,6 +164,13 @@ def add_arith_arg(p, default=DEFAULT_ARITH):
                    help="read the cost tables from DIR (written by `smc68k calibrate`) "
                         "instead of the package's")
     add_code_args(p)
+
+
+def add_format_options(p):
+    """Each registered format's own options (``NumberFormat.add_options``: fixed point's
+    ``--word-bits`` and the like), read back by :func:`config_from_args`."""
+    for name in formats.names():
+        formats.get(name).add_options(p)
 
 
 def add_code_args(p):
@@ -329,9 +336,8 @@ def delay_from_args(args) -> dict:
 def add_config_args(p, arith_default=DEFAULT_ARITH, duration=True, *, arith=True, payload=True):
     """Every group; ``arith``, ``payload``, ``duration`` False leave that part out."""
     if arith:
-        from tools.scale import add_fixed_args
         add_arith_arg(p.add_argument_group("number format"), arith_default)
-        add_fixed_args(p)
+        add_format_options(p)
     if payload:
         add_payload_args(p)
     add_scenario_args(p, duration)
@@ -386,11 +392,20 @@ def _chosen_firmware(name, smc):
 
 
 def _arith(args):
-    """The format of ``--arith``: a name, or a configured fixed-point unit (tools.scale)."""
-    from tools.scale import arith_from_args
+    """The format of ``--arith``: its name, or the unit its own options configure when
+    any is given (``NumberFormat.from_options``); a format's options given with another
+    ``--arith`` are a ConfigError."""
     if not hasattr(args, "arith"):
         return DEFAULT_ARITH
-    return arith_from_args(args)
+    for name in formats.names():
+        unit = formats.get(name)
+        given = unit.options_given(args)
+        if given:
+            if name != args.arith:
+                raise ConfigError("--arith", f"{name} for the options {', '.join(given)}",
+                                  args.arith)
+            return unit.from_options(args)
+    return args.arith
 
 
 def _use_costs(directory):

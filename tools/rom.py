@@ -18,50 +18,52 @@ emulator runs), 1 when they do not, 2 on a bad option or a missing cross toolcha
 """
 from __future__ import annotations
 
-import argparse
-import sys
+import time
+from dataclasses import replace
 
-__all__ = ["main"]
+import numpy as np
+
+from emulator import formats
+from emulator.costs import profiles
+from emulator.rom import build_rom, write_rom
+from emulator.rom import memory_map as M
+from firmware.config import ModelMismatch
+from hostsim.iss_loop import simulate_iss
+from hostsim.simulate import program_for, ranged_program, simulate
+from tools.options import add_config_args, config_from_args
+from tools.paths import writable_dir
+from tools.report import FORMATS, Report, Table
+
+__all__ = ["add_args", "needs", "run", "compare"]
 
 
-def main(argv=None) -> int:
-    from emulator.errors import ConfigError
-    from tools.options import add_config_args, config_from_args, for_the_command_line
-    from tools.report import FORMATS, Report, Table
-
-    from tools.options import summary
-
-    p = argparse.ArgumentParser(prog="smc68k rom", description=summary(__doc__))
-    add_config_args(p, arith_default="ffp")
+def add_args(p) -> None:
+    """The options of ``smc68k rom``: those of ``smc68k run``'s configuration, the folder,
+    ``--compare`` and the report format."""
+    add_config_args(p)
     p.add_argument("--out", required=True, metavar="DIR", help="the folder to write the files to")
     p.add_argument("--compare", action="store_true",
                    help="run the experiment on both engines and compare them (see above)")
     p.add_argument("--format", choices=FORMATS, default="text")
-    args = p.parse_args(argv)
-    from emulator.iss import toolchain
-    reason = toolchain.missing(machine=args.compare, libgcc=args.arith == "ieee32")
-    if reason:
-        sys.stderr.write(f"smc68k rom: cannot link the firmware: {reason}\n")
-        return 2
-    try:
-        from emulator import formats
-        from emulator.costs import profiles
-        from emulator.rom import build_rom, write_rom
-        from emulator.rom import memory_map as M
-        from dataclasses import replace
-        from firmware.config import ModelMismatch
-        from hostsim.simulate import program_for, ranged_program
-        from tools.paths import writable_dir
-        writable_dir(args.out, "--out")
-        cfg = config_from_args(args)
-        cfg = replace(cfg, firmware=cfg.controller(), model=ModelMismatch())   # as simulate
-        unit = formats.get(cfg.scenario.arith)
-        prog = ranged_program(cfg, unit, program_for(cfg.firmware, cfg.board, unit.capabilities))
-        prog = profiles.attach(prog, cfg.scenario.code_profile)
-        rom = build_rom(prog, unit, cfg.scenario.code_profile, cfg.board)
-    except ConfigError as exc:
-        sys.stderr.write(f"smc68k rom: error: {for_the_command_line(exc)}\n")
-        return 2
+
+
+def needs(args) -> dict:
+    """The cross toolchain to link the image (with libgcc for a format whose runtime is
+    GCC's); the ISS too with ``--compare``."""
+    return {"machine": args.compare,
+            "libgcc": "libgcc" in formats.get(args.arith).runtime_needs}
+
+
+def run(args) -> int:
+    """``smc68k rom``: write the image's files and print the memory map (and the engines'
+    comparison with ``--compare``)."""
+    writable_dir(args.out, "--out")
+    cfg = config_from_args(args)
+    cfg = replace(cfg, firmware=cfg.controller(), model=ModelMismatch())   # as simulate
+    unit = formats.get(cfg.scenario.arith)
+    prog = ranged_program(cfg, unit, program_for(cfg.firmware, cfg.board, unit.capabilities))
+    prog = profiles.attach(prog, cfg.scenario.code_profile)
+    rom = build_rom(prog, unit, cfg.scenario.code_profile, cfg.board)
     paths = write_rom(rom, args.out)
     sym = rom.image.symbols
     rows = [["EPROM", f"{M.EPROM:#08x}", len(rom.image.data), f"of {M.EPROM_BYTES} bytes"],
@@ -91,7 +93,6 @@ def main(argv=None) -> int:
 
 
 def _differences(e, i) -> dict:
-    import numpy as np
     n = min(len(e.t), len(i.t))
     bad = np.nonzero((e.codes[:n] != i.codes[:n]).any(axis=1))[0]
     same = (len(e.t) == len(i.t) and all(np.array_equal(getattr(e, f), getattr(i, f)) for f in
@@ -111,13 +112,6 @@ def compare(cfg):
     """``(Table, data)``: the emulator's run of ``cfg`` against the ISS engine's, under the
     emulator's D/A law (the emulator without the interrupt) and at the store clocks (the
     emulator with it); wall times measured here."""
-    import time
-    from dataclasses import replace
-
-    from hostsim.iss_loop import simulate_iss
-    from hostsim.simulate import simulate
-    from tools.report import Table
-
     cfg_of = {mode: replace(cfg, board=replace(cfg.board, interrupt=mode == "store"))
               for mode in ("step-end", "store")}
     simulate(cfg_of["store"])                       # warm-up: the loop's compilation
@@ -154,7 +148,3 @@ def compare(cfg):
                          "code mismatches", "cycle mismatches",
                          "max |dq| (rad)", "D/A1 / D/A2 after tick - body (clocks)",
                          "wall s per simulated s"], rows), out
-
-
-if __name__ == "__main__":
-    raise SystemExit(main())

@@ -5,67 +5,31 @@ load, plus any ``--scenario FIELD=VALUE`` set the user names), proposes a
 fraction length per value for ``--word-bits`` and ``--margin-bits``, runs the
 fixed format with it (closed loop, and open loop on the float64 port readings)
 and prints/writes per value: firmware name, range, word/fraction length,
-overflow count and error against float64.  ``add_fixed_args`` gives the
-fixed-format options to any command; ``fixed_unit(args)`` builds the unit.
+overflow count and error against float64.  The format is :func:`scaled_format`, the
+registered one with a scaling per value to propose; its options are its unit's
+(``NumberFormat.add_options``), which every command that takes ``--arith`` offers too
+(tools.options).
 """
 from __future__ import annotations
 
 import argparse
 import json
 import sys
+from dataclasses import replace
 
+from emulator import formats
 from emulator.errors import ConfigError
-from emulator.formats.fixed.specialize import OVERFLOW, ROUNDING
-from emulator.formats.fixed.unit import CODES, FixedFormat
+from hostsim.config import Config
+from hostsim.scaling import propose_scaling, report
+from tools.paths import writable_file
 
-__all__ = ["add_fixed_args", "fixed_unit", "arith_from_args", "main"]
-
-
-def add_fixed_args(p) -> None:
-    """The fixed-point options (word length, margin, rounding, overflow, scaling file, code)."""
-    g = p.add_argument_group("fixed point (--arith fixed)")
-    g.add_argument("--word-bits", type=int, default=None, choices=(16, 32),
-                   help="word length of every value (default: per value, 16 bits unless the "
-                        "value needs 32)")
-    g.add_argument("--margin-bits", type=int, default=2,
-                   help="integer bits beyond the largest magnitude logged (default 2)")
-    g.add_argument("--rounding", default=None, choices=tuple(ROUNDING),
-                   help="rounding of every value (default: the scaling's, else nearest)")
-    g.add_argument("--overflow", default=None, choices=tuple(OVERFLOW),
-                   help="overflow action of every value (default: the scaling's, else "
-                        "saturate)")
-    g.add_argument("--scaling", metavar="FILE", default=None,
-                   help="word and fraction lengths written by smc68k scale (default: from the "
-                        "range logs of the experiment with and without the load)")
-    g.add_argument("--fixed-code", default="native", choices=CODES,
-                   help="native: the statements a 68000 programmer writes (default); exact: "
-                        "the exact rational result rounded once, by 64-bit statements")
+__all__ = ["scaled_format", "add_args", "run"]
 
 
-def fixed_unit(args) -> FixedFormat:
-    """The fixed unit the options describe."""
-    return FixedFormat(args.word_bits, args.margin_bits, args.rounding, args.overflow,
-                       args.scaling, code=args.fixed_code)
-
-
-_OPTIONS = ("word_bits", "margin_bits", "rounding", "overflow", "scaling", "code")
-
-
-def arith_from_args(args):
-    """``args.arith``, or the fixed unit of the fixed options when they are not the defaults."""
-    arith = getattr(args, "arith", "float64")
-    if not hasattr(args, "word_bits"):
-        return arith
-    unit = fixed_unit(args)
-    default = FixedFormat()
-    changed = [k for k in _OPTIONS if getattr(unit, k) != getattr(default, k)]
-    if arith != "fixed":
-        if changed:
-            raise ConfigError("--arith", "fixed for the options " + ", ".join(
-                "--" + ("fixed-code" if k == "code" else k.replace("_", "-")) for k in changed),
-                arith)
-        return arith
-    return unit if changed else "fixed"
+def scaled_format():
+    """The format ``smc68k scale`` works for: the first registered unit with a scaling per
+    value to propose (``NumberFormat.proposes_scaling``; built in, fixed point)."""
+    return next(unit for unit in map(formats.get, formats.names()) if unit.proposes_scaling)
 
 
 def _scenario(text):
@@ -96,39 +60,36 @@ def _print(doc, out) -> None:
               f"(float64 {r['float64_tracking_rms_rad']})", file=out)
 
 
-def main(argv=None) -> int:
-    from hostsim.config import Config
-    from hostsim.scaling import propose_scaling, report
-    from tools.options import summary
-    p = argparse.ArgumentParser(prog="smc68k scale", description=summary(__doc__))
-    add_fixed_args(p)
+def add_args(p) -> None:
+    """The options of ``smc68k scale``: the scaled format's own, the runs, the file."""
+    scaled_format().add_options(p)
     p.add_argument("--scenario", type=_scenario, action="append", default=[],
                    help="one more float64 run to log, FIELD=VALUE of a Scenario "
                         "(e.g. 'disturbance=[[0.5,0,0],[0,0,0]]'); repeatable")
     p.add_argument("--duration", type=float, default=None, help="seconds per run")
     p.add_argument("--out", "-o", default="scaling.json", help="the JSON file to write")
-    args = p.parse_args(argv)
+
+
+def run(args) -> int:
+    """``smc68k scale``: propose, check and write the scaling; 0 on success."""
+    cfg = Config()
+    if args.duration is not None:
+        cfg = replace(cfg, scenario=replace(cfg.scenario, duration_s=args.duration))
+    if getattr(args, "scaling", None) is not None:
+        raise ConfigError("--scaling", "no scaling file: smc68k scale proposes one",
+                          args.scaling)
+    writable_file(args.out, "--out")
+    base = scaled_format().from_options(args)
+    scaling, program, max_abs, traces = propose_scaling(cfg, base, args.scenario)
+    unit = base.with_scaling(scaling)
+    doc = report(cfg, unit, scaling, program, max_abs, traces)
     try:
-        cfg = Config()
-        if args.duration is not None:
-            from dataclasses import replace
-            cfg = replace(cfg, scenario=replace(cfg.scenario, duration_s=args.duration))
-        if args.scaling is not None:
-            raise ConfigError("--scaling", "no scaling file: smc68k scale proposes one",
-                              args.scaling)
-        base = fixed_unit(args)
-        scaling, program, max_abs, traces = propose_scaling(cfg, base, args.scenario)
-        unit = base.with_scaling(scaling)
-        doc = report(cfg, unit, scaling, program, max_abs, traces)
         with open(args.out, "w") as f:
             json.dump(doc, f, indent=1)
-    except (ConfigError, OSError) as exc:
-        print(f"smc68k scale: {exc}", file=sys.stderr)
-        return 2
+    except OSError as exc:
+        sys.stderr.write(f"smc68k scale: cannot write {args.out!r}: {exc}\n")
+        _print(doc, sys.stdout)         # what was computed is not lost
+        return 1
     _print(doc, sys.stdout)
     print(f"wrote {args.out}")
     return 0
-
-
-if __name__ == "__main__":
-    sys.exit(main())

@@ -25,9 +25,9 @@ from emulator import formats
 from emulator.overheads import LOG_PROBES
 from tools.report import Report, Table
 
-__all__ = ["ARITHS", "SHAPES", "CODES", "BOARDS", "variants", "measure", "report"]
+__all__ = ["arith_names", "available_ariths", "SHAPES", "CODES", "BOARDS", "variants", "measure",
+           "report"]
 
-ARITHS = ("ffp", "ieee32", "fixed", "fixed16", "fixed32")
 SHAPES = {"as written": {"factored": False, "trajectory_table": False},
           "factored + ROM trajectory": {"factored": True, "trajectory_table": True}}
 # (label, code, range checks, the shapes it is run for)
@@ -41,8 +41,30 @@ BOARDS = (("none", 0, False, 0), ("1 wait state", 1, False, 0),
           (f"1 wait state, interrupt + logging {len(LOG_PROBES)}", 1, True, len(LOG_PROBES)))
 
 
-def variants(ariths=ARITHS, shapes=tuple(SHAPES), codes=None, boards=None) -> list:
-    """``[(arith, shape, code label, code, range checks, board label, ws, irq, log)]``."""
+def arith_names() -> tuple:
+    """The formats the table prices: every registered format that costs 68000 time
+    (``timed``), each followed by its variants (``NumberFormat.variants``)."""
+    out = []
+    for name in formats.names():
+        unit = formats.get(name)
+        if unit.timed:
+            out += [name, *unit.variants()]
+    return tuple(out)
+
+
+def available_ariths() -> tuple:
+    """``(here, left out)``: the names of :func:`arith_names` whose format's cost tables load
+    here (emulator.formats.available), and the others."""
+    here = formats.available()
+    names = arith_names()
+    ok = tuple(a for a in names if a in here or formats.variant_names().get(a) in here)
+    return ok, tuple(a for a in names if a not in ok)
+
+
+def variants(ariths=None, shapes=tuple(SHAPES), codes=None, boards=None) -> list:
+    """``[(arith, shape, code label, code, range checks, board label, ws, irq, log)]``
+    (``ariths``: the formats' names; default :func:`arith_names`)."""
+    ariths = arith_names() if ariths is None else ariths
     codes = [c for c in CODES if codes is None or c[0] in codes]
     boards = [b for b in BOARDS if boards is None or b[0] in boards]
     return [(a, s, cl, c, rc, *b) for a in ariths for s in shapes

@@ -320,8 +320,8 @@ def load_spec(path) -> Study:
 
 
 def arith_unit(name):
-    """The format a column value names: a registered name as it is, or a format's variant
-    (``fixed16``, ``fixed32``: emulator.formats.variant_names) as its unit."""
+    """The format a column value names: a registered name as it is, or a variant a format
+    names (``NumberFormat.variants``, emulator.formats.variant_names) as its unit."""
     if name in formats.variant_names():
         return formats.get(name)
     return name

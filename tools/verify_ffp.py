@@ -28,15 +28,17 @@ from __future__ import annotations
 import argparse
 import math
 import random
-import sys
 from pathlib import Path
 
 from emulator.formats import ffp
 from emulator.formats.ffp import kernels as K
+from emulator.iss import coverage, target, toolchain
 from tools import ffp_paths
+from tools.options import integer_range
+from tools.progress import progress_bar
 from tools.report import FORMATS, Report, Table
 
-__all__ = ["main", "verify", "sources", "case_count", "routine_coverage", "typical_operands",
+__all__ = ["add_args", "needs", "run", "cases", "verify", "mismatches", "report", "sources", "case_count", "routine_coverage", "typical_operands",
            "ROUTINES", "SYMBOLS", "TYPICAL", "MAX_SAMPLES"]
 
 RUNTIME = Path(__file__).resolve().parents[1] / "firmware" / "runtime" / "ffp"
@@ -224,7 +226,6 @@ def case_count(samples: int, routines=ROUTINES) -> int:
 
 
 def _board():
-    from emulator.iss import coverage, target, toolchain
     return target.Board(toolchain.assemble([str(p) for p in sources()],
                                            asflags=coverage.KEEP_LABELS))
 
@@ -236,7 +237,6 @@ def routine_coverage(board, routines=ROUTINES) -> dict:
     local labels kept); a routine's code is its global label's block
     (:func:`emulator.iss.coverage.code_map`), ``ffp_sub``'s included in ``sub``.
     """
-    from emulator.iss import coverage
     img = board.image
     code = coverage.code_map(img, sources())
     ran = board.executed
@@ -251,6 +251,15 @@ def routine_coverage(board, routines=ROUTINES) -> dict:
     return out
 
 
+def cases(routine: str, samples: int, seed: int) -> tuple[list, list]:
+    """``(typical, rest)``: the operand pairs of ``routine``, seeded per routine:
+    ``samples`` typical ones, then ``samples // 2`` uniform words and the directed
+    boundary cases."""
+    rng = random.Random(f"{seed}:{routine}")
+    typical = [_typical(routine, rng) for _ in range(samples)]
+    return typical, [_uniform(routine, rng) for _ in range(samples // 2)] + _directed(routine)
+
+
 def verify(samples: int = 2000, seed: int = 1, routines=ROUTINES, board=None,
            advance=None) -> dict:
     """Run the comparison; returns per-routine statistics and mismatch examples.
@@ -261,9 +270,7 @@ def verify(samples: int = 2000, seed: int = 1, routines=ROUTINES, board=None,
         board = _board()
     out = {}
     for routine in routines:
-        rng = random.Random(f"{seed}:{routine}")
-        typical = [_typical(routine, rng) for _ in range(samples)]
-        rest = [_uniform(routine, rng) for _ in range(samples // 2)] + _directed(routine)
+        typical, rest = cases(routine, samples, seed)
         stats = {"cases": 0, "result": 0, "v": 0, "cycles": 0, "ccr": 0, "clobbered": 0,
                  "over_wcet": 0, "examples": [], "wcet": ffp.wcet(routine),
                  "motorola": ffp.motorola_cycles(routine)}
@@ -360,34 +367,26 @@ def _routines(text):
     return names
 
 
-
-def main(argv=None) -> int:
-    from tools.options import OneLineParser, integer_range, join_negative_values, summary
-    from tools.progress import progress_bar
-
-    p = OneLineParser(prog="smc68k verify-ffp", description=summary(__doc__))
+def add_args(p) -> None:
+    """The options of ``smc68k verify-ffp``."""
     p.add_argument("--samples", type=integer_range(1, MAX_SAMPLES), default=2000,
                    help=f"typical operands per routine (1 to {MAX_SAMPLES:,}; default %(default)s)")
     p.add_argument("--seed", type=int, default=1)
     p.add_argument("--routines", type=_routines, default=list(ROUTINES),
                    help="comma-separated subset of " + ",".join(ROUTINES))
     p.add_argument("--format", choices=FORMATS, default="text")
-    try:
-        args = p.parse_args(join_negative_values(sys.argv[1:] if argv is None else argv))
-    except SystemExit as exc:          # a bad option (its line already written) or --help
-        return exc.code
-    routines = args.routines
-    from emulator.iss import toolchain
-    reason = toolchain.missing(libgcc=False)
-    if reason:
-        sys.stderr.write(f"smc68k verify-ffp: cannot run: {reason}\n")
-        return 2
-    with progress_bar(case_count(args.samples, routines), "verify-ffp",
+
+
+def needs(args) -> dict:
+    """The ISS and the cross assembler; the FFP runtime is ours, so no libgcc."""
+    return {"libgcc": False}
+
+
+def run(args) -> int:
+    """``smc68k verify-ffp``: exit 0 when the runtime and its model agree everywhere, 1
+    otherwise."""
+    with progress_bar(case_count(args.samples, args.routines), "verify-ffp",
                       enabled=args.format == "text") as advance:
-        results = verify(args.samples, args.seed, routines, advance=advance)
+        results = verify(args.samples, args.seed, args.routines, advance=advance)
     print(report(results, args.samples, args.seed).render(args.format))
     return 0 if mismatches(results) == 0 else 1
-
-
-if __name__ == "__main__":
-    raise SystemExit(main())

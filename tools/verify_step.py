@@ -15,34 +15,38 @@ Pascal entries); its procedures' entries and exits are charged to their first an
 operations, in the executor and here alike.
 
 The executor charges an inline opcode the clocks of the branch path its operands
-take (emulator/costs/statements.py ``inline_path``); a format with an exact cost
-model (ffp) is held to the ISS's clocks in every operation and every step's total.
-Exit 0 when everything agrees (exact formats: no mismatch of any kind; a fitted cost
-model such as ieee32's: equal words and codes, inline clocks equal, every step's
-executor cycles within 2 % of the ISS; ``--strict``: equal totals too), and the
-static worst case bounds every step; 1 otherwise; 2 when the ISS cannot run or
-the options are wrong.
+take (emulator/costs/statements.py ``inline_path``) and a runtime call the clocks of
+the path its operands take through the routine (every 68000 format's cost model is
+exact), so every operation and every step's total is held to the ISS's clocks.
+Exit 0 when everything agrees (no mismatch of any kind) and the static worst case
+bounds every step; 1 otherwise; 2 when the ISS cannot run or the options are wrong.
 """
 from __future__ import annotations
 
-import argparse
-import sys
 import time
 from dataclasses import replace
 
 import numpy as np
 
+from emulator import codegen, formats, overheads
 from emulator import ops as O
 from emulator.codegen import FRAME
+from emulator.costs import profiles
+from emulator.errors import ConfigError
+from emulator.executor import machine
 from emulator.firmware_api import INPUTS
+from emulator.iss import target
+from emulator.peripherals import BoardConfig
 from emulator.program import latched, C_C, C_DST, C_LINE, C_OP, Program
+from hostsim.simulate import program_for, ranged_program, simulate
+from tools.options import add_config_args, config_from_args, integer_range
+from tools.progress import progress_bar
 from tools.report import FORMATS, Report, Table
 
-__all__ = ["main", "statements", "inputs_from_trace", "run_executor", "run_iss",
-           "compare", "verify", "report", "FITTED_TOLERANCE"]
+__all__ = ["add_args", "needs", "run", "statements", "inputs_from_trace", "run_executor",
+           "run_iss", "compare", "verify", "report", "MAX_SAMPLES"]
 
 M32 = 0xFFFFFFFF
-FITTED_TOLERANCE = 0.02        # a fitted cost model: per-step |executor - ISS| / ISS
 MAX_SAMPLES = 100_000          # ~ 25 minutes of ISS at about 70 samples a second
 _EXAMPLES = 12
 
@@ -57,9 +61,6 @@ def statements(arith, profile=None) -> dict[int, str]:
     format unit's call statements in that profile (refused for a format without a 68000
     runtime).
     """
-    from emulator import formats
-    from emulator.costs import profiles
-
     unit = formats.get(arith)
     if not unit.has_68000_form:
         raise ValueError(f"arith: {unit.name} is the host's format, not a 68000 one; verify-step "
@@ -83,8 +84,6 @@ def run_executor(program: Program, fmt, inputs: np.ndarray, wait_states: int = 0
     sample: ``real``/``int`` slot words (32-bit), ``op_cycles`` (the executor's clocks of
     each operation), ``total``.
     """
-    from emulator import overheads
-    from emulator.executor import machine
 
     m = machine(program, fmt)       # in the program's code profile (its frame clocks too)
     overheads.apply_wait_states(m, wait_states)
@@ -122,7 +121,6 @@ def run_iss(compiled, inputs: np.ndarray, board=None, advance=None) -> dict:
     statement plus the runtime routine it calls), ``body`` (their sum), ``step``
     (the routine, final RTS included) and ``musashi`` (Musashi's count of the same).
     """
-    from emulator.iss import target
 
     img = compiled.image
     prog = compiled.program
@@ -197,15 +195,10 @@ def _rel(a, b):
     return float(a) / float(b) - 1.0 if b else float("nan")
 
 
-def compare(program: Program, fmt, exe: dict, iss: dict, trace=None, strict=False,
+def compare(program: Program, fmt, exe: dict, iss: dict, trace=None,
             wait_states: int = 0) -> dict:
-    """Mismatches and cycle agreement of an executor run and an ISS run (plain data).
-
-    A format whose cost model is exact (``unit.exact_costs``) is held to the ISS's
-    clocks in every operation; a fitted one (ieee32) per step within
-    :data:`FITTED_TOLERANCE`, and only its inline operations exactly.
-    """
-    from emulator import formats
+    """Mismatches and cycle agreement of an executor run and an ISS run (plain data):
+    every operation is held to the ISS's clocks."""
     unit = formats.get(fmt)
     n = len(exe["total"])
     w_real, w_int = _writers(program)
@@ -247,12 +240,10 @@ def compare(program: Program, fmt, exe: dict, iss: dict, trace=None, strict=Fals
 
     op_bad = exe["op_cycles"] != iss["op_cycles"]
     runtime_ops = O.IS_RUNTIME[program.code[:, C_OP]]
-    checked = np.ones_like(runtime_ops) if (unit.exact_costs or strict) else ~runtime_ops
-    for s, k in zip(*np.nonzero(op_bad & checked[None, :])):
+    for s, k in zip(*np.nonzero(op_bad)):
         example("operation clocks", s, k, exe["op_cycles"][s, k], iss["op_cycles"][s, k])
         if len(examples) >= _EXAMPLES:
             break
-    from emulator import overheads
     wcet = int(overheads.op_wcet(unit, program, wait_states).sum())
     body, total = iss["body"], exe["total"]
     rel = (total - body) / body
@@ -266,7 +257,7 @@ def compare(program: Program, fmt, exe: dict, iss: dict, trace=None, strict=Fals
                        "mean_abs_error": float(err.mean()), "max_abs_error": int(err.max()),
                        "mismatches": int((e != i).sum())})
     result = {
-        "arith": unit.name, "exact_costs": bool(unit.exact_costs), "samples": int(n), "ops": int(program.n_ops),
+        "arith": unit.name, "samples": int(n), "ops": int(program.n_ops),
         "real_slots": int(exe["real"].shape[1]), "int_slots": int(exe["int"].shape[1]),
         "code_mismatches": code_bad,
         "real_word_mismatches": int(bad_r.sum()), "int_word_mismatches": int(bad_i.sum()),
@@ -292,7 +283,6 @@ def compare(program: Program, fmt, exe: dict, iss: dict, trace=None, strict=Fals
         },
         "per_op": per_op,
         "examples": examples,
-        "strict": bool(strict),
     }
     result["ok"] = _ok(result)
     return result
@@ -302,8 +292,6 @@ def _overheads_of(trace, n: int, program) -> np.ndarray:
     """The board overheads the closed loop added to each of ``trace``'s first ``n``
     samples' cycles (the interrupt's handler around ``program``'s step, the logging: not
     in the compiled step)."""
-    from emulator import overheads
-    from emulator.peripherals import BoardConfig
     b = trace.meta.get("board") or {}
     board = BoardConfig(interrupt=bool(b.get("interrupt", False)),
                         logging=int(b.get("logging", 0)),
@@ -316,22 +304,12 @@ def _ok(r: dict) -> bool:
     same = (r["code_mismatches"] == 0 and r["real_word_mismatches"] == 0
             and r["int_word_mismatches"] == 0 and r["executor_rerun_mismatches"] == 0
             and c["wcet_bounds_every_step"] and r["samples"] > 0)
-    if r["exact_costs"]:     # exact: every operation and every step's total
-        return bool(same and r["op_cycle_mismatches"] == 0
-                    and c["steps_executor_equals_iss"] == r["samples"])
-    ok = (same and c["executor_rel_error_max"] <= FITTED_TOLERANCE
-          and r["inline_op_cycle_mismatches"] == 0)
-    if r["strict"]:
-        ok = ok and c["steps_executor_equals_iss"] == r["samples"]
-    return bool(ok)
+    return bool(same and r["op_cycle_mismatches"] == 0
+                and c["steps_executor_equals_iss"] == r["samples"])
 
 
 def _long_enough(config, samples: int):
     """``config`` with a duration that gives ``samples`` steps even when steps overrun."""
-    from emulator import formats
-    from hostsim.simulate import ranged_program
-    from hostsim.simulate import program_for
-
     unit = formats.get(config.scenario.arith)
     prog = ranged_program(config, unit,
                           program_for(config.firmware, config.board, unit.capabilities))
@@ -340,17 +318,13 @@ def _long_enough(config, samples: int):
     return replace(config, scenario=replace(config.scenario, duration_s=duration))
 
 
-def verify(config, samples: int | None = None, strict: bool = False, log=None,
-           show_progress: bool = False) -> dict:
+def verify(config, samples: int | None = None, log=None, show_progress: bool = False) -> dict:
     """Simulate ``config`` (hostsim.config.Config), run its steps on the ISS, compare.
 
     ``samples``: the first that many steps of the closed loop (the run is made long
     enough for them, a step that overruns taking several ticks); None: every step of
     ``config``'s duration.
     """
-    from emulator import codegen
-    from hostsim.simulate import simulate
-
     arith = config.scenario.arith
     profile = config.scenario.code_profile
     stmts = statements(arith, profile)        # refuses float64 before anything runs
@@ -363,13 +337,11 @@ def verify(config, samples: int | None = None, strict: bool = False, log=None,
     ws = config.board.wait_states
     exe = run_executor(prog, arith, inputs, ws)
     t2 = time.perf_counter()
-    from emulator.iss import target
-    from tools.progress import progress_bar
     with progress_bar(len(inputs), "verify-step: ISS", enabled=show_progress) as advance:
         iss = run_iss(compiled, inputs, board=target.Board(compiled.image, wait_states=ws),
                       advance=advance)
     t3 = time.perf_counter()
-    result = compare(prog, arith, exe, iss, trace=trace, strict=strict, wait_states=ws)
+    result = compare(prog, arith, exe, iss, trace=trace, wait_states=ws)
     n = len(inputs)
     result["profile"] = profile.key
     result["wait_states"] = ws
@@ -389,10 +361,7 @@ def report(r: dict) -> Report:
     c = r["cycles"]
     words = (r["code_mismatches"] + r["real_word_mismatches"] + r["int_word_mismatches"]
              + r["executor_rerun_mismatches"])
-    clocks = (f"{r['op_cycle_mismatches']} operation clock mismatches" if r["exact_costs"]
-              else f"executor cycles within {100 * c['executor_rel_error_max']:.2f} % per step")
-    if r["strict"]:
-        clocks += f", executor = ISS in {c['steps_executor_equals_iss']} of {r['samples']} steps"
+    clocks = f"{r['op_cycle_mismatches']} operation clock mismatches"
     title = (f"step on the 68000 vs the executor ({r['arith']}, code profile "
              f"{r.get('profile', 'gcc')}, {r.get('wait_states', 0)} wait state(s), "
              f"{r['samples']} samples, {r['ops']} operations): {'OK' if r['ok'] else 'FAILED'}, {words} result "
@@ -425,9 +394,7 @@ def report(r: dict) -> Report:
     notes = [f"steps where executor = ISS exactly: {c['steps_executor_equals_iss']} of "
              f"{r['samples']}",
              f"executor vs ISS per step: mean |error| {100 * c['executor_rel_error_mean']:.3f} %, "
-             f"max {100 * c['executor_rel_error_max']:.3f} %"
-             + ("" if r["exact_costs"] else
-                f" (tolerance of a fitted cost model {100 * FITTED_TOLERANCE:g} %)"),
+             f"max {100 * c['executor_rel_error_max']:.3f} %",
              f"static worst case bounds every ISS step: {c['wcet_bounds_every_step']}",
              f"{c['instructions_per_step']:.0f} instructions per step"]
     if "seconds" in r:
@@ -447,8 +414,6 @@ def report(r: dict) -> Report:
 
 
 def _config(args):
-    from tools.options import config_from_args
-
     cfg = config_from_args(args)
     sc = cfg.scenario
     if args.seed is not None:          # another start: other operands through the same program
@@ -457,55 +422,40 @@ def _config(args):
     return replace(cfg, scenario=sc)
 
 
-def main(argv=None) -> int:
-    from emulator.errors import ConfigError, integer_within
-    from tools.options import add_config_args
+def _format(arith):
+    """The unit of ``--arith``, refused when it has no 68000 form."""
+    unit = formats.get(arith)
+    if not unit.has_68000_form:
+        raise ConfigError("--arith", "a format with a 68000 form: one of " + ", ".join(
+            n for n in formats.names() if formats.get(n).has_68000_form),
+            f"{arith} (the host's format)")
+    return unit
 
-    from tools.options import summary
 
-    p = argparse.ArgumentParser(prog="smc68k verify-step", description=summary(__doc__))
+def add_args(p) -> None:
+    """The options of ``smc68k verify-step``."""
     add_config_args(p, duration=False)
-    p.add_argument("--samples", type=int, default=50, help="steps of the closed loop to check (default %(default)s; "
+    p.add_argument("--samples", type=integer_range(1, MAX_SAMPLES), default=50,
+                   help="steps of the closed loop to check (default %(default)s; "
                         "the paper's 4 s at 15 ms are 267)")
-    p.add_argument("--seed", type=int, default=None,
+    p.add_argument("--seed", type=integer_range(0, 2**32 - 1), default=None,
                    help="start the arm at a seeded random offset of up to ±0.05 rad per joint "
                         "(default: the paper's start)")
-    p.add_argument("--strict", action="store_true",
-                   help="also require executor total = ISS total in every step")
     p.add_argument("--format", choices=FORMATS, default="text")
-    args = p.parse_args(argv)
-    from tools.options import for_the_command_line
-    try:
-        integer_within("--samples", args.samples, 1, MAX_SAMPLES)
-        if args.seed is not None:
-            integer_within("--seed", args.seed, 0, 2**32 - 1)
-    except ConfigError as exc:
-        sys.stderr.write(f"smc68k verify-step: error: {exc}\n")
-        return 2
-    from emulator import formats
+
+
+def needs(args):
+    """The ISS and the cross toolchain, with libgcc for a format whose runtime is GCC's
+    (None for a host format: :func:`run` refuses it)."""
     unit = formats.get(args.arith)
-    if not unit.has_68000_form:
-        sys.stderr.write(f"smc68k verify-step: error: --arith {args.arith}: the host's format, "
-                         f"not a 68000 one; use one of "
-                         f"{', '.join(n for n in formats.names() if formats.get(n).has_68000_form)}\n")
-        return 2
-    from emulator.iss import toolchain
-    reason = toolchain.missing(libgcc="libgcc" in unit.runtime_needs)
-    if reason:
-        sys.stderr.write(f"smc68k verify-step: cannot run the instruction-level 68000: {reason}\n")
-        return 2
-    try:
-        cfg = _config(args)
-        cfg = _long_enough(cfg, args.samples)
-        statements(cfg.scenario.arith, cfg.scenario.code_profile)   # the profile has its texts
-    except ConfigError as exc:
-        sys.stderr.write(f"smc68k verify-step: error: {for_the_command_line(exc)}\n")
-        return 2
-    result = verify(cfg, samples=args.samples, strict=args.strict,
-                    show_progress=args.format == "text")
+    return {"libgcc": "libgcc" in unit.runtime_needs} if unit.has_68000_form else None
+
+
+def run(args) -> int:
+    """``smc68k verify-step``: exit 0 when the ISS and the executor agree everywhere."""
+    _format(args.arith)
+    cfg = _long_enough(_config(args), args.samples)
+    statements(cfg.scenario.arith, cfg.scenario.code_profile)   # the profile has its texts
+    result = verify(cfg, samples=args.samples, show_progress=args.format == "text")
     print(report(result).render(args.format))
     return 0 if result["ok"] else 1
-
-
-if __name__ == "__main__":
-    raise SystemExit(main())

@@ -1,6 +1,6 @@
 """What bus wait states cost the REAL runtimes, measured on the instruction-level 68000.
 
-``python3 -m tools.wait_states [--samples N] [--seed S] [--wait-states K]`` runs every FFP
+``smc68k wait-states [--samples N] [--seed S] [--wait-states K]`` runs every FFP
 routine (firmware/runtime/ffp, on the typical operands of ``verify-ffp``) and every
 lb1sf68 routine of the ieee32 format (on the operands ``calibrate`` samples) on two
 boards, one with zero-wait-state memory and one whose memory adds ``K`` clocks to each
@@ -18,11 +18,17 @@ The executor and the budget price wait states from the stored bus-cycle tables
 from __future__ import annotations
 
 import random
-import sys
 
+from emulator import ops
+from emulator.calibration import measure as cal
+from emulator.calibration import sampling
+from emulator.iss import lb1sf68, target, toolchain
+from emulator.peripherals import MAX_WAIT_STATES
+from tools import verify_ffp
+from tools.options import integer_range
 from tools.report import FORMATS, Report, Table
 
-__all__ = ["main", "measure", "report", "FFP", "IEEE32"]
+__all__ = ["add_args", "needs", "run", "measure", "report", "FFP", "IEEE32"]
 
 FFP = ("add", "sub", "mul", "div", "cmp", "neg", "abs", "i2f", "f2i", "sincos")
 IEEE32 = ("add", "sub", "mul", "div", "cmp", "i2f", "f2i")     # NEG/ABS are inline code
@@ -30,7 +36,6 @@ IEEE32 = ("add", "sub", "mul", "div", "cmp", "i2f", "f2i")     # NEG/ABS are inl
 
 def _ffp_runs(samples, seed):
     """(label, symbol, Board.call keyword arguments) per FFP case."""
-    from tools import verify_ffp
     rng = random.Random(seed)
     for routine in FFP:
         for _ in range(samples):
@@ -40,8 +45,6 @@ def _ffp_runs(samples, seed):
 
 
 def _ieee32_runs(samples, seed):
-    from emulator import ops
-    from emulator.calibration import measure as cal, sampling
     for name in IEEE32:
         op = getattr(ops, name.upper())
         a, b = sampling.operands(op, samples, seed)
@@ -53,8 +56,6 @@ def _ieee32_runs(samples, seed):
 
 def measure(samples: int = 300, seed: int = 1, wait_states: int = 1) -> list[dict]:
     """Per routine: n, mean/max clocks at 0 and ``wait_states``, mean bus cycles, mismatches."""
-    from emulator.iss import lb1sf68, target, toolchain
-    from tools import verify_ffp
     ffp_img = toolchain.assemble([str(p) for p in verify_ffp.sources()])
     suites = [(ffp_img, _ffp_runs(samples, seed))]
     if toolchain.missing() is None:
@@ -104,31 +105,25 @@ def report(rows: list[dict], samples: int, seed: int, wait_states: int) -> Repor
     return Report("Wait states on the REAL runtimes (ISS)", data, [table], notes)
 
 
-
-def main(argv=None) -> int:
-    from emulator.iss import target, toolchain
-    from tools.options import OneLineParser, integer_range
-
-    p = OneLineParser(prog="python3 -m tools.wait_states", description=__doc__.split("\n")[0])
+def add_args(p) -> None:
+    """The options of ``smc68k wait-states``."""
     p.add_argument("--samples", type=integer_range(1, 100_000), default=300,
                    help="operands per routine (1 to 100,000; default %(default)s)")
     p.add_argument("--seed", type=int, default=1)
-    p.add_argument("--wait-states", type=integer_range(1, target.MAX_WAIT_STATES), default=1,
-                   help=f"wait states of the slow board (1 to {target.MAX_WAIT_STATES}; "
+    p.add_argument("--wait-states", type=integer_range(1, MAX_WAIT_STATES), default=1,
+                   help=f"wait states of the slow board (1 to {MAX_WAIT_STATES}; "
                         "default %(default)s)")
     p.add_argument("--format", choices=FORMATS, default="text")
-    try:
-        args = p.parse_args(sys.argv[1:] if argv is None else argv)
-    except SystemExit as exc:
-        return exc.code
-    reason = toolchain.missing(libgcc=False)
-    if reason:
-        sys.stderr.write(f"tools.wait_states: cannot run: {reason}\n")
-        return 2
+
+
+def needs(args) -> dict:
+    """The ISS and the cross assembler; lb1sf68's routines are measured where libgcc is
+    installed too."""
+    return {"libgcc": False}
+
+
+def run(args) -> int:
+    """``smc68k wait-states``: exit 0 when every case obeys the wait-state rule, 1 if not."""
     rows = measure(args.samples, args.seed, args.wait_states)
     print(report(rows, args.samples, args.seed, args.wait_states).render(args.format))
     return 0 if all(r["mismatches"] == 0 for r in rows) else 1
-
-
-if __name__ == "__main__":
-    raise SystemExit(main())

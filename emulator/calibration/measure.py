@@ -21,6 +21,8 @@ import numpy as np
 
 from emulator import ops
 
+from .harness import STUB_RTS
+
 __all__ = ["STUBS", "ROUTINES", "Measurement", "Bench"]
 
 STUBS = {ops.ADD: "call_add", ops.SUB: "call_sub", ops.MUL: "call_mul", ops.DIV: "call_div",
@@ -29,7 +31,6 @@ STUBS = {ops.ADD: "call_add", ops.SUB: "call_sub", ops.MUL: "call_mul", ops.DIV:
 ROUTINES = {ops.ADD: "__addsf3", ops.SUB: "__subsf3", ops.MUL: "__mulsf3", ops.DIV: "__divsf3",
             ops.NEG: None, ops.ABS: None, ops.CMP: "__cmpsf2", ops.I2F: "__floatsisf",
             ops.F2I: "__fixsfsi"}
-_RTS, _RTS_BUS = 16, 4          # the stub's own RTS: 16(4/0)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -84,10 +85,10 @@ class Bench:
         for pc, c in r.trace:
             if start <= pc < end:
                 wrapper += c
-        rts = _RTS + self.board.wait_states * _RTS_BUS
+        rts = STUB_RTS.clocks + self.board.wait_states * sum(STUB_RTS.bus)
         wrapper -= rts
         routine = r.cycles - rts - wrapper
-        return self.board.r32(self._r), routine, wrapper, r.musashi_cycles - _RTS
+        return self.board.r32(self._r), routine, wrapper, r.musashi_cycles - STUB_RTS.clocks
 
     def run(self, opcode: int, a, b=None) -> Measurement:
         """Measure ``opcode`` on every pair of the arrays ``a``, ``b``."""

@@ -21,6 +21,7 @@ from emulator import ops
 from emulator.costs import tables
 from emulator.costs.statements import INLINE, MAX_PATHS, inline_path
 from emulator.errors import ConfigError
+from emulator.program import C_C, C_OP
 
 __all__ = ["INLINE_PATH", "table_path", "INLINE_OPS", "MAX_PATHS", "load_inline", "load_paths", "load_json",
            "cycles", "path_label", "worst_paths"]
@@ -80,11 +81,11 @@ def path_label(op: int, a: int, b: int, c: int) -> str:
 
 
 def worst_paths(code: np.ndarray, paths: np.ndarray) -> np.ndarray:
-    """Static worst-case clocks per operation of ``code`` (rows opcode, dst, a, b, c, ...)
+    """Static worst-case clocks per operation of ``code`` (columns ``emulator.program.C_*``)
     from the per-path table ``paths`` (:func:`load_paths`): the slowest path an operation
     can take; IDIFF takes the one path of its constant port width.  -1 for RUNTIME rows."""
-    ops_ = code[:, 0]
+    ops_ = code[:, C_OP]
     out = paths[ops_].max(axis=1).astype(np.int64)
     for k in np.flatnonzero(ops_ == ops.IDIFF):
-        out[k] = paths[ops.IDIFF, inline_path(ops.IDIFF, 0, 0, int(code[k, 4]))]
+        out[k] = paths[ops.IDIFF, inline_path(ops.IDIFF, 0, 0, int(code[k, C_C]))]
     return out

@@ -28,10 +28,10 @@ runs them.
       procedure's own frame is ``LINK A6``.  Apple's documented classic 68K
       conventions for Pascal and C (Inside Macintosh: Mac OS Runtime Architectures,
       ch. 10-11): "global variables ... referenced with negative offsets from A5",
-      A6 the frame pointer.  The issue asked for the variables in an A6 frame; a
-      procedure per block re-links A6, so one frame cannot hold the variables of
-      all blocks and the state that outlives the step: they are globals.  ``d16(A5)``
-      and ``d16(A6)`` cost the same clocks (the manual's d16(An) row).
+      A6 the frame pointer.  Not an A6 frame for the variables: a procedure per
+      block re-links A6, so one frame cannot hold the variables of all blocks and
+      the state that outlives the step; they are globals.  ``d16(A5)`` and
+      ``d16(A6)`` cost the same clocks (the manual's d16(An) row).
     - *Procedures.*  Each firmware block (``Tracer.block``: sensors, trajectory,
       errors, regressor, switching, law, output; ``runtime`` operations belong to
       the block they run in) is a parameterless procedure the step calls
@@ -40,14 +40,14 @@ runs them.
       ``RTS``.  The step itself is a procedure (``LINK A6,#0`` ... ``UNLK A6``; its
       final ``RTS`` is the caller's, not priced, as in ``gcc``).  Callee-saves of
       every register used: an assumption (Apple's convention lets D0-D2/A0-A1 be
-      changed; a compiler that saves them is the costlier, safer reading the
-      issue asks for).
+      changed; a compiler that saves them is the costlier reading, so the safer
+      one for a worst case).
     - *Runtime calls.*  REAL operands pushed left to right (``MOVE.L d16(A5),-(SP)``;
       Apple: "the caller ... passes parameters from left to right"), ``JSR`` an
       entry of the runtime for the Pascal convention, result in D0, the caller
       pops the arguments (``ADDQ.L #8,SP`` / ``LEA 12(SP),SP``: the 68000 has no
       ``RTD``).  Apple's Pascal convention has the callee pop them and the result
-      returned on the stack; result in D0 and caller clean-up are the issue's
+      returned on the stack; result in D0 and caller clean-up are this profile's
       choice (an assumption as to any one compiler; the clocks differ by a few
       per call).  SINCOS is a procedure ``sincos(x; var s, c)``: the addresses of
       s and c pushed (``PEA``).  The entry (``emulator/costs/pascal/*.s``, our own
@@ -75,6 +75,7 @@ import numpy as np
 
 from emulator import ops
 from emulator.errors import ConfigError
+from emulator.program import C_BLOCK, C_C, C_LINE
 
 __all__ = ["PROFILES", "DEFAULT", "RANGE_CHECKS", "CodeProfile", "get", "of_program",
            "from_key", "attach", "call_statements", "procedures", "frame_cycles", "machine_code", "C_FRAME", "PASCAL_DIR",
@@ -84,7 +85,7 @@ PROFILES = ("gcc", "pascal")
 DEFAULT = "gcc"
 RANGE_CHECKS = ("on", "off")
 PASCAL_DIR = Path(__file__).resolve().parent / "pascal"
-C_FRAME = 7                 # the column of a machine's code holding each operation's frame clocks
+C_FRAME = C_LINE + 1        # the column machine_code appends: each operation's frame clocks
 
 BASE_REGISTER = "a5"        # the globals' base (pascal)
 SAVED = "d0-d1/a0"          # the registers the pascal statements use: what a procedure saves
@@ -157,7 +158,6 @@ class CodeProfile:
     def statements(self, unit) -> dict:
         """``{opcode: text or f(program, k)}``: every statement the step of ``unit`` is made
         of in this profile (the inline texts and the unit's call statements)."""
-        from emulator.program import C_C
         out = {op: self.sequence(op) for op in self.inline()}
         out[ops.IDIFF] = lambda program, k: self.sequence(ops.IDIFF, int(program.code[k, C_C]))
         if self.range_checks:
@@ -231,7 +231,6 @@ def procedures(program) -> list:
     ``main`` and ``runtime`` belong to the procedure they run in (the one before them,
     or the first if none comes before).
     """
-    from emulator.program import C_BLOCK
     if program.n_ops == 0:
         return []
     names = [program.blocks[int(b)] for b in program.code[:, C_BLOCK]]

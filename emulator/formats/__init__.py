@@ -4,12 +4,14 @@ Each format is one unit (:class:`emulator.formats.unit.NumberFormat`): its
 words, its jitted kernels, its cost model, its capabilities and exception flags.
 The rest of the emulator reaches a format only through :func:`get`.
 
-Built in: ``float64`` (the host, the ideal reference), ``ffp`` (Motorola Fast
-Floating Point, the project's own 68000 runtime), ``ieee32`` (binary32 as
-libgcc's lb1sf68 computes it) and ``fixed`` (fixed point as a 68000 programmer
-writes it).  A user's format registers itself with :func:`register`.  A format may
-name variants of itself (``fixed16``: 16-bit words throughout), which :func:`get`
-also gives (:meth:`~emulator.formats.unit.NumberFormat.variants`).
+Four are built in: ``float64`` (the host, the ideal reference: :data:`REFERENCE`),
+``ffp`` (Motorola Fast Floating Point, the project's own 68000 runtime), ``ieee32``
+(binary32 as libgcc's lb1sf68 computes it) and ``fixed`` (fixed point as a 68000
+programmer writes it).  A user's format registers itself with :func:`register`.  A
+format may name variants of itself (``fixed16``: 16-bit words throughout), which
+:func:`get` also gives (:meth:`~emulator.formats.unit.NumberFormat.variants`).  The
+tools reach a format's options, calibrations, wait states and scaling through the
+unit's hooks (:mod:`emulator.formats.unit`), never by its name.
 
 >>> from emulator import formats
 >>> formats.get("ffp").capabilities
@@ -21,15 +23,17 @@ import importlib
 
 from emulator.errors import ConfigError
 
-from .unit import NumberFormat
+from .unit import Calibration, NumberFormat
 
-__all__ = ["NumberFormat", "get", "register", "unregister", "names", "variant_names",
-           "is_registered", "available", "BUILTIN"]
+__all__ = ["NumberFormat", "Calibration", "get", "register", "unregister", "names",
+           "variant_names", "is_registered", "available", "BUILTIN", "REFERENCE"]
 
 # name -> module whose ``UNIT`` is the format (imported on first use)
 BUILTIN = {"float64": "emulator.formats.float64.unit", "ffp": "emulator.formats.ffp.unit",
            "ieee32": "emulator.formats.ieee32.unit", "fixed": "emulator.formats.fixed.unit"}
 _REGISTRY: dict = {}
+#: The format every other is compared with: the host's float64, no rounding of its own.
+REFERENCE = "float64"
 
 
 def register(unit: NumberFormat, replace: bool = False) -> NumberFormat:

@@ -39,11 +39,31 @@ The interface:
 
 A format with a 68000 runtime also gives :meth:`call_statements` and
 :meth:`runtime_sources`, which the code generator links.
+
+The optional hooks, each with a default, through which the tools reach a format
+(none of them tests a format's name):
+
+- wait states: :meth:`NumberFormat.with_wait_states` (:attr:`~NumberFormat.prices_wait_states`,
+  :attr:`~NumberFormat.bus_model`);
+- a scaling per value: :meth:`~NumberFormat.propose`, :meth:`~NumberFormat.with_scaling`
+  (:attr:`~NumberFormat.proposes_scaling`);
+- its own command-line options: :meth:`~NumberFormat.add_options`,
+  :meth:`~NumberFormat.options_given`, :meth:`~NumberFormat.from_options`;
+- configurations named on their own: :meth:`~NumberFormat.variants`;
+- what ``smc68k calibrate`` and ``python3 -m tools.bus_counts`` measure for it:
+  :meth:`~NumberFormat.calibrations` (:class:`Calibration`),
+  :meth:`~NumberFormat.bus_calibrations`;
+- how a table names it: :attr:`~NumberFormat.label`; what its runtime is built from:
+  :attr:`~NumberFormat.runtime_needs`.
 """
 from __future__ import annotations
 
+import dataclasses
 import hashlib
+import importlib
 import inspect
+from pathlib import Path
+from typing import Callable
 
 import numpy as np
 
@@ -51,7 +71,7 @@ from emulator import ops as O
 from emulator.errors import ConfigError
 
 __all__ = ["FLAGS", "OVERFLOW", "UNDERFLOW", "INVALID", "DIVZERO", "N_FLAGS", "NumberFormat",
-           "WordFormat", "flag_names"]
+           "WordFormat", "Calibration", "flag_names", "resolve"]
 
 # exception events, bit i of a kernel's ``flags``
 FLAGS = ("overflow", "underflow", "invalid", "divzero")
@@ -62,6 +82,73 @@ N_FLAGS = len(FLAGS)
 def flag_names(flags: int) -> list:
     """The event names set in ``flags``."""
     return [name for i, name in enumerate(FLAGS) if flags >> i & 1]
+
+
+def resolve(function):
+    """A function given as itself, or named ``"module:function"`` and imported now.
+
+    A built-in unit names the measuring code of :mod:`emulator.calibration` this way: that
+    code sits above the formats (it runs them on the ISS), so a unit names it and the tool
+    that measures imports it.
+    """
+    if callable(function):
+        return function
+    module, _, name = function.partition(":")
+    return getattr(importlib.import_module(module), name)
+
+
+@dataclasses.dataclass(frozen=True)
+class Calibration:
+    """A cost table a format's model reads, measured on the instruction-level 68000 by
+    ``smc68k calibrate`` (:meth:`NumberFormat.calibrations`).
+
+    Parameters
+    ----------
+    path : Path
+        The table's read-only default in the package (``calibrate --package`` writes it);
+        its file name names the table (``calibrate --only NAME``, ``--out DIR/NAME``).
+    profile : str
+        The code profile whose texts it measures (emulator.costs.profiles: ``gcc``,
+        ``pascal``; ``calibrate --code``).
+    measure : callable or str
+        ``measure(log=print, **arguments, **options) -> dict``, the table as a JSON
+        document; or its name, ``"module:function"`` (:func:`resolve`).
+    arguments : dict
+        Keyword arguments ``measure`` is always given (a table per code profile: the
+        profile); none by default.
+    options : tuple of str
+        The settings of ``smc68k calibrate`` that ``measure`` also takes by keyword
+        (``samples``, ``seed``, ``search``); none by default.
+    """
+
+    path: Path
+    profile: str
+    measure: Callable[..., dict] | str
+    arguments: dict = dataclasses.field(default_factory=dict)
+    options: tuple = ()
+
+    @property
+    def name(self) -> str:
+        """The table's file name."""
+        return Path(self.path).name
+
+    def run(self, log=print, **settings) -> dict:
+        """The table, measured.
+
+        Parameters
+        ----------
+        log : callable
+            Where progress lines go.
+        **settings
+            calibrate's settings; those named in :attr:`options` are passed on.
+
+        Returns
+        -------
+        dict
+            The table as a JSON document.
+        """
+        taken = {k: settings[k] for k in self.options}
+        return resolve(self.measure)(log=log, **self.arguments, **taken)
 
 
 class NumberFormat:
@@ -82,6 +169,7 @@ class NumberFormat:
     timed: bool = True
     exact_costs: bool = True       # False: a fitted cost model (held to the ISS within a tolerance)
     runtime_needs: tuple = ()      # parts of the cross toolchain its runtime is built from
+    bus_model: str = ""            # how wait states are priced, for a report's notes
 
     def __init_subclass__(cls, **kw):
         super().__init_subclass__(**kw)
@@ -148,6 +236,38 @@ class NumberFormat:
         out[runtime] = [self.wcet(table, int(op)) for op in ops[runtime]]
         return out + profiles.frame_cycles(program)      # the procedures' entries and exits
 
+    def with_wait_states(self, table, wait_states: int, program=None) -> np.ndarray:
+        """``table`` (from :meth:`prepare`) for a board whose memory adds ``wait_states``
+        clocks to every bus cycle.
+
+        Parameters
+        ----------
+        table : ndarray
+            What :meth:`prepare` made for ``program``.
+        wait_states : int
+            Clocks added per bus cycle (emulator.overheads).
+        program : Program, optional
+            The program of ``table`` (its code profile; a format with a statement per
+            operation prices each one).
+
+        Returns
+        -------
+        ndarray
+            The table :attr:`real_op` prices the board's operations from.
+
+        Raises
+        ------
+        ConfigError
+            By default: the format has no bus-cycle model (:attr:`prices_wait_states`).
+        """
+        raise ConfigError("wait_states", f"0 with --arith {self.name} (its unit has no "
+                                         "bus-cycle model, with_wait_states)", wait_states)
+
+    @property
+    def prices_wait_states(self) -> bool:
+        """True when the unit has a bus-cycle model (overrides :meth:`with_wait_states`)."""
+        return type(self).with_wait_states is not NumberFormat.with_wait_states
+
     def wants_ranges(self, program) -> bool:
         """True when :meth:`prepare` needs ``program`` to carry its slots' ranges (from a
         range-logged float64 run: hostsim.scaling supplies them); False by default."""
@@ -155,25 +275,126 @@ class NumberFormat:
 
     @property
     def label(self) -> str:
-        """How a table names this format (its name unless the unit says better)."""
+        """How a table names this format (:attr:`display`, else its name)."""
         return type(self).display or self.name
 
     display: str = ""
 
     def variants(self) -> dict:
-        """``{name: unit}``: configurations of this format a study or a table names on their
-        own (fixed point: ``fixed16``, ``fixed32``); none by default.  The same unit each
-        call, so that its prepared tables are kept."""
+        """Configurations of this format that a study or a table names on their own.
+
+        Returns
+        -------
+        dict
+            ``{name: unit}`` (fixed point: ``fixed16``, ``fixed32``); none by default.
+            The same units each call, so that their prepared tables are kept.
+        """
         return {}
 
+    # -- a scaling per value ----------------------------------------------------
     def propose(self, program, max_abs):
-        """A scaling of ``program`` from its real slots' largest magnitudes, for a format with
-        a scale per value (fixed point); the others have none to propose."""
+        """A scaling of ``program`` from its real slots' largest magnitudes.
+
+        Parameters
+        ----------
+        program : Program
+            The traced program (its real slots).
+        max_abs : ndarray
+            Each real slot's largest magnitude (a range-logged float64 run).
+
+        Returns
+        -------
+        object
+            The format's scaling, for :meth:`with_scaling`.
+
+        Raises
+        ------
+        ConfigError
+            By default: the format has no scaling per value (:attr:`proposes_scaling`).
+        """
         raise ConfigError("arith", "a format with a scaling per value (fixed)", self.name)
 
     def with_scaling(self, scaling) -> "NumberFormat":
-        """This format with ``scaling`` (see :meth:`propose`)."""
+        """This format with ``scaling`` (from :meth:`propose`); by default a ConfigError."""
         raise ConfigError("arith", "a format with a scaling per value (fixed)", self.name)
+
+    @property
+    def proposes_scaling(self) -> bool:
+        """True when the unit has a scaling per value to propose (overrides :meth:`propose`):
+        the formats ``smc68k scale`` works for."""
+        return type(self).propose is not NumberFormat.propose
+
+    # -- its own command-line options ---------------------------------------------
+    def add_options(self, parser) -> None:
+        """Add this format's own options to ``parser``; none by default.
+
+        Parameters
+        ----------
+        parser : argparse.ArgumentParser or argument group
+            The command's parser; the unit adds a group of its own.
+        """
+
+    def options_given(self, args) -> tuple:
+        """The options of :meth:`add_options` that ``args`` sets away from their defaults.
+
+        Parameters
+        ----------
+        args : argparse.Namespace
+            Parsed options (a command that did not offer this format's options has none).
+
+        Returns
+        -------
+        tuple of str
+            The option strings (``--word-bits``), in the order the unit lists them; empty
+            by default.
+        """
+        return ()
+
+    def from_options(self, args) -> "NumberFormat":
+        """This format as the options of :meth:`add_options` in ``args`` configure it.
+
+        Parameters
+        ----------
+        args : argparse.Namespace
+            Parsed options.
+
+        Returns
+        -------
+        NumberFormat
+            A unit built from the options (this unit by default).
+        """
+        return self
+
+    # -- what smc68k calibrate and tools.bus_counts measure for it -------------------
+    def calibrations(self) -> tuple:
+        """The cost tables this unit's model reads that ``smc68k calibrate`` measures.
+
+        Returns
+        -------
+        tuple of Calibration
+            One per table (:class:`Calibration`: file, code profile, the function that
+            measures it); none by default.
+        """
+        return ()
+
+    def bus_calibrations(self, profile) -> dict:
+        """The parts of emulator/costs/bus_counts.json this unit's wait-state model reads,
+        for code ``profile`` (``python3 -m tools.bus_counts`` measures them).
+
+        Parameters
+        ----------
+        profile : CodeProfile
+            The code profile (emulator.costs.profiles): the gcc one's parts are stored
+            at the file's top level, the others' under ``profiles``.
+
+        Returns
+        -------
+        dict
+            ``{key: measure}``: ``measure(profile)`` gives the counts stored under ``key``
+            (a function, or its name ``"module:function"``: :func:`resolve`); none by
+            default.
+        """
+        return {}
 
     # -- what programs may use ------------------------------------------------
     def check(self, program) -> None:

@@ -33,6 +33,7 @@ import dataclasses
 from typing import Mapping, Sequence
 
 from emulator.errors import integer_within
+from emulator.peripherals import MAX_WAIT_STATES
 
 from . import timing
 from .toolchain import INSTALL_MACHINE68K, Image
@@ -43,7 +44,6 @@ FAULT_STUBS = 0x400
 RETURN_STUB = 0x600
 LOW_END = 0x800          # first address an image may use
 _SR_START = 0x2700        # supervisor, interrupts masked, CCR clear
-MAX_WAIT_STATES = 15      # a DTACK* delay of more than 15 clocks is no memory a board would use
 
 _VECTOR_NAMES = {2: "bus error", 3: "address error", 4: "illegal instruction",
                  5: "zero divide", 6: "CHK", 7: "TRAPV", 8: "privilege violation", 9: "trace",

@@ -119,10 +119,12 @@ def encoder_counts(max_step: int | None = None, min_size: int = 2, max_size: int
     Examples
     --------
     >>> from hypothesis import given
-    >>> from emulator.peripherals import diff16
+    >>> from emulator.peripherals import count_difference
+    >>> count_difference(0, 0xFFFF)           # one count forward, across the wrap
+    1
     >>> @given(encoder_counts(max_step=100))
     ... def test_steps_are_small(readings):
-    ...     assert all(abs(diff16(b, a)) <= 100 for a, b in zip(readings, readings[1:]))
+    ...     assert all(abs(count_difference(b, a)) <= 100 for a, b in zip(readings, readings[1:]))
     >>> test_steps_are_small()
     """
     integer_within("bits", bits, *ENCODER_BITS)

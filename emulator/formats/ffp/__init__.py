@@ -14,6 +14,8 @@ argument come together (sincos), within 0.6 ulp for |x| < 256.
 
 Layers:
   m68k       the data-dependent 68000 clock rules (MULU, DIVU)
+  pack       the tail every routine that makes a word ends in: round, exponent range
+             (underflow +0, overflow the largest magnitude and V), the packed word
   addsub, multiply, divide, compare, convert, trig
              one module per routine: a ``*_core`` kernel that follows the routine's
              blocks and returns the result, the V flag and the exact clocks

@@ -13,6 +13,7 @@ from numba import njit
 from .bus import CLOCK_MASK, pack as _pack_bus
 
 from .m68k import BCC_S_NOT, DB_EXPIRED, DB_LOOP, DB_TRUE
+from .pack import HALF_ULP, M32, MANT, UNREACHABLE, range_pack, round_half, word
 
 __all__ = ["M32", "MANT", "SUB_ENTRY", "ENTRY", "EXIT", "GT", "LT", "EQ", "EQ_LIKE",
            "EQ_UNLIKE", "EQ_ORDER_KEEP", "EQ_ORDER_SWAP", "EQ_SUB", "ORDERED", "LIKE",
@@ -20,10 +21,8 @@ __all__ = ["M32", "MANT", "SUB_ENTRY", "ENTRY", "EXIT", "GT", "LT", "EQ", "EQ_LI
            "NEAR1", "FAR", "FAR_SUB", "ROUND_IN", "ROUND", "FAR1", "FAR1_OK", "FAR1_CARRY",
            "FAR_TO_NORM", "EQ_TO_NORM", "EQ_ZERO", "NORM", "NORM_E0", "NORM_GO", "NORM_STEP",
            "NORM_TEST", "NORM_UNDER", "NORM_PACK", "add_core", "add", "sub", "add_v", "sub_v",
-           "cycles_add", "cycles_sub", "WCET_ADD", "WCET_SUB", "wcet_add", "wcet_sub"]
-
-M32 = 0xFFFFFFFF
-MANT = 0xFFFFFF00
+           "cycles_add", "cycles_sub", "WCET_ADD", "worst_path_add", "WCET_SUB", "wcet_add",
+           "wcet_sub"]
 
 SUB_ENTRY = 8                   # eori.b #0x80,d1
 ENTRY = 4 + 4 + 4 + 4 + 4 + 4 + 4   # move.l d2,a0; move.l d3,a1; moveq; and.b; moveq; and.b; sub.b
@@ -68,18 +67,15 @@ NORM_PACK = 8 + 8 + 4 + 4 + EXIT  # bmi.s not, and.b, or.b, move.b
 @njit(cache=True)
 def _round(r, low, c):
     """.Lround: r >= 2^31 with its guard at bit 7 (no carry possible)."""
-    return ((r + 0x80) & MANT) | low, 0, c + ROUND
+    return word(r + HALF_ULP, low), 0, c + ROUND
 
 
 @njit(cache=True)
 def _carry(s, low, c):
-    """.Lcarry: s = a + half an ulp + b' reached 2^32; renormalise by one bit."""
-    c += CARRY
-    t = (s >> 1) + 64
-    low = (low + 1) & 0xFF
-    if low & 0x7F == 0:
-        return 0xFFFFFF00 | (~low & 0xFF), 1, c + OVERFLOW
-    return (t & MANT) | low, 0, c + CARRY_OK
+    """.Lcarry: s = a + half an ulp + b' reached 2^32; renormalise by one bit (the half
+    ulp moves from bit 7 to bit 6: 64 more) and raise the exponent, which may overflow."""
+    return range_pack((s >> 1) + 64, low & 0x80, (low & 0x7F) + 1, c + CARRY, CARRY_OK,
+                      UNREACHABLE, OVERFLOW)
 
 
 @njit(cache=True)
@@ -103,10 +99,8 @@ def _norm(r, low, c):
             break
         c += DB_LOOP
         cnt -= 1
-    c += NORM_TEST
-    if cnt < 0:
-        return 0, 0, c + NORM_UNDER
-    return (r & MANT) | (low & 0x80) | cnt, 0, c + NORM_PACK
+    # an expired count (-1) is the underflow; the count never exceeds the exponent
+    return range_pack(r, low & 0x80, cnt, c + NORM_TEST, NORM_PACK, NORM_UNDER, UNREACHABLE)
 
 
 @njit(cache=True)
@@ -130,19 +124,17 @@ def _ordered(a, b, d, c):
         r = (a & MANT) - ((bm + (1 << d) - 1) >> d)     # a - ceil(b / 2^d)
         if r & 0x80000000:
             return _round(r, low, c + BCC_S_NOT)                # bpl.s not taken
-        c += FAR1
-        r2 = 2 * r + 0x80
-        if r2 > M32:
-            return ((r2 >> 1) & MANT) | low, 0, c + FAR1_CARRY
-        return (r2 & MANT) | ((low - 1) & 0xFF), 0, c + FAR1_OK
+        # one bit of normalisation (2r, exponent - 1), then the round, whose carry undoes it
+        m, low, c = round_half(2 * r, low - 1, c + FAR1, FAR1_OK, FAR1_CARRY)
+        return word(m, low), 0, c
     c += LIKE
     if d > 25:
         return a, 0, c + FAR_AWAY
     c += LIKE_ADD + 2 * d
-    s = (a & MANT) + 0x80 + ((b & MANT) >> d)
+    s = (a & MANT) + HALF_ULP + ((b & MANT) >> d)
     if s > M32:
         return _carry(s, low, c)
-    return (s & MANT) | low, 0, c + NO_CARRY
+    return word(s, low), 0, c + NO_CARRY
 
 
 @njit(cache=True)
@@ -172,10 +164,10 @@ def add_core(a, b, c):
         return 0, 0, c + EQ_ZERO
     c += EQ_LIKE
     low = a & 0xFF
-    s = (a & MANT) + 0x80 + (b & MANT)
+    s = (a & MANT) + HALF_ULP + (b & MANT)
     if s > M32:
         return _carry(s, low, c)
-    return (s & MANT) | low, 0, c + NO_CARRY
+    return word(s, low), 0, c + NO_CARRY
 
 
 @njit(cache=True)
@@ -212,7 +204,7 @@ def cycles_sub(a, b):
     return (add_core(a, b ^ 0x80, SUB_ENTRY)[2]) & CLOCK_MASK
 
 
-def _wcet_add(pick=max):
+def worst_path_add(pick=max):
     """Longest path of ffp_add, from the block costs and loop bounds; ``pick`` chooses
     among alternatives (``max``: by clocks; ffp/worst.py: by clocks + N x bus cycles).
 
@@ -237,7 +229,7 @@ def _wcet_add(pick=max):
     return pick(like, like_eq, far, near1, near0)
 
 
-WCET_ADD = _wcet_add()
+WCET_ADD = worst_path_add()
 WCET_SUB = SUB_ENTRY + WCET_ADD
 
 

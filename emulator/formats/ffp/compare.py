@@ -9,8 +9,9 @@ from .bus import CLOCK_MASK, pack as _pack_bus
 
 __all__ = ["RET", "BYTE_BELOW", "BYTE_ABOVE", "MANT_BELOW", "MANT_EQUAL", "MANT_ABOVE",
            "ABOVE_GT", "ABOVE_LT", "BELOW_GT", "BELOW_LT", "cmp_core", "cmp", "cycles_cmp",
-           "WCET_CMP", "wcet_cmp", "NEG_ZERO", "NEG_NONZERO", "ABS", "neg", "abs_", "cost_neg", "cost_abs",
-           "cycles_neg", "cycles_abs", "wcet_neg", "wcet_abs"]
+           "WCET_CMP", "wcet_cmp", "worst_path_cmp", "NEG_ZERO", "NEG_NONZERO", "ABS", "neg",
+           "abs_", "cost_neg", "cost_abs", "cycles_neg", "cycles_abs", "wcet_neg",
+           "worst_path_neg", "wcet_abs", "worst_path_abs"]
 
 RET = 4 + 16                    # moveq, rts
 BYTE_BELOW = 4 + 10             # cmp.b, blt.s taken
@@ -68,7 +69,7 @@ def cycles_cmp(a, b):
     return (cmp_core(a, b)[1]) & CLOCK_MASK
 
 
-def _wcet_cmp(pick=max):
+def worst_path_cmp(pick=max):
     """Longest path of ffp_cmp; ``pick`` chooses among alternatives (``max``: by clocks;
     ffp/worst.py: by clocks + N x bus cycles)."""
     return pick(BYTE_BELOW + pick(BELOW_GT, BELOW_LT), BYTE_ABOVE + pick(ABOVE_GT, ABOVE_LT),
@@ -76,7 +77,7 @@ def _wcet_cmp(pick=max):
                 MANT_EQUAL) + RET
 
 
-WCET_CMP = _wcet_cmp()
+WCET_CMP = worst_path_cmp()
 
 
 @njit(cache=True)
@@ -122,11 +123,11 @@ def cycles_abs(a):
     return cost_abs(a) & CLOCK_MASK
 
 
-def _wcet_neg(pick=max):
+def worst_path_neg(pick=max):
     return pick(NEG_NONZERO, NEG_ZERO)
 
 
-def _wcet_abs(pick=max):
+def worst_path_abs(pick=max):
     return ABS
 
 

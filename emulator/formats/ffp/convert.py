@@ -7,16 +7,15 @@ from numba import njit
 from .bus import CLOCK_MASK, pack as _pack_bus
 
 from .m68k import BCC_S_NOT, BCC_S_TAKEN
+from .pack import M32, round_half, word
 
 __all__ = ["M32", "FI_HEAD", "FI_ZERO", "FI_POS", "FI_NEG", "FI_16_SKIP", "FI_16", "FI_8_SKIP",
            "FI_8", "FI_TEST_DONE", "FI_TEST_GO", "FI_BIT", "FI_ROUND", "FI_NO_CARRY",
            "FI_CARRY", "FI_PACK", "from_int_core", "from_int", "cycles_from_int",
-           "WCET_FROM_INT", "wcet_from_int", "TI_HEAD", "TI_SMALL", "TI_ZERO", "TI_POS",
-           "TI_NEG", "TI_BIG", "TI_OVF_ENTRY", "TI_E96", "TI_E96_POS", "TI_E96_NEG", "TI_MIN",
-           "TI_MIN_OVF", "TI_SAT", "to_int_core", "to_int", "to_int_v", "cycles_to_int",
-           "WCET_TO_INT", "wcet_to_int"]
-
-M32 = 0xFFFFFFFF
+           "WCET_FROM_INT", "wcet_from_int", "worst_path_from_int", "TI_HEAD", "TI_SMALL",
+           "TI_ZERO", "TI_POS", "TI_NEG", "TI_BIG", "TI_OVF_ENTRY", "TI_E96", "TI_E96_POS",
+           "TI_E96_NEG", "TI_MIN", "TI_MIN_OVF", "TI_SAT", "to_int_core", "to_int", "to_int_v",
+           "cycles_to_int", "WCET_TO_INT", "wcet_to_int", "worst_path_to_int"]
 
 FI_HEAD = 4 + 4                 # moveq #96, tst.l
 FI_ZERO = 8 + 10 + 16           # bgt.s not, beq.s taken, rts
@@ -72,15 +71,8 @@ def from_int_core(i):
             if m & 0x80000000:
                 c -= 2
                 break
-    m += 0x80
-    c += FI_ROUND
-    if m > M32:
-        m = (m >> 1) | 0x80000000
-        low += 1
-        c += FI_CARRY
-    else:
-        c += FI_NO_CARRY
-    return (m & 0xFFFFFF00) | low, c + FI_PACK
+    m, low, c = round_half(m, low, c + FI_ROUND, FI_NO_CARRY, FI_CARRY)
+    return word(m, low), c + FI_PACK      # an int32 is in range: no exponent check
 
 
 @njit(cache=True)
@@ -96,14 +88,14 @@ def cycles_from_int(i):
 
 # 16- and 8-bit steps and seven single bits (i = 1) and no rounding carry, or the
 # carry path; the longest is taken from each alternative.
-def _wcet_from_int(pick=max):
+def worst_path_from_int(pick=max):
     """``pick`` chooses among alternatives (``max``: by clocks; ffp/worst.py: clocks + N x bus)."""
     return FI_HEAD + pick(FI_NEG, FI_POS) + pick(FI_16, FI_16_SKIP) + pick(FI_8, FI_8_SKIP) \
         + pick(FI_TEST_GO + 7 * FI_BIT - 2, FI_TEST_DONE) + FI_ROUND \
         + pick(FI_CARRY, FI_NO_CARRY) + FI_PACK
 
 
-WCET_FROM_INT = _wcet_from_int()
+WCET_FROM_INT = worst_path_from_int()
 
 
 @njit(cache=True)
@@ -172,7 +164,7 @@ def cycles_to_int(a):
     return (to_int_core(a)[2]) & CLOCK_MASK
 
 
-def _wcet_to_int(pick=max):
+def worst_path_to_int(pick=max):
     """``pick`` chooses among alternatives (``max``: by clocks; ffp/worst.py: clocks + N x bus)."""
     return TI_HEAD + pick(TI_SMALL + pick(TI_ZERO, TI_NEG + 2 * 31, TI_POS + 2 * 31),
                           TI_BIG + TI_OVF_ENTRY + pick(BCC_S_TAKEN, BCC_S_NOT) + TI_SAT,
@@ -180,7 +172,7 @@ def _wcet_to_int(pick=max):
                           TI_BIG + TI_E96 + TI_E96_NEG + pick(TI_MIN, TI_MIN_OVF + TI_SAT))
 
 
-WCET_TO_INT = _wcet_to_int()
+WCET_TO_INT = worst_path_to_int()
 
 
 @njit(cache=True)

@@ -8,14 +8,14 @@ from numba import njit
 
 from .bus import CLOCK_MASK, pack as _pack_bus
 
+from .codec import LARGEST
 from .m68k import BCC_S_NOT, BCC_S_TAKEN, DIVU_MAX, MOVEQ, divu, mulu
+from .pack import HALF_ULP, M32, range_pack
 
 __all__ = ["M32", "HEAD", "TEST_B", "TEST_A", "SETUP", "SMALLER", "LARGER", "HALVE", "STEP1",
            "NO_FIX", "FIX_TURN", "FIX_LAST", "FIX_ENTER", "STEP2", "OVF2", "QUOT", "PACK",
            "RANGE", "UNDER", "BIG", "OVER", "ZERO_A", "DIV0", "DIV0_A", "DIV0_Z", "div_core",
-           "div", "div_v", "cycles_div", "WCET_DIV", "wcet_div"]
-
-M32 = 0xFFFFFFFF
+           "div", "div_v", "cycles_div", "WCET_DIV", "worst_path_div", "wcet_div"]
 
 HEAD = 4 + 4 + 12 + 4 + 4 + 4 + 8 + 4 + 4 + 4 + 4 + 4 + 4
 #      move.l d2,a0; move.l d3,a1; move.l d4,-(sp); move.b; eor.b; swap; move.w #64;
@@ -73,8 +73,8 @@ def div_core(a, b):
     if b == 0:
         c += DIV0
         if a != 0:
-            return 0xFFFFFF7F | (a & 0x80), 1, c + DIV0_A + BIG
-        return 0xFFFFFF7F, 1, c + DIV0_Z + BIG
+            return LARGEST | (a & 0x80), 1, c + DIV0_A + BIG
+        return LARGEST, 1, c + DIV0_Z + BIG
     if a == 0:
         return 0, 0, c + ZERO_A
     c += TEST_A + SETUP
@@ -108,13 +108,8 @@ def div_core(a, b):
         q = r1 // vh
         rem = r1 - q * vh
         q0, c = _fix((rem << 16) - q * vl, q, v, c)
-    r = (((q1 << 16) | q0) << 1) + 0x80
-    c += QUOT
-    if e < 0:
-        return 0, 0, c + RANGE + UNDER
-    if e > 127:
-        return 0xFFFFFF7F | sign, 1, c + RANGE + OVER
-    return (r & 0xFFFFFF00) | sign | e, 0, c + PACK
+    r = (((q1 << 16) | q0) << 1) + HALF_ULP     # 2^31 <= r < 2^32: no rounding carry
+    return range_pack(r, sign, e, c + QUOT, PACK, RANGE + UNDER, RANGE + OVER)
 
 
 @njit(cache=True)
@@ -133,7 +128,7 @@ def cycles_div(a, b):
     return (div_core(a, b)[2]) & CLOCK_MASK
 
 
-def _wcet_div(pick=max):
+def worst_path_div(pick=max):
     """Both DIVU at 136, both MULU (source vl, at most 8 ones) at 54, both corrections
     two turns (Knuth: q^ - q <= 2); the second step's DIVU overflow path is shorter.
     ``pick`` chooses among alternatives (``max``: by clocks; ffp/worst.py: clocks + N x bus)."""
@@ -146,7 +141,7 @@ def _wcet_div(pick=max):
                 HEAD + TEST_B + ZERO_A)
 
 
-WCET_DIV = _wcet_div()
+WCET_DIV = worst_path_div()
 
 
 @njit(cache=True)

@@ -8,12 +8,11 @@ from numba import njit
 from .bus import CLOCK_MASK, pack as _pack_bus
 
 from .m68k import MULU_MAX, mulu
+from .pack import M32, range_pack, round_half
 
 __all__ = ["M32", "HEAD", "PRODUCTS", "NORMALISED", "SHIFTED", "ZERO", "ROUND", "NO_RCARRY",
-           "RCARRY", "PACK", "RANGE", "UNDER", "OVER", "mul_core", "mul", "mul_v",
-           "cycles_mul", "WCET_MUL", "wcet_mul"]
-
-M32 = 0xFFFFFFFF
+           "RCARRY", "PACK", "RANGE", "UNDER", "OVER", "mul_core", "mul", "mul_v", "cycles_mul",
+           "WCET_MUL", "worst_path_mul", "wcet_mul"]
 
 HEAD = 4 + 4 + 12 + 4 + 4 + 4 + 8 + 4 + 4 + 4 + 4 + 4 + 4 + 4 + 4
 #      move.l d2,a0; move.l d3,a1; move.l d4,-(sp); move.b; eor.b; swap; move.w #-64;
@@ -54,19 +53,8 @@ def mul_core(a, b):
             return 0, 0, c + ZERO
         c += SHIFTED
         e -= 1
-    r += 0x80
-    c += ROUND
-    if r > M32:
-        r = (r >> 1) | 0x80000000
-        e += 1
-        c += RCARRY
-    else:
-        c += NO_RCARRY
-    if e < 0:
-        return 0, 0, c + RANGE + UNDER
-    if e > 127:
-        return 0xFFFFFF7F | sign, 1, c + RANGE + OVER
-    return (r & 0xFFFFFF00) | sign | e, 0, c + PACK
+    r, e, c = round_half(r, e, c + ROUND, NO_RCARRY, RCARRY)
+    return range_pack(r, sign, e, c, PACK, RANGE + UNDER, RANGE + OVER)
 
 
 @njit(cache=True)
@@ -85,7 +73,7 @@ def cycles_mul(a, b):
     return (mul_core(a, b)[2]) & CLOCK_MASK
 
 
-def _wcet_mul(pick=max):
+def worst_path_mul(pick=max):
     """Longest path: every MULU at its bound for its source (mlb', mla' have at most 8
     ones; mhb 16), one bit of normalisation, the rounding carry, then overflow; ``pick``
     chooses among alternatives (``max``: by clocks; ffp/worst.py: clocks + N x bus)."""
@@ -93,7 +81,7 @@ def _wcet_mul(pick=max):
         + pick(RCARRY, NO_RCARRY) + pick(PACK, RANGE + UNDER, RANGE + OVER)
 
 
-WCET_MUL = _wcet_mul()
+WCET_MUL = worst_path_mul()
 
 
 @njit(cache=True)

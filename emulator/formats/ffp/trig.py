@@ -11,17 +11,17 @@ from numba import njit
 from .bus import CLOCK_MASK, pack as _pack_bus
 
 from .m68k import BCC_S_NOT, BCC_S_TAKEN, MOVEQ, MULU_MAX, mulu
+from .pack import M32, round_half, word
 
-__all__ = ["M32", "M64", "two_over_pi_bits", "W0", "reduction_windows", "WORDS",
-           "COEFFICIENTS", "TINY", "GEN", "W0_SELECT", "TABLE_SELECT", "PRODUCT", "OCT_HEAD",
-           "SMALL", "SMALL_NORMED", "SMALL_TO_NORM", "SHIFT_HEAD", "SHIFT", "FRAC_LOW",
-           "FRAC_HIGH", "NORM_COMMON", "NORM_TO16", "N16", "N16_NORMED", "N16_TO_LOOP",
-           "NLOOP_TURN", "NORMED", "ZSQ", "Z_SHIFT", "Z_ZERO", "ZOK", "MULHI", "SIN1", "HORNER",
-           "UM", "COS1", "PACK_SIN", "PACK_COS", "PACK_MSB", "PACK_SHIFT", "PACK_NO_CARRY",
-           "PACK_CARRY", "OCTANT", "KEEP", "SWAP", "sincos_core", "sincos", "cycles_sincos",
-           "WCET_SINCOS", "wcet_sincos"]
+__all__ = ["M32", "M64", "two_over_pi_bits", "W0", "reduction_windows", "WORDS", "COEFFICIENTS",
+           "TINY", "GEN", "W0_SELECT", "TABLE_SELECT", "PRODUCT", "OCT_HEAD", "SMALL",
+           "SMALL_NORMED", "SMALL_TO_NORM", "SHIFT_HEAD", "SHIFT", "FRAC_LOW", "FRAC_HIGH",
+           "NORM_COMMON", "NORM_TO16", "N16", "N16_NORMED", "N16_TO_LOOP", "NLOOP_TURN",
+           "NORMED", "ZSQ", "Z_SHIFT", "Z_ZERO", "ZOK", "MULHI", "SIN1", "HORNER", "UM", "COS1",
+           "PACK_SIN", "PACK_COS", "PACK_MSB", "PACK_SHIFT", "PACK_NO_CARRY", "PACK_CARRY",
+           "OCTANT", "KEEP", "SWAP", "sincos_core", "sincos", "cycles_sincos", "WCET_SINCOS",
+           "wcet_sincos", "worst_path_sincos"]
 
-M32 = 0xFFFFFFFF
 M64 = (1 << 64) - 1
 
 
@@ -136,21 +136,18 @@ def _mulhi(a, b):
 
 @njit(cache=True)
 def _pack(h, e, c):
-    """Normalise a 32-bit h (bit 31 or 30 set) by at most one bit, round, attach e."""
+    """Normalise a 32-bit h (bit 31 or 30 set) by at most one bit, round, attach e.
+
+    No range check: sine and cosine are at most 1, and n <= 63 keeps e above 0; the
+    sign is the octant's, attached after."""
     if h & 0x80000000:
         c += PACK_MSB
     else:
         h <<= 1
         e -= 1
         c += PACK_SHIFT
-    h += 0x80
-    if h > M32:
-        h = (h >> 1) | 0x80000000
-        e += 1
-        c += PACK_CARRY
-    else:
-        c += PACK_NO_CARRY
-    return (h & 0xFFFFFF00) | (e & 0xFF), c
+    h, e, c = round_half(h, e, c, PACK_NO_CARRY, PACK_CARRY)
+    return word(h, e), c
 
 
 @njit(cache=True)
@@ -308,7 +305,7 @@ def _mulu_const(src):
     return 38 + 2 * bin(src & 0xFFFF).count("1")
 
 
-def _wcet_sincos(pick=max):
+def worst_path_sincos(pick=max):
     """Longest path: table window (e >= 73, s = 26), every MULU at its bound, the
     normalisation through the 16-bit step and then at most 15 bit turns
     (after them the top half is nonzero, so at most 15 more), n <= 63 so the Z shift is
@@ -327,7 +324,7 @@ def _wcet_sincos(pick=max):
         + OCTANT + SWAP
 
 
-WCET_SINCOS = _wcet_sincos()
+WCET_SINCOS = worst_path_sincos()
 
 
 @njit(cache=True)

@@ -14,7 +14,8 @@ import numpy as np
 from numba import njit
 
 from emulator import ops as O
-from emulator.formats.unit import DIVZERO, OVERFLOW, UNDERFLOW, WordFormat
+from emulator.costs import profiles
+from emulator.formats.unit import DIVZERO, OVERFLOW, UNDERFLOW, Calibration, WordFormat
 
 from . import codec, costs
 from .addsub import SUB_ENTRY, add_core
@@ -30,6 +31,7 @@ __all__ = ["FFP", "UNIT", "real_op", "value", "RUNTIME_DIR"]
 WAIT_STATES = O.N_OPCODES      # the table's last entry: the board's wait states
 RUNTIME_DIR = Path(__file__).resolve().parents[3] / "firmware" / "runtime" / "ffp"
 _SIGN = 0x80
+_MEASURED = "emulator.calibration.ffp"       # above the formats: named, not imported
 
 
 @njit(cache=True)
@@ -151,6 +153,19 @@ class FFP(WordFormat):
 
     def runtime_sources(self):
         return sorted(RUNTIME_DIR.glob("*.s"))
+
+    def calibrations(self) -> tuple:
+        """``ffp_calls.json`` and ``ffp_calls.pascal.json``: the statement around each
+        routine in the gcc and the pascal code profile (emulator.calibration.ffp)."""
+        pascal = profiles.get("pascal", True)
+        return (Calibration(costs.TABLE_PATH, profiles.DEFAULT, f"{_MEASURED}:calls_table"),
+                Calibration(costs.table_path(pascal), pascal.name, f"{_MEASURED}:calls_table",
+                            {"profile": pascal}))
+
+    def bus_calibrations(self, profile) -> dict:
+        """``ffp_calls``: the bus cycles of the statements around the routines in
+        ``profile`` (:meth:`with_wait_states` prices them; the routines' own: ffp/bus.py)."""
+        return {"ffp_calls": f"{_MEASURED}:call_bus"}
 
 
 UNIT = FFP()

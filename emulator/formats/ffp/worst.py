@@ -1,7 +1,7 @@
 """The FFP routines' static worst case on a board with wait states: clocks + N x bus cycles.
 
-Each model module writes its longest path once, as ``_wcet_<routine>(pick)``: a sum of
-its block constants with ``pick`` choosing at every alternative.  With ``pick = max``
+Each model module writes its longest path once, as ``worst_path_<routine>(pick)``: a sum
+of its block constants with ``pick`` choosing at every alternative.  With ``pick = max``
 on the plain clocks (at import, before :func:`emulator.formats.ffp.bus.pack`) that is
 the routine's ``WCET_*``.  Here the same function runs on the packed constants (clocks
 and measured bus cycles, ffp/bus.py) with ``pick`` choosing the alternative of most
@@ -46,12 +46,12 @@ __all__ = ["ATTAINED", "path", "wcet", "price"]
 ATTAINED = frozenset({O.CMP, O.NEG, O.ABS, O.F2I})
 """Opcodes whose worst path some operand takes at every N (0..15)."""
 
-_PATHS = {O.ADD: addsub._wcet_add,
-          O.SUB: lambda pick: addsub.SUB_ENTRY + addsub._wcet_add(pick),
-          O.MUL: multiply._wcet_mul, O.DIV: divide._wcet_div, O.CMP: compare._wcet_cmp,
-          O.NEG: compare._wcet_neg, O.ABS: compare._wcet_abs,
-          O.I2F: convert._wcet_from_int, O.F2I: convert._wcet_to_int,
-          O.SINCOS: trig._wcet_sincos}
+_PATHS = {O.ADD: addsub.worst_path_add,
+          O.SUB: lambda pick: addsub.SUB_ENTRY + addsub.worst_path_add(pick),
+          O.MUL: multiply.worst_path_mul, O.DIV: divide.worst_path_div,
+          O.CMP: compare.worst_path_cmp, O.NEG: compare.worst_path_neg,
+          O.ABS: compare.worst_path_abs, O.I2F: convert.worst_path_from_int,
+          O.F2I: convert.worst_path_to_int, O.SINCOS: trig.worst_path_sincos}
 
 
 def price(total: int, wait_states: int) -> int:

@@ -35,10 +35,11 @@ import numpy as np
 from numba import njit
 
 from emulator import ops as O
+from emulator.costs import profiles
 from emulator.errors import ConfigError, require
-from emulator.formats.unit import DIVZERO, OVERFLOW, NumberFormat
+from emulator.formats.unit import DIVZERO, OVERFLOW, Calibration, NumberFormat
 
-from . import code, costs, kernels, native, native_costs
+from . import code, costs, forms, kernels, native, native_costs
 from .addsub import cmp as cmp_k, sum_terms
 from .code import DIV_SHIFT_MAX
 from .divide import div as div_k, quotient_terms
@@ -49,7 +50,7 @@ from .specialize import INT32_BITS, OVERFLOW as OVERFLOW_CODES, ROUNDING, SATURA
 from .native_ops import native_op
 from .trig import SineTable, interpolate, phase_of, QUARTER, M32
 
-__all__ = ["FixedFormat", "UNIT", "real_op", "value", "COLUMNS", "CODES"]
+__all__ = ["FixedFormat", "UNIT", "real_op", "value", "COLUMNS", "CODES", "OPTIONS"]
 
 #: The two codes a fixed-point statement can be (the unit's ``code``).
 CODES = ("native", "exact")
@@ -68,6 +69,10 @@ NP = len(COLUMNS)
 COST = NP + native.N_PARAMS
 N_COLS = COST + max(costs.N_WHEN, native_costs.ROW)
 PREPARED_KEPT = 8        # programs whose prepared tables a unit keeps
+_MEASURED = "emulator.calibration.fixed"     # above the formats: named, not imported
+# the unit's setting -> the command-line option that sets it (FixedFormat.add_options)
+OPTIONS = {"word_bits": "--word-bits", "margin_bits": "--margin-bits", "rounding": "--rounding",
+           "overflow": "--overflow", "scaling": "--scaling", "code": "--fixed-code"}
 
 
 @njit(cache=True, inline="always")
@@ -160,6 +165,11 @@ def value(w):
     return float(w)
 
 
+def _forms_bus(profile) -> dict:
+    """Each instruction form's bus cycles (:func:`.forms.measure_bus`: any profile's)."""
+    return forms.measure_bus()
+
+
 @functools.lru_cache(maxsize=4096)
 def _native_shape(shape: tuple, index_bits: int):
     """:func:`.native.shape` of ``(op, wa, fa, wb, fb, wo, fo, wc, fc, rnd, ovf, sat, ca, cb)``."""
@@ -248,6 +258,57 @@ class FixedFormat(NumberFormat):
                                                        self.overflow, None, self.sine, self.code)
                               for w in (16, 32)}
         return self._variants
+
+    # -- the command-line options -------------------------------------------------
+    def add_options(self, parser) -> None:
+        """The fixed-point options (:data:`OPTIONS`: word length, margin, rounding,
+        overflow, scaling file, code), in a group of their own."""
+        g = parser.add_argument_group(f"fixed point (--arith {self.name})")
+        g.add_argument("--word-bits", type=int, default=None, choices=(16, 32),
+                       help="word length of every value (default: per value, 16 bits unless "
+                            "the value needs 32)")
+        g.add_argument("--margin-bits", type=int, default=2,
+                       help="integer bits beyond the largest magnitude logged (default 2)")
+        g.add_argument("--rounding", default=None, choices=tuple(ROUNDING),
+                       help="rounding of every value (default: the scaling's, else nearest)")
+        g.add_argument("--overflow", default=None, choices=tuple(OVERFLOW_CODES),
+                       help="overflow action of every value (default: the scaling's, else "
+                            "saturate)")
+        g.add_argument("--scaling", metavar="FILE", default=None,
+                       help="word and fraction lengths written by smc68k scale (default: from "
+                            "the range logs of the experiment with and without the load)")
+        g.add_argument("--fixed-code", default="native", choices=CODES,
+                       help="native: the statements a 68000 programmer writes (default); "
+                            "exact: the exact rational result rounded once, by 64-bit "
+                            "statements")
+
+    def from_options(self, args) -> "FixedFormat":
+        """The unit the options of :meth:`add_options` describe (this one when ``args``
+        has none of them)."""
+        if not hasattr(args, "word_bits"):
+            return self
+        return FixedFormat(args.word_bits, args.margin_bits, args.rounding, args.overflow,
+                           args.scaling, code=args.fixed_code)
+
+    def options_given(self, args) -> tuple:
+        """The options of :meth:`add_options` whose setting in ``args`` is not the
+        default unit's (a scaling file given is one)."""
+        if not hasattr(args, "word_bits"):
+            return ()
+        unit, default = self.from_options(args), FixedFormat()
+        return tuple(opt for k, opt in OPTIONS.items() if getattr(unit, k) != getattr(default, k))
+
+    # -- what smc68k calibrate and tools.bus_counts measure -----------------------------
+    def calibrations(self) -> tuple:
+        """``fixed_costs.json``: the clocks of the statements' instruction forms and rates
+        (emulator.calibration.fixed)."""
+        return (Calibration(costs.TABLE_PATH, profiles.DEFAULT, f"{_MEASURED}:forms_table"),)
+
+    def bus_calibrations(self, profile) -> dict:
+        """``fixed_forms``: each instruction form's bus cycles (:meth:`with_wait_states`
+        prices them), stored once with the default profile's counts (every profile's
+        statements are made of the same forms)."""
+        return {"fixed_forms": _forms_bus} if profile.name == profiles.DEFAULT else {}
 
     # -- the scaling ------------------------------------------------------------
     def wants_ranges(self, program) -> bool:

@@ -17,12 +17,16 @@ import numpy as np
 from numba import njit
 
 from emulator import ops as O
-from emulator.formats.unit import DIVZERO, INVALID, OVERFLOW, UNDERFLOW, WordFormat
+from emulator.costs import profiles
+from emulator.formats.unit import (DIVZERO, INVALID, OVERFLOW, UNDERFLOW, Calibration,
+                                   WordFormat)
 
 from . import codec, costs, kernels
 from .fields import EXP_MAX, FRAC_BITS, FRAC_MASK, MAG_MASK
 
 __all__ = ["IEEE32", "UNIT", "real_op", "value", "events"]
+
+_MEASURED = "emulator.calibration.ieee32"     # above the formats: named, not imported
 
 
 @njit(cache=True)
@@ -119,11 +123,20 @@ class IEEE32(WordFormat):
     def call_statements(self, profile=None):
         return costs.call_statements(profile=profile)
 
-
     def runtime_sources(self):
         from emulator.iss import lb1sf68
         rewritten, _ = lb1sf68.sources()
         return [*rewritten, *lb1sf68.our_sources()]
+
+    def calibrations(self) -> tuple:
+        """``lb1sf68.json``, the routines and their gcc statements (sampled, checked and
+        searched: it takes calibrate's ``samples``, ``seed`` and ``search``), and
+        ``lb1sf68.pascal.json``, the pascal statements (emulator.calibration.ieee32)."""
+        pascal = profiles.get("pascal", True)
+        return (Calibration(costs.TABLE_PATH, profiles.DEFAULT, f"{_MEASURED}:table",
+                            options=("samples", "seed", "search")),
+                Calibration(costs.table_path(pascal), pascal.name, f"{_MEASURED}:calls_table",
+                            {"profile": pascal}))
 
 
 UNIT = IEEE32()
