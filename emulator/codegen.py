@@ -37,15 +37,15 @@ from typing import Mapping
 
 import numpy as np
 
-from emulator import ops as O
-from emulator.program import C_A, C_B, C_C, C_DST, C_LINE, C_OP, Program
+from smc68k.emulator import ops as O
+from smc68k.emulator.program import C_A, C_B, C_C, C_DST, C_LINE, C_OP, Program
 
-from emulator.iss import toolchain
-from emulator.iss.toolchain import Image
+from smc68k.emulator.iss import toolchain
+from smc68k.emulator.iss.toolchain import Image
 
 __all__ = ["CompiledStep", "split_statement", "step_source", "fill_operands", "FRAME",
            "operation_lines",
-           "compile_step", "locate", "runtime_sources", "real_label", "int_label"]
+           "compile_step", "locate", "slot_words", "runtime_sources", "real_label", "int_label"]
 
 M32 = 0xFFFFFFFF
 
@@ -73,7 +73,7 @@ def fill_operands(text: str, names: Mapping[str, tuple], profile=None, where: st
     """``text`` with its placeholders ``in_a`` ... (``in_a+3``: a byte of it) replaced:
     ``names[key] = (label, offset from the base register or None)``, written as the code
     ``profile`` addresses variables (absolute ``label`` in gcc, ``offset(a5)`` in pascal)."""
-    from emulator.costs import profiles
+    from smc68k.emulator.costs import profiles
     profile = profile or profiles.get()
 
     def fill(m):
@@ -132,7 +132,7 @@ def _localize(lines: list[str], k: int) -> list[str]:
 
 def _unit(arith):
     """The format unit of ``arith``, refused unless it has a 68000 runtime."""
-    from emulator import formats
+    from smc68k.emulator import formats
     unit = formats.get(arith)
     if not unit.has_68000_form:
         raise ValueError(f"arith: {unit.name} is the host's format, not a 68000 one: the step can "
@@ -141,16 +141,16 @@ def _unit(arith):
 
 
 def _check_format(arith, program: Program) -> None:
-    from emulator.errors import ConfigError
+    from smc68k.emulator.errors import ConfigError
     try:
         _unit(arith).check(program)
     except ConfigError as exc:
         raise ValueError(str(exc)) from None
 
 
-def _words(arith, program: Program) -> tuple[np.ndarray, np.ndarray]:
+def slot_words(arith, program: Program) -> tuple[np.ndarray, np.ndarray]:
     """Power-up words of the real slots (encoded in ``arith``) and of the integer slots."""
-    from emulator.executor import initial_words
+    from smc68k.emulator.executor import initial_words
     unit = _unit(arith)
     rw = initial_words(unit, program, unit.prepare(program))
     return np.asarray(rw, np.int64) & M32, np.asarray(program.int_init, np.int64) & M32
@@ -176,7 +176,7 @@ def operation_lines(program: Program, k: int, statements: Mapping[int, str], pro
     """The 68000 lines operation ``k`` is priced and compiled as in code ``profile``: its
     statement with its operands named (and, in a structured profile, the entry of the
     procedure it opens and the exit of the one it closes)."""
-    from emulator.costs import profiles
+    from smc68k.emulator.costs import profiles
     profile = profile or profiles.get()
     layout = _layout(program) if layout is None else layout
     real_off, int_off, len_off = layout
@@ -220,10 +220,10 @@ def step_source(program: Program, arith: str, statements: Mapping[int, str],
     the code profile (emulator.costs.profiles; default gcc): how variables are addressed
     and whether the step is made of procedures.
     """
-    from emulator.costs import profiles
+    from smc68k.emulator.costs import profiles
     profile = profile or profiles.get()
     _check_format(arith, program)
-    rw, iv = _words(arith, program)
+    rw, iv = slot_words(arith, program)
     arith = _unit(arith).name
     layout = _layout(program)
     if profile.structured and layout[0] + layout[1] and min(layout[0] + layout[1]) < -32768:
@@ -333,7 +333,7 @@ def compile_step(program: Program, arith: str, statements: Mapping[int, str],
                  base: int = 0x1000, profile=None) -> CompiledStep:
     """Assemble ``step`` for ``arith`` in code ``profile`` (default gcc) and link it with
     that format's runtime."""
-    from emulator.costs import profiles
+    from smc68k.emulator.costs import profiles
     profile = profile or profiles.get()
     src = step_source(program, arith, statements, profile)
     image = toolchain.assemble([*runtime_sources(arith, profile), ("step.s", src)], base=base)
@@ -343,7 +343,7 @@ def compile_step(program: Program, arith: str, statements: Mapping[int, str],
 def locate(program: Program, arith: str, src: str, image: Image, profile=None) -> CompiledStep:
     """Where the step of ``src`` (:func:`step_source`) is in a linked ``image`` (the
     flat one of :func:`compile_step`, or a whole firmware's, emulator.rom)."""
-    from emulator.costs import profiles
+    from smc68k.emulator.costs import profiles
     profile = profile or profiles.get()
     arith = _unit(arith).name
     sym = image.symbols

@@ -10,9 +10,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from emulator import formats
-from emulator.executor import machine
-from emulator.program import Real, Tracer
+from smc68k.emulator import formats
+from smc68k.emulator.executor import machine
+from smc68k.emulator.program import Real, Tracer
 
 __all__ = ["evaluate", "trace", "run_steps", "Real"]
 

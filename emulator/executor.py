@@ -14,9 +14,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from emulator import formats
-from emulator.formats.unit import FLAGS, N_FLAGS, NumberFormat
-from emulator.jitcache import specialize
+from smc68k.emulator import formats
+from smc68k.emulator.formats.unit import FLAGS, N_FLAGS, NumberFormat
+from smc68k.emulator.jitcache import specialize
 
 __all__ = ["Accumulators", "new_accumulators", "executor_for", "Machine", "machine"]
 
@@ -42,7 +42,7 @@ def executor_for(fmt, ranges: bool = False):
     ``ranges``: the copy that logs every slot's range (a run with range logging)."""
     unit = formats.get(fmt)
     zero = np.zeros(1, unit.word_dtype)[0]
-    return specialize("emulator.step_kernel",
+    return specialize("smc68k.emulator.step_kernel",
                       {"real_op": unit.real_op, "value": unit.value, "ZERO": zero,
                        "LOG_RANGES": bool(ranges)},
                       unit.jit_key + ("-ranges" if ranges else ""))
@@ -95,7 +95,7 @@ def machine(program, fmt, ranges: bool = False) -> Machine:
     unit.check(program)
     acc = new_accumulators(program.n_ops, len(program.real_init), len(program.int_init))
     table = unit.prepare(program)
-    from emulator.costs import profiles      # the code profile: its tables and frame clocks
+    from smc68k.emulator.costs import profiles      # the code profile: its tables and frame clocks
     return Machine(unit, program, table, profiles.machine_code(program, unit.timed),
                    initial_words(unit, program, table), program.int_init.copy(),
                    unit.inline_cost(program),

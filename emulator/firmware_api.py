@@ -34,8 +34,8 @@ import inspect
 from dataclasses import dataclass
 from typing import Callable, Protocol, runtime_checkable
 
-from emulator.errors import ConfigError
-from emulator.program import Program, TraceError, Tracer
+from smc68k.emulator.errors import ConfigError
+from smc68k.emulator.program import Program, TraceError, Tracer
 
 __all__ = ["Firmware", "FunctionFirmware", "INPUTS", "OUTPUTS", "TRACKING_PROBES", "build",
            "is_firmware", "load"]

@@ -2,8 +2,8 @@
 
 One source for both engines: emulator/rom/build.py writes these texts into ``rom.s``, and
 the emulator's loop (emulator.overheads, hostsim/loop_kernel.py) times each D/A write by
-their clocks, which ``python3 -m tools.bus_counts`` prices with the timing model
-(emulator.iss.timing, :func:`tools.bus_counts.price`) into ``emulator/costs/bus_counts.json``.
+their clocks, which ``smc68k bus-counts`` prices with the timing model
+(emulator.iss.timing, :func:`tools.calibration.bus_counts.price`) into ``emulator/costs/bus_counts.json``.
 
 The handler, after the interrupt's exception processing (Table 8-14, 44(5/3)):
 

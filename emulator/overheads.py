@@ -2,7 +2,7 @@
 
 Each is a :class:`~emulator.peripherals.BoardConfig` field, priced by the project's
 68000 timing model (emulator.iss.timing) from a 68000 text and measured on the
-instruction-level 68000 (``python3 -m tools.bus_counts`` stores the counts in
+instruction-level 68000 (``smc68k bus-counts`` stores the counts in
 ``emulator/costs/bus_counts.json``; tests/test_board_overheads.py runs the texts):
 
 - ``wait_states`` (0..15): every bus cycle ``k`` clocks late; each operation costs its
@@ -34,9 +34,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from emulator import formats, ops
-from emulator.costs import bus_counts, inline, profiles
-from emulator.errors import ConfigError
+from smc68k.emulator import formats, ops
+from smc68k.emulator.program import C_OP
+from smc68k.emulator.costs import bus_counts, inline, profiles
+from smc68k.emulator.errors import ConfigError
 
 __all__ = ["ISR_ENTRY", "ISR_EXIT", "ISR_REGISTERS", "LOG_BYTES", "LOG_PROBES", "logging_text",
            "apply_wait_states", "op_wcet", "interrupt_cycles", "logging_cycles", "step_overhead",
@@ -217,7 +218,7 @@ def op_wcet(unit, program, wait_states: int = 0) -> np.ndarray:
     _check_priced(unit, wait_states)
     table = unit.with_wait_states(unit.prepare(program), wait_states, program)
     out = unit.op_wcet(program, table)          # the runtime rows, frames at 0 wait states
-    rows = ~ops.IS_RUNTIME[program.code[:, 0]]
+    rows = ~ops.IS_RUNTIME[program.code[:, C_OP]]
     priced = inline.worst_paths(program.code, _priced_inline(unit, program, wait_states))
     out[rows] = (priced + profiles.frame_cycles(program))[rows]
     return out + _frame_bus_cycles(program, wait_states)

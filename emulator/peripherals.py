@@ -19,7 +19,7 @@ __all__ = ["BoardConfig", "CLOCK_HZ_RANGE", "PERIOD_S_RANGE", "MIN_COUNTS_PER_TU
            "encoder_count", "count_difference", "dac_volts", "ideal_dac_volts", "nearest_dac_code",
            "next_tick", "periods_to_reach"]
 
-from emulator.errors import integer_within, require, within
+from smc68k.emulator.errors import integer_within, require, within
 
 
 # Allowed ranges of the board's numbers, each with what it means physically.

@@ -22,8 +22,8 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 from numba import njit
 
-from emulator import ops as O
-from emulator.errors import integer_within
+from smc68k.emulator import ops as O
+from smc68k.emulator.errors import integer_within
 
 _FIRMWARE_DIR = os.path.normpath(
     os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "firmware"))
@@ -480,7 +480,7 @@ class Tracer:
     def diff(self, new, old, bits: int) -> Int:
         """(new - old) mod 2^bits sign-extended: the wrap-safe difference of ``bits``-wide
         counts (8 to 32; the 68000 text of each width: emulator.costs.statements)."""
-        from emulator.peripherals import ENCODER_BITS
+        from smc68k.emulator.peripherals import ENCODER_BITS
         integer_within("bits", bits, *ENCODER_BITS)
         return self.emit_int(O.IDIFF, self.int_(new).slot, self.int_(old).slot, int(bits))
 

@@ -14,11 +14,11 @@ the format's ``real_op`` for RUNTIME opcodes (the call and the code around it),
 import numpy as np
 from numba import njit
 
-from emulator import ops as O
-from emulator.costs.profiles import C_FRAME
-from emulator.costs.statements import inline_path
-from emulator.peripherals import wrap_diff
-from emulator.program import C_A, C_B, C_C, C_DST, C_OP
+from smc68k.emulator import ops as O
+from smc68k.emulator.costs.profiles import C_FRAME
+from smc68k.emulator.costs.statements import inline_path
+from smc68k.emulator.peripherals import wrap_diff
+from smc68k.emulator.program import C_A, C_B, C_C, C_DST, C_OP
 
 __all__ = ["execute", "execute_ops"]
 

@@ -7,11 +7,11 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field, fields, replace
 
-from emulator.errors import ConfigError, positive, require, within
-from firmware.sensors import SPEED_ESTIMATES
-from firmware.trajectory import Trajectory434
-from firmware.validate import finite as _finite
-from firmware.validate import pair as _pair
+from smc68k.emulator.errors import ConfigError, positive, require, within
+from smc68k.firmware.sensors import SPEED_ESTIMATES
+from smc68k.firmware.trajectory import Trajectory434
+from smc68k.firmware.validate import finite as _finite
+from smc68k.firmware.validate import pair as _pair
 
 __all__ = ["FirmwareConfig", "ModelMismatch", "Trajectory434", "SWITCHING_LAWS", "SCALE_RANGE",
            "SPEED_ESTIMATES", "SPEED_FILTER_S", "SPEED_FILTER_S_RANGE"]
@@ -97,7 +97,7 @@ class FirmwareConfig:
 
     def trace(self, fw, board) -> None:
         """One sample of the sliding-mode controller (firmware.step.control_step)."""
-        from firmware.step import control_step
+        from smc68k.firmware.step import control_step
         control_step(fw, self, board)
 
     def eq37_holds(self, alpha_beta_eta) -> bool:

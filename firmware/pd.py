@@ -22,12 +22,12 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-from firmware import output, sensors, trajectory
-from firmware.trajectory import Trajectory434
-from firmware.validate import finite as _finite
-from firmware.validate import pair as _pair
-from firmware.law import drive_voltage
-from firmware.runtime import mathlib
+from smc68k.firmware import output, sensors, trajectory
+from smc68k.firmware.trajectory import Trajectory434
+from smc68k.firmware.validate import finite as _finite
+from smc68k.firmware.validate import pair as _pair
+from smc68k.firmware.law import drive_voltage
+from smc68k.firmware.runtime import mathlib
 
 __all__ = ["PDConfig", "control_step", "GRAVITY_UNLOADED"]
 
@@ -84,7 +84,7 @@ class PDConfig:
             object.__setattr__(self, attr, _pair(attr, getattr(self, attr), _finite))
         for attr in ("kp", "kd", "h3"):
             if min(getattr(self, attr)) <= 0:
-                from emulator.errors import ConfigError
+                from smc68k.emulator.errors import ConfigError
                 raise ConfigError(attr, "two numbers > 0", getattr(self, attr))
 
     @property

@@ -10,7 +10,7 @@ so that Φ (α, β, η)ᵀ = D q̈r + B q̇r + G of Eq. 45.
 """
 from __future__ import annotations
 
-from firmware.runtime import mathlib
+from smc68k.firmware.runtime import mathlib
 
 __all__ = ["trig", "regressor"]
 

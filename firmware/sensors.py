@@ -1,7 +1,7 @@
 """Sensor reading: encoder port counts -> joint angles and speed estimates."""
 from __future__ import annotations
 
-from emulator.errors import positive, require
+from smc68k.emulator.errors import positive, require
 
 __all__ = ["joint_angles_and_speeds", "SPEED_ESTIMATES", "filter_coefficient"]
 

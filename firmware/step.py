@@ -7,10 +7,10 @@ Written once over the emulator's traced values (the firmware interface of
 """
 from __future__ import annotations
 
-from emulator import firmware_api
-from emulator.peripherals import BoardConfig
-from emulator.program import Program
-from firmware import law, output, regressor, sensors, trajectory
+from smc68k.emulator import firmware_api
+from smc68k.emulator.peripherals import BoardConfig
+from smc68k.emulator.program import Program
+from smc68k.firmware import law, output, regressor, sensors, trajectory
 
 __all__ = ["control_step", "build"]
 

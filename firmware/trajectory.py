@@ -10,9 +10,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from emulator.errors import ConfigError, positive, require
-from firmware.validate import finite as _finite
-from firmware.validate import pair as _pair
+from smc68k.emulator.errors import ConfigError, positive, require
+from smc68k.firmware.validate import finite as _finite
+from smc68k.firmware.validate import pair as _pair
 
 __all__ = ["Trajectory434", "coefficients", "joint_coefficients", "evaluate",
            "desired_from_rom", "desired"]

@@ -1,7 +1,7 @@
 """Checks of firmware parameters at the door: a bad value is a ConfigError naming it."""
 from __future__ import annotations
 
-from emulator.errors import ConfigError, require
+from smc68k.emulator.errors import ConfigError, require
 
 __all__ = ["pair", "finite"]
 

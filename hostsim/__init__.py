@@ -1,2 +1,2 @@
 """The world around the board: the arm with its drives, the scenarios, the closed loop."""
-import emulator  # noqa: F401  (keys numba's cache to the source first)
+import smc68k.emulator  # noqa: F401  (keys numba's cache to the source first)

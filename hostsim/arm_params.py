@@ -12,7 +12,7 @@ from dataclasses import dataclass, fields, replace
 import numpy as np
 from numba import njit
 
-from emulator.errors import ConfigError, nonnegative, positive
+from smc68k.emulator.errors import ConfigError, nonnegative, positive
 
 __all__ = [
     "ArmParams", "rigid_body_parameters", "rigid_body_k", "gravity_coefficients_k",

@@ -12,10 +12,10 @@ import math
 
 import numpy as np
 
-from emulator.peripherals import periods_to_reach
-from firmware.trajectory import evaluate
-from hostsim.arm_params import rigid_body_parameters
-from hostsim.config import Config
+from smc68k.emulator.peripherals import periods_to_reach
+from smc68k.firmware.trajectory import evaluate
+from smc68k.hostsim.arm_params import rigid_body_parameters
+from smc68k.hostsim.config import Config
 
 __all__ = ["config_warnings", "CHECKS"]
 

@@ -10,13 +10,13 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from emulator.errors import ConfigError, nonnegative, positive, require
-from emulator import formats
-from emulator.firmware_api import is_firmware
-from emulator.peripherals import PERIOD_S_RANGE, BoardConfig, periods_to_reach
-from firmware.config import FirmwareConfig, ModelMismatch
-from hostsim.arm_params import ArmParams, gravity_coefficients_k
-from hostsim.drive import DriveParams, derived
+from smc68k.emulator.errors import ConfigError, nonnegative, positive, require
+from smc68k.emulator import formats
+from smc68k.emulator.firmware_api import is_firmware
+from smc68k.emulator.peripherals import PERIOD_S_RANGE, BoardConfig, periods_to_reach
+from smc68k.firmware.config import FirmwareConfig, ModelMismatch
+from smc68k.hostsim.arm_params import ArmParams, gravity_coefficients_k
+from smc68k.hostsim.drive import DriveParams, derived
 
 __all__ = ["Scenario", "Config", "DEFAULT_ARITH", "holding_payload_kg", "PROBE_COLUMNS",
            "TRACE_BYTES_PER_SAMPLE", "TRACE_LIMIT_BYTES", "ADDRESS_SPACE_BYTES",
@@ -132,7 +132,7 @@ class Scenario:
     @property
     def code_profile(self):
         """The code profile (emulator.costs.profiles.CodeProfile) of ``code``/``range_checks``."""
-        from emulator.costs import profiles
+        from smc68k.emulator.costs import profiles
         return profiles.get(self.code, self.range_checks)
 
 

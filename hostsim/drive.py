@@ -55,8 +55,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from emulator.errors import ConfigError, require, within
-from hostsim.arm_params import P_SIZE, ArmParams
+from smc68k.emulator.errors import ConfigError, require, within
+from smc68k.hostsim.arm_params import P_SIZE, ArmParams
 
 __all__ = ["DriveParams", "derived", "plant_vector", "table_agreement", "KT", "KB", "JM",
            "TAU_E", "TAU_M", "RATED_VOLTS", "R_TABLE_II", "STALL_AMPS", "OZ_IN", "KRPM",

@@ -26,12 +26,12 @@ from types import SimpleNamespace
 
 import numpy as np
 
-from emulator.errors import ConfigError, require
-from emulator.peripherals import dac_volts, encoder_port, next_tick
-from hostsim import loop
-from hostsim.loop_kernel import advance, diverged
-from hostsim.simulate import Setup, configure, prepare
-from hostsim.trace import Run, Trace
+from smc68k.emulator.errors import ConfigError, require
+from smc68k.emulator.peripherals import dac_volts, encoder_port, next_tick
+from smc68k.hostsim import loop
+from smc68k.hostsim.loop_kernel import advance, diverged
+from smc68k.hostsim.simulate import Setup, configure, prepare
+from smc68k.hostsim.trace import Run, Trace
 
 __all__ = ["simulate_iss", "run_iss", "DAC_TIMINGS"]
 
@@ -85,8 +85,8 @@ def run_iss(setup: Setup, dac_timing: str = "store", progress=None) -> Run:
     hostsim.trace.Run
         Its ``meta`` holds ``engine`` and the per-sample clocks under ``iss``.
     """
-    from emulator.rom import build_rom
-    from emulator.rom.board import RomBoard
+    from smc68k.emulator.rom import build_rom
+    from smc68k.emulator.rom.board import RomBoard
 
     require(setup.delay_of is None and setup.delay_s is None and not setup.log_ranges,
             "delay_of / delay_s / log_ranges", "none on the ISS (it runs the image's own code)",

@@ -12,12 +12,12 @@ from collections import namedtuple
 
 import numpy as np
 
-from emulator import overheads
-from emulator.executor import executor_for
-from emulator.formats import get as get_format
-from emulator.jitcache import specialize
-from hostsim.loop_kernel import (DELAY_FIXED, DELAY_OF, DIVERGED, DIVERGENCE_BOUND, FULL, IDLE, N,
-                                 OK, OVERRUNS, OWN, PHASE, POWERED, TICK)
+from smc68k.emulator import overheads
+from smc68k.emulator.executor import executor_for
+from smc68k.emulator.formats import get as get_format
+from smc68k.emulator.jitcache import specialize
+from smc68k.hostsim.loop_kernel import (DELAY_FIXED, DELAY_OF, DIVERGED, DIVERGENCE_BOUND, FULL, IDLE, N,
+                                        OK, OVERRUNS, OWN, PHASE, POWERED, TICK)
 
 __all__ = ["MachineRec", "Ports", "World", "LoopBoard", "BOARD_FIELDS", "OVERHEAD_FIELDS",
            "Outputs", "LoopState", "Timing", "loop_for", "machine_rec", "ports_for", "loop_board",
@@ -68,9 +68,9 @@ def loop_for(fmt, ranges: bool = False, timer=None):
     own = executor_for(unit, ranges).execute
     key = unit.jit_key + ("-ranges" if ranges else "")
     if timer is None:
-        return specialize("hostsim.loop_kernel", {"execute": own, "execute_timer": own}, key)
+        return specialize("smc68k.hostsim.loop_kernel", {"execute": own, "execute_timer": own}, key)
     timer = get_format(timer)
-    return specialize("hostsim.loop_kernel",
+    return specialize("smc68k.hostsim.loop_kernel",
                       {"execute": own, "execute_timer": executor_for(timer).execute},
                       f"{key}-timer-{timer.jit_key}")
 

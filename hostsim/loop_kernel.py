@@ -37,9 +37,9 @@ handler's time from the interrupt's acceptance to ``RTE``.
 import numpy as np
 from numba import njit
 
-from emulator.peripherals import dac_volts as dac_output, encoder_port, next_tick, periods_to_reach
-from emulator.program import latched
-from hostsim.plant import rk4_advance
+from smc68k.emulator.peripherals import dac_volts as dac_output, encoder_port, next_tick, periods_to_reach
+from smc68k.emulator.program import latched
+from smc68k.hostsim.plant import rk4_advance
 
 __all__ = ["closed_loop", "advance", "diverged", "OK", "DIVERGED", "FULL", "DIVERGENCE_BOUND",
            "OWN", "DELAY_OF", "DELAY_FIXED", "TICK", "N", "OVERRUNS", "PHASE", "POWERED", "IDLE"]

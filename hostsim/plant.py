@@ -34,12 +34,12 @@ import numbers
 import numpy as np
 from numba import njit
 
-from emulator.errors import ConfigError, require
-from hostsim.arm_params import (
-    P_FC, P_FV, P_H1, P_H2, P_H3, ArmParams, gravity_coefficients_k, rigid_body_k,
-    rigid_body_parameters,
-)
-from hostsim.drive import D_GAIN, D_IMAX, D_KE, D_KT, D_L, D_R, D_VMAX, N_STATE_ELECTRIC
+from smc68k.emulator.errors import ConfigError, require
+from smc68k.hostsim.arm_params import (
+                                       P_FC, P_FV, P_H1, P_H2, P_H3, ArmParams, gravity_coefficients_k, rigid_body_k,
+                                       rigid_body_parameters,
+                                       )
+from smc68k.hostsim.drive import D_GAIN, D_IMAX, D_KE, D_KT, D_L, D_R, D_VMAX, N_STATE_ELECTRIC
 
 __all__ = [
     "ArmParams", "rigid_body_parameters", "TwoLinkArm", "no_disturbance",

@@ -15,7 +15,7 @@ from dataclasses import replace
 
 import numpy as np
 
-from emulator.errors import ConfigError
+from smc68k.emulator.errors import ConfigError
 
 __all__ = ["DEFAULT_PAYLOADS", "REFERENCE", "CACHE_KEPT", "scenario_configs", "attach"]
 

@@ -24,11 +24,11 @@ from collections import namedtuple
 import numpy as np
 from numba import njit
 
-from emulator.errors import ConfigError, require
-from emulator.peripherals import encoder_count, ideal_dac_volts, next_tick
-from firmware.config import FirmwareConfig
-from firmware.trajectory import joint_coefficients
-from hostsim.loop_kernel import DIVERGED, OK, advance, diverged
+from smc68k.emulator.errors import ConfigError, require
+from smc68k.emulator.peripherals import encoder_count, ideal_dac_volts, next_tick
+from smc68k.firmware.config import FirmwareConfig
+from smc68k.firmware.trajectory import joint_coefficients
+from smc68k.hostsim.loop_kernel import DIVERGED, OK, advance, diverged
 
 __all__ = ["LawConstants", "law_constants", "law_step", "power_up", "reference_codes",
            "ReferenceRun", "reference_run", "MEMORY"]
@@ -253,8 +253,8 @@ def reference_run(cfg=None, delay_cycles: int = 0, substeps: int | None = None) 
     plant, its start and the run's samples are :func:`hostsim.simulate.plant_setup`'s,
     as the emulator's run sets them up.
     """
-    from hostsim.config import Config
-    from hostsim.simulate import MAX_DELAY_PERIODS, plant_setup
+    from smc68k.hostsim.config import Config
+    from smc68k.hostsim.simulate import MAX_DELAY_PERIODS, plant_setup
 
     cfg = Config() if cfg is None else cfg
     board, sc = cfg.board, cfg.scenario

@@ -18,9 +18,10 @@ from dataclasses import replace
 
 import numpy as np
 
-from emulator.executor import machine
-from hostsim.ranges import DEFAULT_PAYLOADS, REFERENCE, scenario_configs
-from hostsim.simulate import range_logs, simulate
+from smc68k.emulator.executor import machine
+from smc68k.hostsim.ranges import DEFAULT_PAYLOADS, REFERENCE, scenario_configs
+from smc68k.hostsim.simulate import range_logs, simulate
+from smc68k.emulator.program import C_DST
 
 __all__ = ["DEFAULT_PAYLOADS", "scenario_configs", "range_logs", "propose_scaling",
            "open_loop_errors", "report", "overflows_by_value"]
@@ -71,7 +72,7 @@ def report(cfg, unit, scaling, program, max_abs, traces) -> dict:
         tr = simulate(replace(c, scenario=replace(c.scenario, arith=unit)))
         per_op = tr.op_flags[:, 0]
         for k in np.nonzero(per_op)[0]:
-            overflows[int(program.code[k, 1])] += int(per_op[k])
+            overflows[int(program.code[k, C_DST])] += int(per_op[k])
         err, c64, cfx, _ = open_loop_errors(program, unit, _inputs(ref, program))
         dac = max(int(np.abs(cfx[n] - c64[n]).max()) for n in program.outputs)
         runs.append({"payload_kg": c.scenario.payload_kg, "status": tr.status,

@@ -15,19 +15,19 @@ from types import ModuleType
 
 import numpy as np
 
-import firmware as firmware_pkg
-from emulator import formats, overheads
-from emulator.costs import profiles
-from emulator.errors import ConfigError
-from emulator.executor import Machine, machine
-from emulator.firmware_api import build
-from emulator.peripherals import periods_to_reach
-from hostsim import loop, ranges
-from firmware.config import ModelMismatch
-from hostsim.config import Config, Scenario
-from hostsim.drive import plant_vector
-from hostsim.stepsize import numerical_instability, stable_substeps
-from hostsim.trace import Run, Trace
+import smc68k.firmware as firmware_pkg
+from smc68k.emulator import formats, overheads
+from smc68k.emulator.costs import profiles
+from smc68k.emulator.errors import ConfigError
+from smc68k.emulator.executor import Machine, machine
+from smc68k.emulator.firmware_api import build
+from smc68k.emulator.peripherals import periods_to_reach
+from smc68k.hostsim import loop, ranges
+from smc68k.firmware.config import ModelMismatch
+from smc68k.hostsim.config import Config, Scenario
+from smc68k.hostsim.drive import plant_vector
+from smc68k.hostsim.stepsize import numerical_instability, stable_substeps
+from smc68k.hostsim.trace import Run, Trace
 
 __all__ = ["simulate", "prepare", "run_emulator", "configure", "Setup", "PlantSetup",
            "plant_setup", "rk4_substeps", "load_firmware", "program_for", "range_logs",

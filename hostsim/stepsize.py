@@ -34,8 +34,8 @@ import math
 
 import numpy as np
 
-from emulator.errors import ConfigError, positive, require
-from hostsim.arm_params import ArmParams, rigid_body_parameters
+from smc68k.emulator.errors import ConfigError, positive, require
+from smc68k.hostsim.arm_params import ArmParams, rigid_body_parameters
 
 __all__ = ["RK4_REAL_LIMIT", "SAFETY", "fastest_pole", "stable_substeps", "step_margin",
            "numerical_instability"]
@@ -62,7 +62,7 @@ def _payloads(params: ArmParams, payloads_kg) -> list:
 
 def _electric_fastest(params: ArmParams, payloads_kg, drive, gear) -> float:
     """The largest pole modulus of the (q', i) block with the drive electrics (module doc)."""
-    from hostsim.drive import derived
+    from smc68k.hostsim.drive import derived
     fastest = 0.0
     for pr in _payloads(params, payloads_kg):
         alpha, beta, eta = rigid_body_parameters(pr)

@@ -7,11 +7,11 @@ from dataclasses import asdict, dataclass, field
 
 import numpy as np
 
-from emulator import formats, overheads
-from emulator.firmware_api import TRACKING_PROBES
-from emulator.formats.unit import FLAGS
-from emulator.program import Program
-from hostsim.drive import N_STATE_ELECTRIC
+from smc68k.emulator import formats, overheads
+from smc68k.emulator.firmware_api import TRACKING_PROBES
+from smc68k.emulator.formats.unit import FLAGS
+from smc68k.emulator.program import C_DST, C_OP, Program
+from smc68k.hostsim.drive import N_STATE_ELECTRIC
 
 __all__ = ["Trace", "Run", "OpCycles", "ARRAYS", "TraceFileError"]
 
@@ -164,12 +164,12 @@ class Trace:
         (Program.slot_name: the firmware's name, or the kind and line of the value)."""
         if self.op_flags is None or self.program is None:
             return {}
-        from emulator import ops as O
+        from smc68k.emulator import ops as O
         bit = FLAGS.index(event)
         p, out = self.program, {}
         for k in np.nonzero(self.op_flags[:, bit])[0]:
-            kind = "int" if O.WRITES_INT[int(p.code[k, 0])] else "real"
-            name = p.slot_name(kind, int(p.code[k, 1]))
+            kind = "int" if O.WRITES_INT[int(p.code[k, C_OP])] else "real"
+            name = p.slot_name(kind, int(p.code[k, C_DST]))
             out[name] = out.get(name, 0) + int(self.op_flags[k, bit])
         return out
 

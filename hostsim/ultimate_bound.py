@@ -16,10 +16,10 @@ import math
 
 import numpy as np
 
-from emulator.errors import ConfigError
-from firmware.config import FirmwareConfig
-from hostsim.arm_params import ArmParams, rigid_body_parameters
-from hostsim.plant import TwoLinkArm
+from smc68k.emulator.errors import ConfigError
+from smc68k.firmware.config import FirmwareConfig
+from smc68k.hostsim.arm_params import ArmParams, rigid_body_parameters
+from smc68k.hostsim.plant import TwoLinkArm
 
 __all__ = ["epsilon_bar", "gamma_bar", "s_bound", "run_s_bound", "s_max", "POSES"]
 

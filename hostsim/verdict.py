@@ -9,7 +9,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from emulator.errors import integer_within, within
+from smc68k.emulator.errors import integer_within, within
 
 __all__ = ["Thresholds", "verdict", "CHECK_NAMES"]
 

@@ -26,9 +26,9 @@ import os
 import pytest
 from hypothesis import settings
 
-import emulator  # noqa: F401
-from emulator.errors import ToolMissing
-from emulator.iss.toolchain import ToolchainMissing
+import smc68k.emulator  # noqa: F401
+from smc68k.emulator.errors import ToolMissing
+from smc68k.emulator.iss.toolchain import ToolchainMissing
 
 ON_CI = os.environ.get("CI", "").strip().lower() in ("1", "true", "yes", "on")
 # words every skip reason for a missing tool carries (toolchain.missing()'s messages name
@@ -86,7 +86,7 @@ def pytest_make_collect_report(collector):
 def scheduler():
     """A two-worker Dask cluster on 127.0.0.1, for the tests that pass ``--scheduler``."""
     dask = pytest.importorskip("distributed", reason="needs the sweep extra (dask.distributed)")
-    from tools.sweep_cluster import LOCALHOST
+    from smc68k.tools.studies.sweep_cluster import LOCALHOST
     with dask.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, host=LOCALHOST,
                            dashboard_address=None) as cluster:
         yield cluster.scheduler_address

@@ -6,14 +6,14 @@ import sys
 import numpy as np
 import pytest
 
-from emulator import ops as O
+from smc68k.emulator import ops as O
 
 pytest.importorskip("machine68k")
 
 
 def _ffp_op(op, a, b, ws):
-    from emulator.formats import ffp
-    from emulator.formats.ffp import unit
+    from smc68k.emulator.formats import ffp
+    from smc68k.emulator.formats.ffp import unit
     table = unit.UNIT.with_wait_states(unit.UNIT.prepare(), ws)
     n = a if op == O.I2F else 0
     return int(unit.real_op(table, 0, op, a, b, n)[3]) - int(table[op])
@@ -22,8 +22,8 @@ def _ffp_op(op, a, b, ws):
 @pytest.mark.parametrize("routine", ["add", "sub", "mul", "div", "cmp", "neg", "abs", "i2f",
                                      "f2i", "sincos"])
 def test_ffp_routine_clocks_at_one_wait_state_equal_the_iss(routine):
-    from emulator.iss import target, toolchain
-    from tools import verify_ffp as V
+    from smc68k.emulator.iss import target, toolchain
+    from smc68k.tools.checks import verify_ffp as V
     img = toolchain.assemble([str(p) for p in V.sources()])
     board = target.Board(img, wait_states=1)
     rng = random.Random(f"ws:{routine}")
@@ -35,13 +35,13 @@ def test_ffp_routine_clocks_at_one_wait_state_equal_the_iss(routine):
 
 
 def test_zero_wait_states_change_nothing():
-    from emulator.formats.ffp import unit
+    from smc68k.emulator.formats.ffp import unit
     t0 = unit.UNIT.prepare()
     assert np.array_equal(unit.UNIT.with_wait_states(t0, 0), t0)
-    from hostsim.simulate import simulate
+    from smc68k.hostsim.simulate import simulate
     a = simulate(duration_s=0.3)
-    from emulator.peripherals import BoardConfig
-    from hostsim.config import Config
+    from smc68k.emulator.peripherals import BoardConfig
+    from smc68k.hostsim.config import Config
     b = simulate(Config(board=BoardConfig(wait_states=0, interrupt=False, logging=0)),
                  duration_s=0.3)
     assert np.array_equal(a.cycles, b.cycles) and np.array_equal(a.codes, b.codes)
@@ -49,8 +49,8 @@ def test_zero_wait_states_change_nothing():
 
 
 def test_logging_cycles_equal_the_iss():
-    from emulator import overheads
-    from tools import bus_counts
+    from smc68k.emulator import overheads
+    from smc68k.tools.calibration import bus_counts
     for n in (1, 6):
         for wrap in (False, True):
             for ws in (0, 1):
@@ -59,8 +59,8 @@ def test_logging_cycles_equal_the_iss():
 
 
 def test_interrupt_entry_text_equals_the_iss():
-    from emulator import overheads
-    from emulator.iss import target, toolchain
+    from smc68k.emulator import overheads
+    from smc68k.emulator.iss import target, toolchain
     src = ("\t.text\n\t.globl isr_t\nisr_t:\n" + "".join(f"\t{p.strip()}\n" for p in
                                                    overheads.ISR_ENTRY.split(";"))
            + "\tlea 16(sp),sp\n\trts\n\t.data\ntimer_tsr:\t.long 0\n")   # drop the saves
@@ -73,29 +73,29 @@ def test_interrupt_entry_text_equals_the_iss():
 
 
 def bus_counts_table():
-    from emulator.costs import bus_counts
+    from smc68k.emulator.costs import bus_counts
     return bus_counts.load()["overheads"]
 
 
 @pytest.mark.parametrize("args", [["--wait-states", "16"], ["--logging", "-1"],
                                   ["--interrupt", "maybe"]])
 def test_cli_errors_exit_2_one_line(args):
-    p = subprocess.run([sys.executable, "-m", "tools.cli", "budget", *args],
+    p = subprocess.run([sys.executable, "-m", "smc68k", "budget", *args],
                        capture_output=True, text=True)
     assert p.returncode == 2
     assert len(p.stderr.strip().splitlines()) == 1
 
 
 def _board(**kw):
-    from emulator.peripherals import BoardConfig
-    from hostsim.config import Config
+    from smc68k.emulator.peripherals import BoardConfig
+    from smc68k.hostsim.config import Config
     return Config(board=BoardConfig(**kw))
 
 
 def _program(cfg):
-    from emulator import formats
-    from emulator.costs import profiles
-    from hostsim.simulate import program_for
+    from smc68k.emulator import formats
+    from smc68k.emulator.costs import profiles
+    from smc68k.hostsim.simulate import program_for
     unit = formats.get(cfg.scenario.arith)
     return profiles.attach(program_for(cfg.firmware, cfg.board, unit.capabilities),
                            cfg.scenario.code_profile)
@@ -104,8 +104,8 @@ def _program(cfg):
 def test_the_handler_delays_the_writes_and_the_exit_and_logging_do_not():
     from dataclasses import replace
 
-    from emulator import overheads
-    from hostsim.simulate import simulate
+    from smc68k.emulator import overheads
+    from smc68k.hostsim.simulate import simulate
     base = simulate(duration_s=0.1)
     cfg = _board(interrupt=True, logging=6)
     run = simulate(cfg, duration_s=0.1)
@@ -132,7 +132,7 @@ def test_the_handler_delays_the_writes_and_the_exit_and_logging_do_not():
 
 
 def test_the_log_buffer_wraps_once_per_depth():
-    from emulator import overheads
+    from smc68k.emulator import overheads
     cfg = _board(logging=6)
     per = overheads.sample_overheads(cfg.board, 3 * overheads.LOG_BYTES // 24, _program(cfg))
     depth = overheads.LOG_BYTES // 24
@@ -141,8 +141,8 @@ def test_the_log_buffer_wraps_once_per_depth():
 
 
 def test_overheads_are_in_the_trace_cycles_and_the_budget_counts_them_once():
-    from hostsim.simulate import simulate
-    from tools.budget import budget_report
+    from smc68k.hostsim.simulate import simulate
+    from smc68k.tools.reports.budget import budget_report
     t = simulate(_board(interrupt=True, logging=2), duration_s=0.2)
     d = budget_report(profiled=None, trace=t).data
     assert d["observed"]["max"] == int(t.cycles.max())
@@ -151,7 +151,7 @@ def test_overheads_are_in_the_trace_cycles_and_the_budget_counts_them_once():
 
 @pytest.mark.parametrize("arith", ["ieee32", "fixed"])
 def test_wait_states_are_priced_in_every_68000_format(arith):
-    from hostsim.simulate import simulate
+    from smc68k.hostsim.simulate import simulate
     a = simulate(_board(), duration_s=0.1, arith=arith)
     b = simulate(_board(wait_states=1), duration_s=0.1, arith=arith)
     assert b.cycles[0] > a.cycles[0]
@@ -159,23 +159,23 @@ def test_wait_states_are_priced_in_every_68000_format(arith):
 
 
 def test_the_delay_of_machine_has_the_boards_wait_states():
-    from hostsim.simulate import simulate
+    from smc68k.hostsim.simulate import simulate
     a = simulate(_board(), duration_s=0.2, arith="float64", delay_of="ffp")
     b = simulate(_board(wait_states=1), duration_s=0.2, arith="float64", delay_of="ffp")
     assert not np.array_equal(a.counts, b.counts)
 
 
 def test_describe_names_every_overhead():
-    from emulator import overheads
+    from smc68k.emulator import overheads
     text = overheads.describe(_board(wait_states=2, interrupt=True, logging=3).board)
     assert "2 wait state(s)" in text and "RTE" in text and "logging 3 value(s)" in text
     assert overheads.describe(_board().board).endswith("timer interrupt off; logging off")
 
 
 def test_a_format_without_a_bus_model_is_refused_with_wait_states():
-    from emulator import overheads
-    from emulator.errors import ConfigError
-    from emulator.formats.unit import WordFormat
+    from smc68k.emulator import overheads
+    from smc68k.emulator.errors import ConfigError
+    from smc68k.emulator.formats.unit import WordFormat
 
     class NoBus(WordFormat):
         name = "nobus"
@@ -187,7 +187,7 @@ def test_a_format_without_a_bus_model_is_refused_with_wait_states():
 def test_the_numba_cache_key_follows_the_ffp_bus_table(tmp_path, monkeypatch):
     import shutil
 
-    from emulator import jitcache
+    from smc68k.emulator import jitcache
     root = tmp_path / "tree"
     for pkg in jitcache._PACKAGES:
         (root / pkg).mkdir(parents=True)

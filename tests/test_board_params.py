@@ -6,21 +6,21 @@ import numpy as np
 import pytest
 from hypothesis import given, strategies as st
 
-from emulator import ops as O
-from emulator.costs import inline
-from emulator.costs.statements import DIFF_BITS
-from emulator.executor import machine
-from emulator.iss import toolchain
-from emulator.peripherals import BoardConfig, encoder_port, wrap_diff
-from emulator.program import Tracer
-from emulator.testing import encoder_counts
-from firmware import sensors
-from firmware.config import FirmwareConfig
-from hostsim.checks import config_warnings
-from hostsim.config import Config, Scenario
-from hostsim.simulate import simulate
-from hostsim.trace import Trace
-from tools.cli import main
+from smc68k.emulator import ops as O
+from smc68k.emulator.costs import inline
+from smc68k.emulator.costs.statements import DIFF_BITS
+from smc68k.emulator.executor import machine
+from smc68k.emulator.iss import toolchain
+from smc68k.emulator.peripherals import BoardConfig, encoder_port, wrap_diff
+from smc68k.emulator.program import Tracer
+from smc68k.emulator.testing import encoder_counts
+from smc68k.firmware import sensors
+from smc68k.firmware.config import FirmwareConfig
+from smc68k.hostsim.checks import config_warnings
+from smc68k.hostsim.config import Config, Scenario
+from smc68k.hostsim.simulate import simulate
+from smc68k.hostsim.trace import Trace
+from smc68k.tools.cli import main
 
 SHORT = Scenario(duration_s=1.0, arith="float64")
 REASON = toolchain.missing(libgcc=False)
@@ -87,7 +87,7 @@ def test_run_json_names_the_board_and_the_chattering_in_volts(capsys):
 def test_speed_from_ticks_is_the_ticks_estimate():
     assert FirmwareConfig(speed_from_ticks=True) == FirmwareConfig(speed_estimate="ticks")
     assert FirmwareConfig(speed_estimate="ticks").speed_from_ticks
-    from tools.options import config_from_args, OneLineParser, add_config_args
+    from smc68k.tools.cli.options import config_from_args, OneLineParser, add_config_args
     p = OneLineParser()
     add_config_args(p)
     a = config_from_args(p.parse_args(["--speed-from-ticks"]))

@@ -10,12 +10,12 @@ import itertools
 import pytest
 from hypothesis import example, given, settings, strategies as st
 
-from emulator import ops
-from emulator.costs import inline
-from emulator.costs.statements import DIFF_BITS, INLINE, inline_path
-from emulator.iss import toolchain
-from emulator.peripherals import next_tick
-from emulator.calibration.harness import inline_routine
+from smc68k.emulator import ops
+from smc68k.emulator.costs import inline
+from smc68k.emulator.costs.statements import DIFF_BITS, INLINE, inline_path
+from smc68k.emulator.iss import toolchain
+from smc68k.emulator.peripherals import next_tick
+from smc68k.emulator.calibration.harness import inline_routine
 
 # ----------------------------------------------------------------- the overrun rule
 BUDGET = 120_000        # 15 ms at 8 MHz, the paper's board
@@ -115,8 +115,8 @@ def test_every_inline_sequence_has_boundary_cases():
 
 @pytest.fixture(scope="module")
 def board():
-    from emulator.iss import target
-    from emulator.calibration.harness import inline_source
+    from smc68k.emulator.iss import target
+    from smc68k.emulator.calibration.harness import inline_source
     img = toolchain.assemble([("inline.s", inline_source())])
     return img, target.Board(img)
 

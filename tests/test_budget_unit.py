@@ -10,14 +10,14 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from emulator import overheads
-from emulator.errors import ConfigError
-from emulator.formats.fixed.unit import FixedFormat
-from hostsim.config import Config, Scenario
-from hostsim.simulate import simulate
-from hostsim.trace import Trace
-from tools import sensitivity as S
-from tools.budget import budget_report, listing_report
+from smc68k.emulator import overheads
+from smc68k.emulator.errors import ConfigError
+from smc68k.emulator.formats.fixed.unit import FixedFormat
+from smc68k.hostsim.config import Config, Scenario
+from smc68k.hostsim.simulate import simulate
+from smc68k.hostsim.trace import Trace
+from smc68k.tools.reports import sensitivity as S
+from smc68k.tools.reports.budget import budget_report, listing_report
 
 DURATION_S = 0.1
 WAIT_STATES, LOGGED = 2, 3          # a board with overheads the default one does not have

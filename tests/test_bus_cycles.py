@@ -20,9 +20,9 @@ import random
 
 import pytest
 
-from emulator.errors import ConfigError
-from emulator.iss import timing, toolchain
-from emulator.iss.timing import EXCEPTIONS, INTERRUPT, Cost, UnknownInstruction, decode
+from smc68k.emulator.errors import ConfigError
+from smc68k.emulator.iss import timing, toolchain
+from smc68k.emulator.iss.timing import EXCEPTIONS, INTERRUPT, Cost, UnknownInstruction, decode
 from timing_state import C, N, State, V, Z
 
 REASON = toolchain.missing(libgcc=False)
@@ -336,7 +336,7 @@ def sequence_image():
 
 @needs_iss
 def test_sequence_costs_what_the_manual_states(sequence_image):
-    from emulator.iss import target
+    from smc68k.emulator.iss import target
     entries = [Cost.parse(e) for _, e in SEQUENCE_ENTRIES]
     runs = {}
     for ws in (0, 1, 2):
@@ -356,7 +356,7 @@ def test_sequence_costs_what_the_manual_states(sequence_image):
 
 @needs_iss
 def test_board_wait_states_parameter(sequence_image):
-    from emulator.iss import target
+    from smc68k.emulator.iss import target
     for bad in (-1, 16, 1.5, True):
         with pytest.raises(ConfigError, match="wait_states"):
             target.Board(sequence_image, wait_states=bad)
@@ -388,14 +388,14 @@ class _MusashiAccesses:
 
 
 def _ffp_board(ws=0):
-    from emulator.iss import target
-    from tools import verify_ffp
+    from smc68k.emulator.iss import target
+    from smc68k.tools.checks import verify_ffp
     return target.Board(toolchain.assemble([str(p) for p in verify_ffp.sources()]),
                         wait_states=ws)
 
 
 def _ffp_cases(n, seed=3):
-    from tools import verify_ffp
+    from smc68k.tools.checks import verify_ffp
     rng = random.Random(seed)
     for routine in verify_ffp.ROUTINES:
         for _ in range(n):
@@ -426,9 +426,9 @@ def test_bus_cycles_against_musashi_accesses_ffp():
 
 @needs_lib
 def test_lb1sf68_wait_states_and_musashi_accesses():
-    from emulator import ops
-    from emulator.calibration import sampling
-    from emulator.iss import lb1sf68, target
+    from smc68k.emulator import ops
+    from smc68k.emulator.calibration import sampling
+    from smc68k.emulator.iss import lb1sf68, target
     img = lb1sf68.image()
     b0, b1 = target.Board(img), target.Board(img, wait_states=1)
     for op in (ops.ADD, ops.MUL, ops.DIV, ops.CMP, ops.I2F, ops.F2I):
@@ -446,8 +446,8 @@ def test_lb1sf68_wait_states_and_musashi_accesses():
 
 @needs_iss
 def test_wait_states_tool(capsys):
-    from tools import wait_states
-    from tools.cli import main
+    from smc68k.tools.checks import wait_states
+    from smc68k.tools.cli import main
     assert main(["wait-states", "--samples", "2", "--wait-states", "2"]) == 0
     out = capsys.readouterr().out
     assert "ffp sincos" in out and "mismatches" in out

@@ -9,8 +9,8 @@ import sys
 
 import pytest
 
-from emulator.iss import toolchain
-from tools.cli import main
+from smc68k.emulator.iss import toolchain
+from smc68k.tools.cli import main
 
 EXTREMES = ("0", "-1", "nan", "inf", "-inf", "1e-300", "1e300", "-8e6")
 HUGE_INT = "999999999999"
@@ -159,11 +159,11 @@ def test_each_command_offers_only_what_it_uses(capsys):
 
 
 def test_the_console_script_path_prints_no_traceback():
-    """The real entry (``python3 -m tools.cli``) on inputs that once ended in a traceback: an
+    """The real entry (``python3 -m smc68k``) on inputs that once ended in a traceback: an
     impossible clock, a run too long to hold, an output path that cannot be written."""
     for argv in (["run", "--clock-hz", "1"], ["run", "--duration", "1e9"],
                  ["run", "--out", "/proc/nope"]):
-        p = subprocess.run([sys.executable, "-m", "tools.cli", *argv], capture_output=True,
+        p = subprocess.run([sys.executable, "-m", "smc68k", *argv], capture_output=True,
                            text=True, timeout=300)
         assert p.returncode == 2, (argv, p.stderr)
         assert "Traceback" not in p.stderr and len(p.stderr.strip().splitlines()) == 1

@@ -14,10 +14,10 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from hostsim.config import Config, Scenario
-from hostsim.simulate import simulate
-from hostsim.trace import Trace, TraceFileError
-from tools.cli import PIPE_CLOSED, main
+from smc68k.hostsim.config import Config, Scenario
+from smc68k.hostsim.simulate import simulate
+from smc68k.hostsim.trace import Trace, TraceFileError
+from smc68k.tools.cli import PIPE_CLOSED, main
 
 
 @pytest.fixture(scope="module")
@@ -78,7 +78,7 @@ def test_a_callable_that_is_no_firmware_is_one_line_and_exit_2(capsys, spec):
 
 
 def test_a_closed_pipe_ends_the_output_quietly():
-    cmd = [sys.executable, "-m", "tools.cli", "listing", "--asm", "--format", "json",
+    cmd = [sys.executable, "-m", "smc68k", "listing", "--asm", "--format", "json",
            "--duration", "1"]
     p = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE)
     p.stdout.close()                   # the reader goes away before the output is written
@@ -89,8 +89,8 @@ def test_a_closed_pipe_ends_the_output_quietly():
 
 @pytest.mark.parametrize("address", ["nonsense", "tcp://127.0.0.1", "tcp://host:99999", ""])
 def test_a_malformed_scheduler_address_is_refused_at_once(address):
-    from emulator.errors import ConfigError
-    from tools.sweep_cluster import scheduler_address
+    from smc68k.emulator.errors import ConfigError
+    from smc68k.tools.studies.sweep_cluster import scheduler_address
     with pytest.raises(ConfigError, match="--scheduler"):
         scheduler_address(address)
     assert scheduler_address("127.0.0.1:8786") == "tcp://127.0.0.1:8786"
@@ -108,8 +108,8 @@ def test_a_scheduler_that_does_not_answer_is_one_line_and_exit_2(tmp_path, capsy
 
 def test_a_huge_grid_is_refused_before_it_is_listed():
     import time
-    from emulator.errors import ConfigError
-    from tools.sweep_spec import parse_spec
+    from smc68k.emulator.errors import ConfigError
+    from smc68k.tools.studies.sweep_spec import parse_spec
     grid = {f"board.dac_bits": list(range(8, 17))}
     grid.update({"board.counts_per_turn": list(range(500, 500 + 100)),
                  "scenario.payload_kg": [0.01 * k for k in range(200)],
@@ -121,7 +121,7 @@ def test_a_huge_grid_is_refused_before_it_is_listed():
 
 
 def _commands():
-    from tools import commands
+    from smc68k.tools.cli import commands
     return sorted(commands.COMMANDS)
 
 

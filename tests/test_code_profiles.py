@@ -13,19 +13,19 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from emulator import formats
-from emulator import ops as O
-from emulator.costs import inline, profiles
-from emulator.executor import machine
-from emulator.formats.ffp import costs as ffp_costs
-from emulator.formats.ieee32 import costs as ieee32_costs
-from emulator.iss import toolchain
-from emulator.program import C_BLOCK, C_OP
-from firmware.config import FirmwareConfig
-from hostsim.config import Config, Scenario
-from hostsim.simulate import ranged_program
-from hostsim.simulate import program_for
-from tools.cli import main
+from smc68k.emulator import formats
+from smc68k.emulator import ops as O
+from smc68k.emulator.costs import inline, profiles
+from smc68k.emulator.executor import machine
+from smc68k.emulator.formats.ffp import costs as ffp_costs
+from smc68k.emulator.formats.ieee32 import costs as ieee32_costs
+from smc68k.emulator.iss import toolchain
+from smc68k.emulator.program import C_BLOCK, C_OP
+from smc68k.firmware.config import FirmwareConfig
+from smc68k.hostsim.config import Config, Scenario
+from smc68k.hostsim.simulate import ranged_program
+from smc68k.hostsim.simulate import program_for
+from smc68k.tools.cli import main
 
 PASCAL = profiles.get("pascal", True)
 UNCHECKED = profiles.get("pascal", False)
@@ -116,7 +116,7 @@ def test_range_checks_cost_only_where_a_table_is_indexed():
 @pytest.mark.parametrize("firmware", [{}, {"trajectory_table": True, "factored": True}],
                          ids=["as-written", "table"])
 def test_verify_step_pascal_has_no_mismatch(firmware):
-    from tools import verify_step as V
+    from smc68k.tools.checks import verify_step as V
     cfg = replace(Config(), scenario=Scenario(code="pascal"),
                   firmware=FirmwareConfig(**firmware))
     r = V.verify(V._long_enough(cfg, 4), samples=4)
@@ -129,13 +129,13 @@ def test_verify_step_pascal_has_no_mismatch(firmware):
 @needs_iss
 def test_a_wrong_pascal_entry_clock_is_caught():
     """The frame clocks the executor charges are the ISS's: one clock off is a mismatch."""
-    from tools import verify_step as V
+    from smc68k.tools.checks import verify_step as V
     cfg = replace(Config(), scenario=Scenario(code="pascal", duration_s=0.03))
-    from hostsim.simulate import simulate
+    from smc68k.hostsim.simulate import simulate
     trace = simulate(cfg)
     prog = trace.program
     inputs = V.inputs_from_trace(prog, trace)[:1]
-    from emulator import codegen
+    from smc68k.emulator import codegen
     compiled = codegen.compile_step(prog, "ffp", V.statements("ffp", PASCAL), profile=PASCAL)
     iss = V.run_iss(compiled, inputs)
     exe = V.run_executor(prog, "ffp", inputs)
@@ -176,8 +176,8 @@ def test_a_bad_code_option_is_one_line_and_exit_2(argv, capsys):
 
 
 def test_the_trace_carries_its_profile(tmp_path):
-    from hostsim.simulate import simulate
-    from hostsim.trace import Trace
+    from smc68k.hostsim.simulate import simulate
+    from smc68k.hostsim.trace import Trace
     t = simulate(replace(Config(), scenario=Scenario(code="pascal", range_checks="off",
                                                      duration_s=0.06)))
     assert t.meta["profile"] == "pascal-unchecked" and t.program.code_profile == "pascal-unchecked"
@@ -191,7 +191,7 @@ def test_the_trace_carries_its_profile(tmp_path):
 @needs_iss
 @pytest.mark.parametrize("profile", [PASCAL, UNCHECKED], ids=["checked", "unchecked"])
 def test_the_pascal_inline_table_is_what_calibrate_measures(profile):
-    from emulator.calibration.inline import table as calibrate_inline
+    from smc68k.emulator.calibration.inline import table as calibrate_inline
     fresh = calibrate_inline(log=lambda *_: None, profile=profile)
     stored = inline.load_json(profile=profile)
     assert fresh["ops"] == stored["ops"] and fresh["frame"] == stored["frame"]
@@ -199,8 +199,8 @@ def test_the_pascal_inline_table_is_what_calibrate_measures(profile):
 
 @needs_iss
 def test_the_pascal_call_tables_are_what_calibrate_measures():
-    from emulator.calibration.ffp import calls_table as calibrate_ffp_calls
-    from emulator.calibration.ieee32 import calls_table as calibrate_ieee32_calls
+    from smc68k.emulator.calibration.ffp import calls_table as calibrate_ffp_calls
+    from smc68k.emulator.calibration.ieee32 import calls_table as calibrate_ieee32_calls
     assert calibrate_ffp_calls(log=lambda *_: None, profile=PASCAL)["ops"] == \
         ffp_costs.load_json(profile=PASCAL)["ops"]
     if toolchain.missing(libgcc=True) is None:
@@ -214,8 +214,8 @@ def test_the_pascal_call_tables_are_what_calibrate_measures():
     ("ffp", "gcc", {}), ("fixed", "gcc", {})], ids=["ffp-pascal", "ffp-pascal-table",
                                                     "ffp-gcc", "fixed-gcc"])
 def test_verify_step_at_one_wait_state_has_no_mismatch(arith, code, firmware):
-    from emulator.peripherals import BoardConfig
-    from tools import verify_step as V
+    from smc68k.emulator.peripherals import BoardConfig
+    from smc68k.tools.checks import verify_step as V
     cfg = replace(Config(), scenario=Scenario(arith=arith, code=code),
                   firmware=FirmwareConfig(**firmware), board=BoardConfig(wait_states=1))
     r = V.verify(V._long_enough(cfg, 3), samples=3)
@@ -226,8 +226,8 @@ def test_verify_step_at_one_wait_state_has_no_mismatch(arith, code, firmware):
 
 @needs_iss
 def test_the_bus_counts_are_what_the_iss_measures():
-    from emulator.costs import bus_counts
-    from tools import bus_counts as tool
+    from smc68k.emulator.costs import bus_counts
+    from smc68k.tools.calibration import bus_counts as tool
     fresh = tool.measure()
     stored = bus_counts.load()
     for key in ("inline", "ffp_calls", "overheads", "profiles", "fixed_forms"):
@@ -235,9 +235,9 @@ def test_the_bus_counts_are_what_the_iss_measures():
 
 
 def test_pascal_wait_states_price_the_frames_too():
-    from emulator import overheads
+    from smc68k.emulator import overheads
     unit, prog = _program("ffp", PASCAL)
-    from emulator.costs import bus_counts
+    from smc68k.emulator.costs import bus_counts
     zero, one = overheads.op_wcet(unit, prog, 0), overheads.op_wcet(unit, prog, 1)
     assert (one > zero).all()                   # every operation has bus cycles
     # an inline operation: its slowest path's clocks and bus cycles, plus its frame's
@@ -254,8 +254,8 @@ def test_pascal_wait_states_price_the_frames_too():
 @pytest.mark.skipif(toolchain.missing(libgcc=True) is not None, reason="needs libgcc's lb1sf68")
 @pytest.mark.parametrize("code", ["gcc", "pascal"])
 def test_verify_step_ieee32_at_one_wait_state_is_exact(code):
-    from emulator.peripherals import BoardConfig
-    from tools import verify_step as V
+    from smc68k.emulator.peripherals import BoardConfig
+    from smc68k.tools.checks import verify_step as V
     cfg = replace(Config(), scenario=Scenario(arith="ieee32", code=code),
                   board=BoardConfig(wait_states=1))
     r = V.verify(V._long_enough(cfg, 2), samples=2)
@@ -271,8 +271,8 @@ def test_the_ieee32_bus_counts_hold_on_fresh_operands():
     replay's, on operands the calibration did not see."""
     import json
 
-    from emulator.calibration import measure as cal, sampling
-    from emulator.iss import target
+    from smc68k.emulator.calibration import measure as cal, sampling
+    from smc68k.emulator.iss import target
     doc = json.loads(ieee32_costs.BUS_PATH.read_text())["ops"]
     table = ieee32_costs.load_table()
     b0, b1 = cal.Bench(), cal.Bench()

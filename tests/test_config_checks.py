@@ -3,14 +3,14 @@ import io
 
 import pytest
 
-from emulator.errors import ConfigError
-from emulator.peripherals import BoardConfig
-from firmware.config import FirmwareConfig
-from hostsim import checks
-from hostsim.config import (TRACE_BYTES_PER_SAMPLE, TRACE_LIMIT_BYTES, PROBE_COLUMNS, Config,
-                            Scenario, holding_payload_kg)
-from hostsim.verdict import Thresholds, verdict
-from tools.cli import main
+from smc68k.emulator.errors import ConfigError
+from smc68k.emulator.peripherals import BoardConfig
+from smc68k.firmware.config import FirmwareConfig
+from smc68k.hostsim import checks
+from smc68k.hostsim.config import (TRACE_BYTES_PER_SAMPLE, TRACE_LIMIT_BYTES, PROBE_COLUMNS, Config,
+                                   Scenario, holding_payload_kg)
+from smc68k.hostsim.verdict import Thresholds, verdict
+from smc68k.tools.cli import main
 
 
 # --- ranges ---------------------------------------------------------------------------------
@@ -36,7 +36,7 @@ def test_a_run_shorter_than_a_period_is_refused():
 
 # --- memory ---------------------------------------------------------------------------------
 def test_trace_bound_covers_what_a_run_holds():
-    from hostsim.simulate import simulate
+    from smc68k.hostsim.simulate import simulate
     cfg = Config(scenario=Scenario(duration_s=0.3, arith="float64"))
     tr = simulate(cfg)
     assert len(tr.program.probes) <= PROBE_COLUMNS
@@ -55,7 +55,7 @@ def test_a_trace_beyond_the_limit_is_refused_with_its_size():
 
 
 def test_a_rom_trajectory_beyond_the_68000s_address_space_is_refused():
-    from firmware.config import Trajectory434
+    from smc68k.firmware.config import Trajectory434
     fw = FirmwareConfig(trajectory_table=True, trajectory=Trajectory434(times=(10.0, 10.0, 10.0)))
     Config(firmware=fw)
     with pytest.raises(ConfigError, match="16 MiB"):
@@ -83,7 +83,7 @@ def test_with_the_electrics_the_amplifiers_limits_bound_the_payload_too():
     """At rest a drive holds Kt N i, i = min(gain v, amp volts) / R at most the current
     limit: with limits that do not bind it is the rigid drive's payload; a current limit
     lowers it, and a payload above it is refused naming the limits."""
-    from hostsim.drive import DriveParams
+    from smc68k.hostsim.drive import DriveParams
     cfg = Config()
     rigid = holding_payload_kg(cfg.arm, cfg.board)
     loose = DriveParams(electrics=True, amp_volts=1000.0, current_limit_a=1000.0)
@@ -193,7 +193,7 @@ def test_default_run_text_output_has_no_verdict_line(capsys):
 
 # --- paths ----------------------------------------------------------------------------------
 def test_paths_are_checked_and_named(tmp_path):
-    from tools.paths import writable_dir, writable_file
+    from smc68k.tools.cli.paths import writable_dir, writable_file
     assert writable_dir(tmp_path / "a" / "b", "--out") == str(tmp_path / "a" / "b")
     assert (tmp_path / "a" / "b").is_dir() and list((tmp_path / "a" / "b").iterdir()) == []
     (tmp_path / "f").write_text("x")
@@ -212,7 +212,7 @@ class _Terminal(io.StringIO):
 
 
 def test_progress_bar_draws_only_on_a_terminal_and_when_enabled(monkeypatch):
-    from tools import progress
+    from smc68k.tools.cli import progress
     pipe = io.StringIO()
     monkeypatch.setattr("sys.stderr", pipe)
     with progress.progress_bar(10, "quiet") as advance:
@@ -229,10 +229,10 @@ def test_progress_bar_draws_only_on_a_terminal_and_when_enabled(monkeypatch):
     assert "counting" in term.getvalue() and "4/4" in term.getvalue()
 
 
-@pytest.mark.skipif(__import__("emulator.iss.toolchain", fromlist=["missing"]).missing(libgcc=False)
+@pytest.mark.skipif(__import__("smc68k.emulator.iss.toolchain", fromlist=["missing"]).missing(libgcc=False)
                     is not None, reason="needs the m68k toolchain and machine68k")
 def test_verify_ffp_advances_once_per_case():
-    from tools import verify_ffp
+    from smc68k.tools.checks import verify_ffp
     seen = []
     out = verify_ffp.verify(samples=3, routines=("neg", "i2f"), advance=seen.append)
     assert len(seen) == verify_ffp.case_count(3, ("neg", "i2f"))

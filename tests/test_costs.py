@@ -13,12 +13,12 @@ import numpy as np
 import pytest
 from numba import njit
 
-from emulator import ops
-from emulator.calibration import sampling
-from emulator.costs import inline
-from emulator.formats.ieee32 import costs as ieee32_model
-from emulator.errors import ConfigError
-from emulator.iss import toolchain
+from smc68k.emulator import ops
+from smc68k.emulator.calibration import sampling
+from smc68k.emulator.costs import inline
+from smc68k.emulator.formats.ieee32 import costs as ieee32_model
+from smc68k.emulator.errors import ConfigError
+from smc68k.emulator.iss import toolchain
 
 REASON = toolchain.missing()
 needs_iss = pytest.mark.skipif(REASON is not None, reason=REASON or "")
@@ -52,7 +52,7 @@ def test_provenance():
     assert any("bsrl" in r for r in prov["rewrites"])
     # how it was made: command, versions, sample counts, seed, date (every table)
     import datetime
-    from emulator.formats.ffp import costs as ffp_costs
+    from smc68k.emulator.formats.ffp import costs as ffp_costs
     for doc in (DOC, inline.load_json(), ffp_costs.load_json()):
         p = doc["provenance"]
         assert p["command"].startswith("smc68k calibrate") and p["machine68k"]
@@ -133,7 +133,7 @@ def test_inline_table():
     arr = inline.load_inline()
     low = inline.load_inline(worst=False)
     doc = inline.load_json()
-    from emulator.costs.statements import INLINE
+    from smc68k.emulator.costs.statements import INLINE
     for op in inline.INLINE_OPS:
         e = doc["ops"][ops.NAMES[op]]
         assert e["sequence"] == INLINE[op][0]
@@ -149,7 +149,7 @@ def test_inline_table():
 # ------------------------------------------------------------------ on the ISS
 @pytest.fixture(scope="module")
 def bench():
-    from emulator.calibration import measure
+    from smc68k.emulator.calibration import measure
     return measure.Bench()
 
 
@@ -174,7 +174,7 @@ def test_model_against_a_fresh_iss_sample(bench, TABLE, op):
                          ids=[ops.NAMES[o] for o in MODELLED[:4] + MODELLED[6:]])
 def test_replay_is_the_routine_on_the_68000(TABLE, op, wait_states):
     """Result, clocks and bus cycles of the replayed routine equal machine68k's run."""
-    from emulator.iss import lb1sf68, target
+    from smc68k.emulator.iss import lb1sf68, target
     board = target.Board(lb1sf68.image(), wait_states=wait_states)
     table = ieee32_model.with_wait_states(TABLE, wait_states)
     a, b = sampling.operands(op, 150, FRESH_SEED + 2)
@@ -197,13 +197,13 @@ def test_worst_cases_reproduce(bench, TABLE):
 
 @needs_iss
 def test_inline_sequences_reproduce():
-    from emulator.calibration.inline import table as calibrate_inline
+    from smc68k.emulator.calibration.inline import table as calibrate_inline
     fresh = calibrate_inline(log=lambda *_: None)
     assert fresh["ops"] == inline.load_json()["ops"]
 
 
 def _mismatches(op, a, b, got):
-    from emulator.calibration.ieee32 import compare_results
+    from smc68k.emulator.calibration.ieee32 import compare_results
     n = compare_results(op, a, b, got)
     if not n:
         return ""
@@ -233,8 +233,8 @@ def test_ieee32_equals_lb1sf68_bit_for_bit(bench, op):
 @needs_iss
 def test_ffp_call_statements_reproduce():
     """The statement around each FFP routine, re-measured, equals the stored table."""
-    from emulator.formats.ffp import costs as ffp_model
-    from emulator.calibration.ffp import calls_table as calibrate_ffp_calls
+    from smc68k.emulator.formats.ffp import costs as ffp_model
+    from smc68k.emulator.calibration.ffp import calls_table as calibrate_ffp_calls
     fresh = calibrate_ffp_calls(log=lambda *_: None)
     assert fresh["ops"] == ffp_model.load_json()["ops"]
     for entry in fresh["ops"].values():
@@ -242,9 +242,9 @@ def test_ffp_call_statements_reproduce():
 
 
 def test_ffp_cost_is_statement_plus_exact_routine():
-    from emulator.formats.ffp import costs as ffp_model
-    from emulator.formats import ffp
-    from emulator.formats.ffp import kernels
+    from smc68k.emulator.formats.ffp import costs as ffp_model
+    from smc68k.emulator.formats import ffp
+    from smc68k.emulator.formats.ffp import kernels
     table = ffp_model.load_table()
     a, b = ffp.encode(1.75), ffp.encode(-0.3)
     for op in (ops.ADD, ops.SUB, ops.MUL, ops.DIV, ops.CMP, ops.NEG, ops.ABS, ops.F2I, ops.SINCOS):
@@ -257,7 +257,7 @@ def test_replay_refuses_an_instruction_it_does_not_implement():
     """The interpreter knows only the operations of lb1sf68's image: another one (here
     MULU.W, which lb1sf68 never uses) stops the build with its mnemonic."""
     from types import SimpleNamespace
-    from emulator.formats.ieee32 import lb1sf68_rows
+    from smc68k.emulator.formats.ieee32 import lb1sf68_rows
     listing = "00001000 <f>:\n    1000:\tc2c0           \tmuluw %d0,%d1\n"
     image = SimpleNamespace(data=bytes([0xC2, 0xC0, 0x4E, 0x75]), base=0x1000,
                             writable=0x1004, disassembly=listing)
@@ -269,7 +269,7 @@ def test_replay_refuses_an_instruction_it_does_not_implement():
 def test_worst_case_search_on_the_replay_is_confirmed_on_the_68000(bench, TABLE):
     """A short search from the stored worst pair finds nothing slower than the stored worst
     case, and the pair it returns takes its total on the ISS too."""
-    from emulator.calibration import search
+    from smc68k.emulator.calibration import search
     for name in ("add", "mul", "i2f"):
         op, e = ops.BY_NAME[name], DOC["ops"][name]
         w = e["worst_case"]

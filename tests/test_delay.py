@@ -7,8 +7,8 @@ float64; a given delay moves the write as a format with that many cycles would.
 import numpy as np
 import pytest
 
-from emulator.errors import ConfigError
-from hostsim.simulate import simulate
+from smc68k.emulator.errors import ConfigError
+from smc68k.hostsim.simulate import simulate
 
 DURATION = 3.0
 ARITH_RAD = 2e-3      # |rms(float64 with ffp's delay) - rms(ffp)| per joint: the arithmetic's part

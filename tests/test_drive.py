@@ -6,15 +6,15 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from emulator.errors import ConfigError
-from hostsim import drive, stepsize
-from hostsim.arm_params import ArmParams
-from hostsim.config import Config
-from hostsim.drive import DriveParams, derived, plant_vector, table_agreement
-from hostsim.plant import derivatives, derivatives_electric, rk4_advance
-from hostsim.simulate import simulate
-from hostsim.trace import Trace
-from tools.cli import main
+from smc68k.emulator.errors import ConfigError
+from smc68k.hostsim import drive, stepsize
+from smc68k.hostsim.arm_params import ArmParams
+from smc68k.hostsim.config import Config
+from smc68k.hostsim.drive import DriveParams, derived, plant_vector, table_agreement
+from smc68k.hostsim.plant import derivatives, derivatives_electric, rk4_advance
+from smc68k.hostsim.simulate import simulate
+from smc68k.hostsim.trace import Trace
+from smc68k.tools.cli import main
 
 ARM = ArmParams()
 GEAR = Config().board.gear

@@ -2,7 +2,7 @@
 
 Judges: the slow exact reference in ref_ffp (Fractions; sin/cos by series with
 pi to 2^-155), hand-worked words, and the runtime itself run on the
-instruction-level 68000 (tools.verify_ffp: results, flags, registers and exact
+instruction-level 68000 (tools.checks.verify_ffp: results, flags, registers and exact
 clocks against the numba model; skipped where machine68k or the cross
 binutils are missing).  The model's arithmetic is held to exact rounding
 (round to nearest, halfway cases away from zero), sincos to an error bound.
@@ -19,11 +19,11 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import ref_ffp as ref
-from emulator import ops
-from emulator.errors import ConfigError
-from emulator.formats import ffp
-from emulator.formats.ffp import kernels as K
-from emulator.formats.ffp import trig
+from smc68k.emulator import ops
+from smc68k.emulator.errors import ConfigError
+from smc68k.emulator.formats import ffp
+from smc68k.emulator.formats.ffp import kernels as K
+from smc68k.emulator.formats.ffp import trig
 
 ONE, HALF, MINUS_ONE, TWO = 0x80000041, 0x80000040, 0x800000C1, 0x80000042
 TINY, TINY_NEG = 0x80000000, 0x80000080          # 2^-65, the smallest magnitude
@@ -319,14 +319,14 @@ def test_speed_near_motorola_figures():
 
 # ---------------------------------------------------------------- the runtime on the 68000
 def _iss_missing():
-    from emulator.iss import toolchain
+    from smc68k.emulator.iss import toolchain
     return toolchain.missing(libgcc=False)
 
 
 @pytest.mark.iss
 @pytest.mark.skipif(_iss_missing() is not None, reason=str(_iss_missing()))
 def test_runtime_equals_model_on_the_68000():
-    from tools import verify_ffp
+    from smc68k.tools.checks import verify_ffp
     results = verify_ffp.verify(samples=60, seed=20240)
     bad = {r: [s[k] for k in ("result", "v", "cycles", "ccr", "clobbered", "over_wcet")]
            for r, s in results.items()}
@@ -336,7 +336,7 @@ def test_runtime_equals_model_on_the_68000():
 @pytest.mark.iss
 @pytest.mark.skipif(_iss_missing() is not None, reason=str(_iss_missing()))
 def test_verify_command_exit_status(capsys):
-    from tools.cli import main
+    from smc68k.tools.cli import main
     assert main(["verify-ffp", "--samples", "5", "--routines", "neg,cmp", "--seed", "3"]) == 0
     assert "0 mismatches" in capsys.readouterr().out
     with pytest.raises(SystemExit) as exc:        # a bad option: argparse's one line
@@ -345,7 +345,7 @@ def test_verify_command_exit_status(capsys):
 
 
 def test_cycles_is_the_executors_charge_statement_plus_routine():
-    from emulator.formats.ffp import costs as ffp_model
+    from smc68k.emulator.formats.ffp import costs as ffp_model
     a, b = ffp.encode(1.25), ffp.encode(-3.5)
     for op in ("add", "mul", "div", "cmp", "sincos", "neg"):
         want = ffp_model.py_cycles(op, a, b)

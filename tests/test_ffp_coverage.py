@@ -3,8 +3,8 @@ from __future__ import annotations
 
 import pytest
 
-from emulator.iss import toolchain
-from tools import ffp_paths, verify_ffp
+from smc68k.emulator.iss import toolchain
+from smc68k.tools.checks import ffp_paths, verify_ffp
 
 REASON = toolchain.missing(libgcc=False)
 needs_iss = pytest.mark.skipif(REASON is not None, reason=REASON or "")
@@ -37,7 +37,7 @@ def test_without_the_directed_operands_div_and_mul_paths_go_unverified(monkeypat
 
 @needs_iss
 def test_code_map_keeps_entries_apart_and_leaves_out_the_filler(board):
-    from emulator.iss import coverage
+    from smc68k.emulator.iss import coverage
     code = coverage.code_map(board.image, verify_ffp.sources())
     assert set(code) == set(verify_ffp.SYMBOLS.values())
     assert len(code["ffp_sub"]) == 1                       # eori.b #0x80,d1, then ffp_add
@@ -74,7 +74,7 @@ def test_sincos_reduction_never_leaves_the_top_long_zero():
 def test_sincos_small_arguments_reach_norm_with_a_large_top_long():
     """.Lsmall (e < 64) branches to .Lnorm with Q itself: Q >= 2^31 * W0 / 2^32 - 3,
     the bound of the least mantissa, which the exhaustive run attains."""
-    from emulator.formats.ffp.trig import W0
+    from smc68k.emulator.formats.ffp.trig import W0
     least, e, m = ffp_paths.least_reduced_top_long(exponents=range(53, 64))
     assert least == ((1 << 31) * W0 >> 64) > 1 << 30
     assert m == 1 << 23

@@ -3,11 +3,11 @@ import random
 
 import pytest
 
-from emulator import ops as O
-from emulator.formats.ffp import addsub, compare, convert, divide, kernels, multiply, trig, worst
-from emulator.formats.ffp.unit import UNIT
-from emulator.formats.ffp.bus import split
-from emulator.peripherals import MAX_WAIT_STATES
+from smc68k.emulator import ops as O
+from smc68k.emulator.formats.ffp import addsub, compare, convert, divide, kernels, multiply, trig, worst
+from smc68k.emulator.formats.ffp.unit import UNIT
+from smc68k.emulator.formats.ffp.bus import split
+from smc68k.emulator.peripherals import MAX_WAIT_STATES
 
 ROUTINES = ("add", "sub", "mul", "div", "cmp", "neg", "abs", "i2f", "f2i", "sincos")
 
@@ -37,7 +37,7 @@ def _packed(routine, a, b):
 
 def _cases(routine, n=1500):
     """verify-ffp's typical, uniform and directed operands (words; i2f: an int32 value)."""
-    from tools import verify_ffp as V
+    from smc68k.tools.checks import verify_ffp as V
     rng = random.Random(f"wcet-bus:{routine}")
     pairs = ([V._typical(routine, rng) for _ in range(n)]
              + [V._uniform(routine, rng) for _ in range(n)] + V._directed(routine))
@@ -116,7 +116,7 @@ def test_bound_is_the_witness_path_plus_its_excess(routine):
 
 
 def _iss_missing():
-    from emulator.iss import toolchain
+    from smc68k.emulator.iss import toolchain
     return toolchain.missing(libgcc=False)
 
 
@@ -127,8 +127,8 @@ def test_worst_case_on_the_68000_with_wait_states(routine):
     """On Board(wait_states=N), N = 0, 1, 3: an ATTAINED routine's longest case takes
     exactly the worst case; another's witness takes the bound less its excess (its bus
     cycles exactly, its clocks at most); every routine's longest case is within it."""
-    from emulator.iss import target, toolchain
-    from tools import verify_ffp as V
+    from smc68k.emulator.iss import target, toolchain
+    from smc68k.tools.checks import verify_ffp as V
     img = toolchain.assemble([str(p) for p in V.sources()])
     op = O.BY_NAME[routine]
     cases = _cases(routine, 400)

@@ -1,4 +1,4 @@
-"""The figures (tools.plots): what they show, and docs/figures.json against a fresh run."""
+"""The figures (tools.reports.plots): what they show, and docs/figures.json against a fresh run."""
 import json
 from dataclasses import replace
 from pathlib import Path
@@ -6,10 +6,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from emulator.peripherals import BoardConfig
-from hostsim.config import Config, Scenario
-from hostsim.simulate import simulate
-from tools import plots
+from smc68k.emulator.peripherals import BoardConfig
+from smc68k.hostsim.config import Config, Scenario
+from smc68k.hostsim.simulate import simulate
+from smc68k.tools.reports import plots
 
 DOCS = Path(__file__).resolve().parents[1] / "docs"
 

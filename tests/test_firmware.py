@@ -5,11 +5,11 @@ import numpy as np
 import pytest
 from hypothesis import given, settings, strategies as st
 
-from emulator.evaluate import evaluate
-from emulator.program import TraceError, Tracer
-from firmware import law, regressor, trajectory
-from firmware.config import FirmwareConfig, Trajectory434
-from hostsim.arm_params import ArmParams, rigid_body_parameters
+from smc68k.emulator.evaluate import evaluate
+from smc68k.emulator.program import TraceError, Tracer
+from smc68k.firmware import law, regressor, trajectory
+from smc68k.firmware.config import FirmwareConfig, Trajectory434
+from smc68k.hostsim.arm_params import ArmParams, rigid_body_parameters
 
 angle = st.floats(-3.0, 3.0)
 speed = st.floats(-5.0, 5.0)
@@ -124,7 +124,7 @@ def test_firmware_trajectory_equals_host_reference():
 
 
 def test_knots_out_of_order_are_refused():
-    from emulator.errors import ConfigError
+    from smc68k.emulator.errors import ConfigError
     with pytest.raises(ConfigError, match="knots of joint 1"):
         Trajectory434(start=(0.0, 0.0), lift=(0.5, 0.1), setdown=(0.2, 0.5), final=(1.0, 1.0))
     with pytest.raises(ConfigError, match=r"trajectory.times\[1\]"):
@@ -147,8 +147,8 @@ def test_tracing_refuses_python_branches_and_names_the_line():
 
 
 def test_firmware_source_traces_cleanly_in_both_runtimes():
-    from emulator.peripherals import BoardConfig
-    from firmware.step import build
+    from smc68k.emulator.peripherals import BoardConfig
+    from smc68k.firmware.step import build
     for native in (frozenset(), frozenset({"sincos"})):
         prog = build(FirmwareConfig(), BoardConfig(), native)
         assert set(prog.blocks) >= {"sensors", "trajectory", "errors", "regressor", "switching",
@@ -159,8 +159,8 @@ def test_firmware_source_traces_cleanly_in_both_runtimes():
 
 def test_rom_trajectory_tables_give_the_polynomials_values():
     from dataclasses import replace
-    from hostsim.config import Config
-    from hostsim.simulate import simulate
+    from smc68k.hostsim.config import Config
+    from smc68k.hostsim.simulate import simulate
     poly = simulate(duration_s=3.5, arith="float64")
     rom = simulate(Config(firmware=replace(FirmwareConfig(), trajectory_table=True)),
                    duration_s=3.5, arith="float64")

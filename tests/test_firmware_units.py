@@ -11,15 +11,15 @@ import json
 import numpy as np
 import pytest
 
-from emulator.errors import ConfigError
-from emulator.firmware_api import FunctionFirmware, build
-from emulator.iss import toolchain
-from emulator.peripherals import BoardConfig
-from hostsim.config import Config, Scenario
-from hostsim.simulate import simulate
-from hostsim.trace import Trace
-from tools.budget import budget_report, listing_report
-from tools.cli import main
+from smc68k.emulator.errors import ConfigError
+from smc68k.emulator.firmware_api import FunctionFirmware, build
+from smc68k.emulator.iss import toolchain
+from smc68k.emulator.peripherals import BoardConfig
+from smc68k.hostsim.config import Config, Scenario
+from smc68k.hostsim.simulate import simulate
+from smc68k.hostsim.trace import Trace
+from smc68k.tools.reports.budget import budget_report, listing_report
+from smc68k.tools.cli import main
 
 HOME = (-0.5235987755982988, 0.0)
 KP = 20.0          # V/rad: the drive's back-EMF (h2) damps it
@@ -92,7 +92,7 @@ def test_the_interface_is_checked_when_the_program_is_built():
 
 @pytest.mark.skipif(REASON is not None, reason=f"needs the ISS: {REASON}")
 def test_verify_step_works_on_it():
-    from tools import verify_step as V
+    from smc68k.tools.checks import verify_step as V
     r = V.verify(Config(firmware=HOLD, scenario=Scenario(duration_s=0.1)), samples=5)
     assert r["ok"] and r["op_cycle_mismatches"] == 0 and r["code_mismatches"] == 0
 
@@ -121,9 +121,9 @@ def test_a_saved_run_is_budgeted_and_listed_from_the_file_alone(tmp_path, capsys
     capsys.readouterr()
     saved = Trace.load(tmp_path / "trace.npz")
     assert saved.program is not None and saved.op_cycles.steps == saved.steps == 40
+    from smc68k.firmware.config import FirmwareConfig
     fresh = simulate(Config(scenario=Scenario(duration_s=0.6)),
-                     firmware=saved.program and __import__("firmware.config").config
-                     .FirmwareConfig(factored=True))
+                     firmware=FirmwareConfig(factored=True))
     np.testing.assert_array_equal(saved.op_cycles.sum, fresh.op_cycles.sum)
     assert main(["budget", "--trace", str(tmp_path / "trace.npz"), "--format", "json"]) == 0
     from_file = json.loads(capsys.readouterr().out)

@@ -16,10 +16,10 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import ref_fixed as ref
-from emulator import ops   # noqa: F401  (before numba: the project sets numba's cache folder)
-from emulator.errors import ConfigError
-from emulator.formats import fixed as fx
-from emulator.formats.fixed import kernels, m68k
+from smc68k.emulator import ops   # noqa: F401  (before numba: the project sets numba's cache folder)
+from smc68k.emulator.errors import ConfigError
+from smc68k.emulator.formats import fixed as fx
+from smc68k.emulator.formats.fixed import kernels, m68k
 from numba import njit
 
 ROUNDINGS = ("floor", "zero", "nearest", "even")

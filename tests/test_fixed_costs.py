@@ -10,10 +10,10 @@ import json
 import numpy as np
 import pytest
 
-from emulator import ops as O
-from emulator.costs import tables
-from emulator.formats.fixed import costs, forms
-from emulator.iss import toolchain
+from smc68k.emulator import ops as O
+from smc68k.emulator.costs import tables
+from smc68k.emulator.formats.fixed import costs, forms
+from smc68k.emulator.iss import toolchain
 
 REASON = toolchain.missing(libgcc=False)
 needs_iss = pytest.mark.skipif(REASON is not None, reason=REASON or "")
@@ -75,7 +75,7 @@ def _iss_cases(seed):
 
 
 def _board_for(unit, instrs):
-    from emulator.iss import target
+    from smc68k.emulator.iss import target
     body = ["\t" + t for t in costs.text(instrs).split("; ")]
     src = "\n".join(["\t.data", "\t.balign 4", "\t.globl in_a, in_b, in_r, in_s",
                      "in_a:\t.long 0", "in_b:\t.long 0", "in_r:\t.long 0", "in_s:\t.long 0",
@@ -96,8 +96,8 @@ def test_statements_compute_and_cost_what_the_executor_says(rounding, overflow):
     """Each statement of the exact code on the ISS: its result words equal the executor's
     kernel and its clocks (final RTS excluded) equal the kernel's, on edge and seeded
     operands (the native code: tests/test_fixed_native.py)."""
-    from emulator.formats.fixed import unit as U
-    from emulator.formats.fixed.specialize import OVERFLOW, ROUNDING
+    from smc68k.emulator.formats.fixed import unit as U
+    from smc68k.emulator.formats.fixed.specialize import OVERFLOW, ROUNDING
 
     unit = U.FixedFormat(rounding=rounding, overflow=overflow, code="exact")
     rts = costs.clocks()["rts"]

@@ -12,12 +12,12 @@ cross toolchain and machine68k the tests skip with the reason.
 import numpy as np
 import pytest
 
-from emulator import ops as O
-from emulator.formats.fixed import native
-from emulator.formats.fixed import unit as U
-from emulator.formats.fixed.costs import clocks, text
-from emulator.formats.fixed.specialize import OVERFLOW, ROUNDING
-from emulator.iss import toolchain
+from smc68k.emulator import ops as O
+from smc68k.emulator.formats.fixed import native
+from smc68k.emulator.formats.fixed import unit as U
+from smc68k.emulator.formats.fixed.costs import clocks, text
+from smc68k.emulator.formats.fixed.specialize import OVERFLOW, ROUNDING
+from smc68k.emulator.iss import toolchain
 
 REASON = toolchain.missing(libgcc=False)
 needs_iss = pytest.mark.skipif(REASON is not None, reason=REASON or "")
@@ -99,7 +99,7 @@ def _signed(v, bits):
 @pytest.mark.parametrize("rounding", ["nearest", "floor", "zero", "even"])
 @pytest.mark.parametrize("sat", [True, False])
 def test_native_statements_compute_and_cost_what_the_executor_says(rounding, sat):
-    from emulator.iss import target
+    from smc68k.emulator.iss import target
 
     unit = U.FixedFormat(rounding=rounding, overflow="saturate" if sat else "wrap")
     rnd = ROUNDING[rounding]

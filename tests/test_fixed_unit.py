@@ -15,13 +15,13 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from emulator import formats
-from emulator.errors import ConfigError
-from emulator.formats.fixed.scaling import Scaling, propose
-from emulator.formats.fixed.unit import FixedFormat
-from hostsim import scaling as hs
-from hostsim.config import Config
-from hostsim.simulate import program_for, simulate
+from smc68k.emulator import formats
+from smc68k.emulator.errors import ConfigError
+from smc68k.emulator.formats.fixed.scaling import Scaling, propose
+from smc68k.emulator.formats.fixed.unit import FixedFormat
+from smc68k.hostsim import scaling as hs
+from smc68k.hostsim.config import Config
+from smc68k.hostsim.simulate import program_for, simulate
 
 DURATION = 4.0
 # max |D/A code difference| to float64 on the same readings, per code (5 and 1 measured)
@@ -85,7 +85,7 @@ def test_the_proposal_gives_the_sensor_readings_32_bits(proposal):
 
 def test_too_fine_a_scaling_names_the_overflowing_values(proposal):
     sc, program, _, _ = proposal
-    from emulator import ops as O
+    from smc68k.emulator import ops as O
     trig = {int(v) for row in program.code if row[0] == O.SINCOS for v in (row[1], row[4])}
     fine = Scaling(sc.words, tuple(f + (0 if program.real_is_const[s] or s in trig else 4)
                                    for s, f in enumerate(sc.frac)), sc.fingerprint)
@@ -122,7 +122,7 @@ def test_words_round_trip_per_slot(proposal):
 
 
 def test_copies_share_a_format(proposal):
-    from emulator import ops as O
+    from smc68k.emulator import ops as O
     sc, program = proposal[0], proposal[1]
     for op, d, a, b, c in program.code[:, :5]:
         if op == O.RMOV:
@@ -170,6 +170,6 @@ def test_the_variants_are_units_of_their_word_length():
 
 
 def test_scale_refuses_a_scaling_file(capsys):
-    from tools.cli import main
+    from smc68k.tools.cli import main
     assert main(["scale", "--scaling", "x.json", "--duration", "0.1"]) == 2
     assert "--scaling" in capsys.readouterr().err

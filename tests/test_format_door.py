@@ -17,12 +17,12 @@ import numpy as np
 import pytest
 from numba import njit
 
-from emulator import formats, overheads
-from emulator import ops as O
-from emulator.errors import ConfigError
-from emulator.formats.unit import Calibration, NumberFormat
-from hostsim.config import Config
-from hostsim.simulate import program_for
+from smc68k.emulator import formats, overheads
+from smc68k.emulator import ops as O
+from smc68k.emulator.errors import ConfigError
+from smc68k.emulator.formats.unit import Calibration, NumberFormat
+from smc68k.hostsim.config import Config
+from smc68k.hostsim.simulate import program_for
 
 COST = 100             # clocks per runtime call, made up
 TABLE = "toy_costs.json"
@@ -123,7 +123,7 @@ def toy():
 
 def _cli(capsys, *argv):
     """``smc68k ARGV`` in this process: (exit status, stdout, stderr)."""
-    from tools.cli import main
+    from smc68k.tools.cli import main
     try:
         code = main(list(argv))
     except SystemExit as exc:              # --help, or a parser's error
@@ -136,12 +136,12 @@ def test_calibrate_lists_the_toys_table_among_its_targets(toy, capsys):
     code, out, _ = _cli(capsys, "calibrate", "--help")
     assert code == 0
     assert TABLE in out and "lb1sf68.json" in out and "m68000_inline.json" in out
-    from tools import calibrate
+    from smc68k.tools.calibration import calibrate
     assert calibrate.targets()[TABLE].run(log=lambda *_: None) == {"cost": COST}
 
 
 def test_calibrate_writes_the_toys_table(toy, capsys, tmp_path):
-    from emulator.iss import toolchain
+    from smc68k.emulator.iss import toolchain
     if toolchain.missing() is not None:
         pytest.skip(toolchain.missing())
     code, out, _ = _cli(capsys, "calibrate", "--only", TABLE, "--out", str(tmp_path))
@@ -153,7 +153,7 @@ def test_calibrate_writes_the_toys_table(toy, capsys, tmp_path):
 def test_the_toys_option_is_offered_and_builds_its_unit(toy, capsys):
     code, out, _ = _cli(capsys, "run", "--help")
     assert code == 0 and "--toy-bits" in out and "--word-bits" in out
-    from tools.options import add_config_args, config_from_args
+    from smc68k.tools.cli.options import add_config_args, config_from_args
     p = argparse.ArgumentParser()
     add_config_args(p)
     unit = config_from_args(p.parse_args(["--arith", "toy", "--toy-bits", "8"])).scenario.arith
@@ -164,7 +164,7 @@ def test_the_toys_option_is_offered_and_builds_its_unit(toy, capsys):
 
 
 def test_the_sensitivity_prices_the_toy_and_its_variant(toy):
-    from tools import sensitivity
+    from smc68k.tools.reports import sensitivity
     assert sensitivity.arith_names()[-2:] == ("toy", "toy8")
     here, left = sensitivity.available_ariths()
     assert {"toy", "toy8"} <= set(here) and "toy" not in left
@@ -175,7 +175,7 @@ def test_the_sensitivity_prices_the_toy_and_its_variant(toy):
 
 
 def test_a_sweep_spec_names_the_toy_and_its_variant(toy):
-    from tools.sweep_spec import apply_settings, parse_spec
+    from smc68k.tools.studies.sweep_spec import apply_settings, parse_spec
     study = parse_spec({"grid": [{"scenario.arith": ["toy", "toy8"]}]})
     assert [r["scenario.arith"] for r in study.runs] == ["toy", "toy8"]
     cfgs = [apply_settings(Config(), r)[0] for r in study.runs]
@@ -202,8 +202,21 @@ def test_the_built_in_hooks_answer_for_their_formats():
     assert owned == {"float64": [], "ffp": ["ffp_calls.json", "ffp_calls.pascal.json"],
                      "ieee32": ["lb1sf68.json", "lb1sf68.pascal.json"],
                      "fixed": ["fixed_costs.json"]}
-    from emulator.costs import profiles
+    from smc68k.emulator.costs import profiles
     gcc, pascal = profiles.get(), profiles.get("pascal", False)
     assert {n: sorted(formats.get(n).bus_calibrations(gcc)) for n in names} == {
         "float64": [], "ffp": ["ffp_calls"], "ieee32": [], "fixed": ["fixed_forms"]}
     assert sorted(formats.get("fixed").bus_calibrations(pascal)) == []
+
+
+def test_the_built_in_units_name_measuring_code_that_imports():
+    """A unit names its measuring code by ``module:function`` (it sits above the formats):
+    every name resolves to a function."""
+    from smc68k.emulator.costs import profiles
+    from smc68k.emulator.formats.unit import resolve
+    for name in formats.names():
+        unit = formats.get(name)
+        named = [c.measure for c in unit.calibrations()]
+        named += list(unit.bus_calibrations(profiles.get()).values())
+        for measure in named:
+            assert callable(resolve(measure)), (name, measure)

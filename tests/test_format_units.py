@@ -12,14 +12,14 @@ import numpy as np
 import pytest
 from numba import njit
 
-from emulator import formats
-from emulator import ops as O
-from emulator.errors import ConfigError
-from emulator.evaluate import evaluate, run_steps
-from emulator.formats.unit import DIVZERO, OVERFLOW, NumberFormat
-from hostsim.config import Config, Scenario
-from hostsim.simulate import program_for, simulate
-from tools.budget import budget_report
+from smc68k.emulator import formats
+from smc68k.emulator import ops as O
+from smc68k.emulator.errors import ConfigError
+from smc68k.emulator.evaluate import evaluate, run_steps
+from smc68k.emulator.formats.unit import DIVZERO, OVERFLOW, NumberFormat
+from smc68k.hostsim.config import Config, Scenario
+from smc68k.hostsim.simulate import program_for, simulate
+from smc68k.tools.reports.budget import budget_report
 
 MANTISSA = 16          # bits kept of the significand
 COST = 100             # clocks per runtime call, made up
@@ -128,8 +128,8 @@ def test_the_toy_runs_the_papers_closed_loop_and_its_budget(toy):
 def test_the_toys_exception_events_are_counted_per_operation(toy):
     out, _ = evaluate(lambda fw, a, b: (a / b, a * a * a * a), [3.0, 0.0], "toy16")
     assert out[0] == LARGEST
-    from emulator.evaluate import trace as trace_fn
-    from emulator.executor import machine
+    from smc68k.emulator.evaluate import trace as trace_fn
+    from smc68k.emulator.executor import machine
     prog, args, _ = trace_fn(lambda fw, a, b: (a / b, a * a * a * a), 2)
     m = machine(prog, "toy16")
     m.rw[args] = [3.0, 0.0]
@@ -170,13 +170,13 @@ def test_the_opcode_table_is_the_only_description():
     assert O.spec("sincos").second == "c" and O.real_operands("rsel") == ("b", "c")
     assert O.int_operands("rload") == ("b",)
     # the inline cost table and the statements cover exactly the inline opcodes
-    from emulator.costs.statements import INLINE
+    from smc68k.emulator.costs.statements import INLINE
     assert set(INLINE) == set(O.INLINE_OPS)
 
 
 def test_built_in_formats_report_their_events():
-    from emulator.evaluate import trace as trace_fn
-    from emulator.executor import machine
+    from smc68k.emulator.evaluate import trace as trace_fn
+    from smc68k.emulator.executor import machine
     prog, args, _ = trace_fn(lambda fw, a, b: (a / b, a * b, a - a), 2)
     assert formats.get("float64").exceptions == ()       # the reference passes IEEE results on
     for name, big in (("ffp", 1e18), ("ieee32", 1e30)):

@@ -20,10 +20,10 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import ref_ieee32 as ref
-from emulator import ops   # before numba: emulator.jitcache must set numba's cache folder first
-from emulator.errors import ConfigError
-from emulator.formats import ieee32 as f32
-from emulator.formats.ieee32 import kernels
+from smc68k.emulator import ops   # before numba: emulator.jitcache must set numba's cache folder first
+from smc68k.emulator.errors import ConfigError
+from smc68k.emulator.formats import ieee32 as f32
+from smc68k.emulator.formats.ieee32 import kernels
 from numba import njit   # after emulator, see above
 
 # ---------------------------------------------------------------- words

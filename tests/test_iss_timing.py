@@ -14,9 +14,9 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from emulator.iss import timing, toolchain
-from emulator.iss.timing import (UnknownInstruction, decode, divs_cycles, divu_cycles,
-                                 muls_cycles, mulu_cycles)
+from smc68k.emulator.iss import timing, toolchain
+from smc68k.emulator.iss.timing import (UnknownInstruction, decode, divs_cycles, divu_cycles,
+                                        muls_cycles, mulu_cycles)
 from timing_state import C, N, State, V, Z
 
 REASON = toolchain.missing(libgcc=False)
@@ -222,7 +222,7 @@ ISS_CASES = [
 
 @pytest.fixture(scope="module")
 def timing_board():
-    from emulator.iss import target
+    from smc68k.emulator.iss import target
     src = ["\t.text"]
     for i, (ins, _, _) in enumerate(ISS_CASES):
         src += [f"\t.globl t{i}", f"t{i}:\tmove.l sp,a5", f"\t{ins}", "\tmove.l a5,sp", "\trts"]
@@ -268,7 +268,7 @@ bsr_jsr:
 
 @needs_iss
 def test_branch_paths_on_the_iss():
-    from emulator.iss import target
+    from smc68k.emulator.iss import target
     board = target.Board(toolchain.assemble([("br.s", BRANCHES)]))
     zero = board.call("beq_t", d=[0], trace=True)          # both taken
     assert [c for _, c in zero.trace] == [4, 10, 10, 16]
@@ -321,7 +321,7 @@ result: .long 0
 
 @needs_iss
 def test_harness_calls_and_errors():
-    from emulator.iss import target
+    from smc68k.emulator.iss import target
     img = toolchain.assemble([("h.s", HARNESS)])
     board = target.Board(img)
     r = board.call("addargs", stack=[40, 2])
@@ -376,7 +376,7 @@ def test_decoder_lengths_match_objdump(timing_board):
 @pytest.mark.skipif(toolchain.missing() is not None, reason=toolchain.missing() or "")
 def test_model_knows_every_lb1sf68_instruction():
     """Every instruction of the rewritten runtime image decodes (none is guessed)."""
-    from emulator.iss import lb1sf68
+    from smc68k.emulator.iss import lb1sf68
     img = lb1sf68.image()
     r16 = _reader(img)
     listing = _listing(img)
@@ -388,7 +388,7 @@ def test_model_knows_every_lb1sf68_instruction():
 
 @needs_iss
 def test_boards_take_turns_and_strict_mode():
-    from emulator.iss import target
+    from smc68k.emulator.iss import target
     one = toolchain.assemble([("one.s", "\t.globl f\nf:\tmoveq #1,d0\n\trts\n")])
     odd = toolchain.assemble([("odd.s", "\t.globl f\nf:\tmove.l #0x2001,a0\n"
                                         "\tmove.w (a0),d0\n\tmoveq #2,d1\n\trts\n")])

@@ -9,11 +9,11 @@ import math
 import numpy as np
 from hypothesis import given, settings, strategies as st
 
-from emulator.evaluate import evaluate
-from emulator.executor import machine
-from emulator.peripherals import BoardConfig
-from emulator.program import Tracer
-from firmware import law, output, sensors
+from smc68k.emulator.evaluate import evaluate
+from smc68k.emulator.executor import machine
+from smc68k.emulator.peripherals import BoardConfig
+from smc68k.emulator.program import Tracer
+from smc68k.firmware import law, output, sensors
 
 value = st.floats(-50.0, 50.0)
 gain = st.floats(0.01, 20.0)

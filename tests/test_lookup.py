@@ -6,7 +6,7 @@ ends of and beyond the table, where an off-by-one clamp would read the word afte
 """
 import pytest
 
-from emulator.evaluate import evaluate
+from smc68k.emulator.evaluate import evaluate
 
 TABLE = [10.0, 20.0, 30.0, 40.0]
 AFTER = 99.0           # the constant traced right after the table: what a wrong clamp reads

@@ -4,10 +4,10 @@ import json
 import numpy as np
 import pytest
 
-from hostsim.config import Config, Scenario
-from hostsim.simulate import simulate
-from hostsim.trace import ARRAYS, Trace
-from tools.cli import main
+from smc68k.hostsim.config import Config, Scenario
+from smc68k.hostsim.simulate import simulate
+from smc68k.hostsim.trace import ARRAYS, Trace
+from smc68k.tools.cli import main
 
 
 @pytest.mark.parametrize("arith", ["float64", "ffp"])
@@ -107,6 +107,6 @@ def test_arm_started_off_home_is_seen_where_it_is():
 
 
 def test_simulate_rejects_unknown_keywords():
-    from emulator.errors import ConfigError
+    from smc68k.emulator.errors import ConfigError
     with pytest.raises(ConfigError, match="payload: must be a Scenario field"):
         simulate(payload=2.0)

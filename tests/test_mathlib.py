@@ -2,8 +2,8 @@
 import math
 
 import numpy as np
-from emulator.evaluate import evaluate
-from firmware.runtime import mathlib
+from smc68k.emulator.evaluate import evaluate
+from smc68k.firmware.runtime import mathlib
 
 def _ulp32(x):
     x = abs(np.float32(x))
@@ -24,13 +24,13 @@ def test_ieee32_sincos_is_within_a_few_ulps_over_the_loop_range():
 
 def test_float64_expansion_is_accurate():
     """The same source in float64 (not the runtime the float64 run uses) is good to ~1e-9."""
-    from emulator.program import Tracer
+    from smc68k.emulator.program import Tracer
     for x in np.linspace(-8.0, 8.0, 401):
         fw = Tracer()                      # no runtime sine: the firmware's expansion
         a = fw.state_real(x)
         s, c = mathlib.sincos(fw, a)
         prog = fw.program()
-        from emulator.executor import machine
+        from smc68k.emulator.executor import machine
         m = machine(prog, "float64")
         m.step()
         assert abs(m.rw[s.slot] - math.sin(x)) < 2e-9 and abs(m.rw[c.slot] - math.cos(x)) < 2e-9

@@ -4,13 +4,13 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from emulator.errors import ConfigError
-from firmware.config import FirmwareConfig, ModelMismatch
-from firmware.pd import PDConfig
-from hostsim.arm_params import ArmParams
-from hostsim.config import Config
-from hostsim.simulate import simulate
-from tools.cli import main
+from smc68k.emulator.errors import ConfigError
+from smc68k.firmware.config import FirmwareConfig, ModelMismatch
+from smc68k.firmware.pd import PDConfig
+from smc68k.hostsim.arm_params import ArmParams
+from smc68k.hostsim.config import Config
+from smc68k.hostsim.simulate import simulate
+from smc68k.tools.cli import main
 
 
 def test_the_firmwares_model_is_the_plants_nominal():
@@ -34,7 +34,7 @@ def test_a_model_equal_to_the_plant_is_todays_run():
 
 
 def test_a_wrong_back_emf_constant_loses_joint_two():
-    """The issue's case: the controller's h2 10 % above the plant's."""
+    """A controller that overestimates h2: the controller's h2 10 % above the plant's."""
     nominal = simulate(Config(), arith="float64").summary()
     wrong = simulate(Config(model=ModelMismatch(h2_scale=1.1)), arith="float64").summary()
     assert wrong["max_error_rad"][1] > 5 * nominal["max_error_rad"][1]

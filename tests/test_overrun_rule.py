@@ -8,9 +8,9 @@ from dataclasses import replace
 
 import pytest
 
-from emulator import overheads
-from hostsim.config import Config, Scenario
-from hostsim.simulate import simulate
+from smc68k.emulator import overheads
+from smc68k.hostsim.config import Config, Scenario
+from smc68k.hostsim.simulate import simulate
 
 LOGGED = 6
 

@@ -9,10 +9,10 @@ import sympy as sp
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from emulator.errors import ConfigError
-from hostsim.plant import (
-    ArmParams, TwoLinkArm, derivatives, rigid_body_parameters, rk4_advance,
-)
+from smc68k.emulator.errors import ConfigError
+from smc68k.hostsim.plant import (
+                                  ArmParams, TwoLinkArm, derivatives, rigid_body_parameters, rk4_advance,
+                                  )
 
 angle = st.floats(-2 * math.pi, 2 * math.pi)
 speed = st.floats(-10.0, 10.0)
@@ -312,7 +312,7 @@ def test_zero_payload_and_friction_allowed_and_normalised():
 
 
 def test_as_array_is_float64_and_round_trips():
-    from hostsim import arm_params as ap
+    from smc68k.hostsim import arm_params as ap
     pr = ArmParams(viscous=(0.1, 0.2), coulomb=(0.3, 0.4))
     p = pr.as_array()
     assert p.dtype == np.float64 and p.shape == (ap.P_SIZE,)
@@ -347,7 +347,7 @@ def test_twolinkarm_rejects_bad_arguments():
 def test_gear_ratio_has_one_place_the_encoder_scale():
     """The dynamics are referred to the joint; the harmonic drive's ratio only scales the
     motor-shaft encoder, so it is BoardConfig's alone (issue 11: two gears, one unused)."""
-    from emulator.peripherals import BoardConfig
+    from smc68k.emulator.peripherals import BoardConfig
     assert "gear" not in {f.name for f in dataclasses.fields(ArmParams)}
     with pytest.raises(TypeError):
         ArmParams(gear=60.0)

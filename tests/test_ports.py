@@ -4,12 +4,12 @@ import math
 import numpy as np
 from hypothesis import given, settings, strategies as st
 
-from emulator.evaluate import evaluate
-from emulator.executor import machine
-from emulator.peripherals import (BoardConfig, count_difference, encoder_count, ideal_dac_volts,
-                                  nearest_dac_code)
-from emulator.program import Tracer, latched
-from firmware import output, sensors
+from smc68k.emulator.evaluate import evaluate
+from smc68k.emulator.executor import machine
+from smc68k.emulator.peripherals import (BoardConfig, count_difference, encoder_count, ideal_dac_volts,
+                                         nearest_dac_code)
+from smc68k.emulator.program import Tracer, latched
+from smc68k.firmware import output, sensors
 
 BOARD = BoardConfig()
 

@@ -9,9 +9,9 @@ from fractions import Fraction
 
 from hypothesis import assume, given, strategies as st
 
-from emulator.formats import ffp, fixed, ieee32
-from emulator.formats.ieee32.specialize import DEFAULT_NAN
-from emulator.testing import IEEE32_KINDS, ffp_words, fixed_specs, fixed_words, ieee32_words
+from smc68k.emulator.formats import ffp, fixed, ieee32
+from smc68k.emulator.formats.ieee32.specialize import DEFAULT_NAN
+from smc68k.emulator.testing import IEEE32_KINDS, ffp_words, fixed_specs, fixed_words, ieee32_words
 
 EXACT = {"add": operator.add, "sub": operator.sub, "mul": operator.mul, "div": operator.truediv}
 OPS = st.sampled_from(sorted(EXACT))

@@ -20,11 +20,11 @@ import math
 import numpy as np
 from hypothesis import assume, given, strategies as st
 
-from emulator.evaluate import evaluate
-from emulator.testing import arm_states, eq37_arms, eq37_firmwares
-from firmware import law, regressor
-from hostsim.arm_params import rigid_body_parameters
-from hostsim.plant import TwoLinkArm
+from smc68k.emulator.evaluate import evaluate
+from smc68k.emulator.testing import arm_states, eq37_arms, eq37_firmwares
+from smc68k.firmware import law, regressor
+from smc68k.hostsim.arm_params import rigid_body_parameters
+from smc68k.hostsim.plant import TwoLinkArm
 
 GAINS = st.floats(0.5, 20.0)
 CASES = eq37_arms().flatmap(lambda arm: st.tuples(

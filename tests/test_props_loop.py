@@ -8,13 +8,13 @@ float64 and once in the format: the D/A write lands when the format's computatio
 import pytest
 from hypothesis import given, settings
 
-from emulator.peripherals import BoardConfig
-from emulator.testing import disturbances, eq37_arms, payloads
-from firmware.config import FirmwareConfig
-from hostsim.config import Config, Scenario
-from hostsim.simulate import simulate
-from hostsim.ultimate_bound import run_s_bound, s_max
-from hostsim.verdict import Thresholds
+from smc68k.emulator.peripherals import BoardConfig
+from smc68k.emulator.testing import disturbances, eq37_arms, payloads
+from smc68k.firmware.config import FirmwareConfig
+from smc68k.hostsim.config import Config, Scenario
+from smc68k.hostsim.simulate import simulate
+from smc68k.hostsim.ultimate_bound import run_s_bound, s_max
+from smc68k.hostsim.verdict import Thresholds
 
 RUN_S = 2.0
 # A closed-loop example (two runs) costs some ten times a port or word example, once the

@@ -9,13 +9,13 @@ from fractions import Fraction
 import numpy as np
 from hypothesis import given, strategies as st
 
-from emulator import peripherals
-from emulator.evaluate import evaluate
-from emulator.executor import machine
-from emulator.peripherals import BoardConfig
-from emulator.program import Tracer
-from emulator.testing import boards, dac_codes, drive_volts, encoder_counts, joint_motions
-from firmware import output, sensors
+from smc68k.emulator import peripherals
+from smc68k.emulator.evaluate import evaluate
+from smc68k.emulator.executor import machine
+from smc68k.emulator.peripherals import BoardConfig
+from smc68k.emulator.program import Tracer
+from smc68k.emulator.testing import boards, dac_codes, drive_volts, encoder_counts, joint_motions
+from smc68k.firmware import output, sensors
 
 # Float64 rounding of angle * counts_per_rad (a few 1e-7 counts at 3.4e8 counts/rad): the
 # port's floor and the firmware's count/scale are computed in float64.

@@ -7,13 +7,13 @@ import numpy as np
 import pytest
 from hypothesis import given, strategies as st
 
-from emulator import peripherals as P
-from emulator.errors import ConfigError
-from emulator.testing import (IEEE32_KINDS, arm_states, boards, eq37_arms, eq37_firmwares,
-                              ffp_words, fixed_specs, fixed_words, ieee32_words, joint_motions,
-                              speed_limits)
-from firmware.config import FirmwareConfig
-from hostsim.arm_params import rigid_body_parameters
+from smc68k.emulator import peripherals as P
+from smc68k.emulator.errors import ConfigError
+from smc68k.emulator.testing import (IEEE32_KINDS, arm_states, boards, eq37_arms, eq37_firmwares,
+                                     ffp_words, fixed_specs, fixed_words, ieee32_words, joint_motions,
+                                     speed_limits)
+from smc68k.firmware.config import FirmwareConfig
+from smc68k.hostsim.arm_params import rigid_body_parameters
 
 
 def test_without_hypothesis_the_import_names_the_extra():

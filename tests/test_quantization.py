@@ -2,9 +2,9 @@
 import numpy as np
 from hypothesis import given, settings, strategies as st
 
-from emulator.peripherals import BoardConfig
-from hostsim.config import Config
-from hostsim.simulate import simulate
+from smc68k.emulator.peripherals import BoardConfig
+from smc68k.hostsim.config import Config
+from smc68k.hostsim.simulate import simulate
 
 
 @settings(max_examples=12, deadline=None)
@@ -36,9 +36,9 @@ def test_firmware_angle_is_the_floor_count(counts_per_turn, payload):
 def test_number_formats_move_the_dac_codes_by_at_most_one(payload, offset, omega):
     """On the same port readings, the firmware in FFP and in ieee32 writes float64's D/A
     codes to within one code (measured on the paper's runs: 1 write of 534 differs, by 1)."""
-    from emulator.evaluate import run_steps
-    from hostsim.config import Scenario
-    from hostsim.simulate import program_for
+    from smc68k.emulator.evaluate import run_steps
+    from smc68k.hostsim.config import Scenario
+    from smc68k.hostsim.simulate import program_for
     cfg = Config(scenario=Scenario(payload_kg=payload, disturbance=((offset, 5.0, omega),
                                                                     (0.0, 0.0, 0.0))))
     ref = simulate(cfg, arith="float64")

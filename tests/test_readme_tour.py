@@ -10,8 +10,8 @@ from pathlib import Path
 
 import pytest
 
-from emulator.iss import toolchain
-from tools.cli import main
+from smc68k.emulator.iss import toolchain
+from smc68k.tools.cli import main
 
 README = Path(__file__).resolve().parents[1] / "README.md"
 # commands the README says fail on purpose, and their exit status

@@ -11,11 +11,11 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from emulator.errors import ConfigError
-from firmware.config import FirmwareConfig
-from hostsim.config import Config
-from hostsim.reference_loop import reference_codes, reference_run
-from hostsim.simulate import simulate
+from smc68k.emulator.errors import ConfigError
+from smc68k.firmware.config import FirmwareConfig
+from smc68k.hostsim.config import Config
+from smc68k.hostsim.reference_loop import reference_codes, reference_run
+from smc68k.hostsim.simulate import simulate
 
 BOUNDARY = 1e-9     # how close to a rounding boundary a code may be and still differ
 

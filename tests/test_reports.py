@@ -6,8 +6,8 @@ from pathlib import Path
 
 import pytest
 
-from emulator.iss import toolchain
-from tools.cli import main
+from smc68k.emulator.iss import toolchain
+from smc68k.tools.cli import main
 
 ROOT = Path(__file__).resolve().parents[1]
 

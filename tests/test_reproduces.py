@@ -5,12 +5,12 @@ import math
 import numpy as np
 import pytest
 
-from firmware.config import FirmwareConfig
-from hostsim.arm_params import ArmParams, rigid_body_parameters
-from hostsim.simulate import simulate
-from hostsim.ultimate_bound import s_bound, s_max
-from tools.cli import main
-from tools.reproduces_report import CHATTER_FREE_V, chatter_free, shrink
+from smc68k.firmware.config import FirmwareConfig
+from smc68k.hostsim.arm_params import ArmParams, rigid_body_parameters
+from smc68k.hostsim.simulate import simulate
+from smc68k.hostsim.ultimate_bound import s_bound, s_max
+from smc68k.tools.cli import main
+from smc68k.tools.studies.reproduces_report import CHATTER_FREE_V, chatter_free, shrink
 
 
 def _lambda_max_stretched(arm):
@@ -78,8 +78,8 @@ pytest.importorskip("pyarrow", reason="needs the sweep extra (pyarrow)")
 
 
 def test_quick_preset_end_to_end(tmp_path, scheduler, capsys):
-    from tools.reproduces_report import chatter_map
-    from tools.sweep_report import read_rows
+    from smc68k.tools.studies.reproduces_report import chatter_map
+    from smc68k.tools.studies.sweep_report import read_rows
     out = tmp_path / "r"
     assert main(["reproduces", "--quick", "--out", str(out), "--scheduler", scheduler]) == 0
     for name in ("chatter_free_electrics_off.png", "chatter_free_electrics_on.png",

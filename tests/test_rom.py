@@ -9,9 +9,9 @@ from functools import lru_cache
 import numpy as np
 import pytest
 
-from emulator.iss import toolchain
-from emulator.rom import memory_map as M
-from emulator.rom.srec import SRecordError, checksum, parse_srec, record, to_srec
+from smc68k.emulator.iss import toolchain
+from smc68k.emulator.rom import memory_map as M
+from smc68k.emulator.rom.srec import SRecordError, checksum, parse_srec, record, to_srec
 
 REASON = toolchain.missing(libgcc=False)
 needs_iss = pytest.mark.skipif(REASON is not None, reason=f"needs the ISS: {REASON}")
@@ -48,11 +48,11 @@ def test_srecords_round_trip_and_refuse_a_bad_checksum():
 # --- the image -------------------------------------------------------------------------
 @lru_cache(maxsize=4)
 def _rom(arith="ffp", code="gcc"):
-    from emulator import formats
-    from emulator.costs import profiles
-    from emulator.rom import build_rom
-    from hostsim.config import Config
-    from hostsim.simulate import program_for
+    from smc68k.emulator import formats
+    from smc68k.emulator.costs import profiles
+    from smc68k.emulator.rom import build_rom
+    from smc68k.hostsim.config import Config
+    from smc68k.hostsim.simulate import program_for
     cfg = Config()
     profile = profiles.get(code)
     unit = formats.get(arith)
@@ -75,8 +75,8 @@ def test_vectors_startup_and_srecords_of_the_image():
     # the slot variables live in RAM; their initial words are in EPROM at the load address
     assert M.RAM <= rom.step.slots < M.STACK_TOP
     load = sym["__image_writable"] + rom.step.slots - sym["__data_start"]
-    from emulator.codegen import _words
-    rw, _ = _words("ffp", rom.step.program)
+    from smc68k.emulator.codegen import slot_words
+    rw, _ = slot_words("ffp", rom.step.program)
     assert int.from_bytes(img.data[load:load + 4], "big") == int(rw[0])
     chunks, start, _ = parse_srec(rom.srec())
     assert start == sym["rom_reset"]
@@ -89,10 +89,10 @@ def test_vectors_startup_and_srecords_of_the_image():
 
 @needs_toolchain
 def test_image_refuses_a_board_it_has_no_ports_for():
-    from emulator.costs import profiles
-    from emulator.errors import ConfigError
-    from emulator.peripherals import BoardConfig
-    from emulator.rom import build_rom
+    from smc68k.emulator.costs import profiles
+    from smc68k.emulator.errors import ConfigError
+    from smc68k.emulator.peripherals import BoardConfig
+    from smc68k.emulator.rom import build_rom
     rom = _rom()
     with pytest.raises(ConfigError, match="encoder_bits"):
         build_rom(rom.step.program, "ffp", profiles.get("gcc"), BoardConfig(encoder_bits=12))
@@ -100,14 +100,14 @@ def test_image_refuses_a_board_it_has_no_ports_for():
 
 @needs_iss
 def test_startup_initialises_ram_and_an_unexpected_exception_stops_the_board():
-    from emulator.iss.target import CPUFault
-    from emulator.rom.board import RomBoard
+    from smc68k.emulator.iss.target import CPUFault
+    from smc68k.emulator.rom.board import RomBoard
     rom = _rom()
     board = RomBoard(rom)
     words = rom.step.split_words(np.frombuffer(
         board.mem.r_block(rom.step.slots, rom.step.slots_end - rom.step.slots), ">u4"))
-    from emulator.codegen import _words
-    rw, iv = _words("ffp", rom.step.program)
+    from smc68k.emulator.codegen import slot_words
+    rw, iv = slot_words("ffp", rom.step.program)
     assert np.array_equal(words[0], rw) and np.array_equal(words[1], iv)   # .data copied
     assert board.mem.r32(rom.image.symbols["rom_powered"]) == 0            # .bss cleared
     # the step starting with DIVU #0,D0: the timer interrupt ends in the fault stub
@@ -121,7 +121,7 @@ def test_startup_initialises_ram_and_an_unexpected_exception_stops_the_board():
 
 # --- the closed loop ---------------------------------------------------------------------
 def _config(**scenario):
-    from hostsim.config import Config
+    from smc68k.hostsim.config import Config
     c = Config()
     return replace(c, scenario=replace(c.scenario, **scenario))
 
@@ -140,8 +140,8 @@ def _same(e, i):
 @pytest.mark.parametrize("payload_kg", [2.0, 0.0])
 def test_iss_engine_is_the_emulators_run_under_the_emulators_dac_law(payload_kg):
     """The paper's 4-s run, FFP: the same codes, cycles, trace, bit for bit."""
-    from hostsim.iss_loop import simulate_iss
-    from hostsim.simulate import simulate
+    from smc68k.hostsim.iss_loop import simulate_iss
+    from smc68k.hostsim.simulate import simulate
     cfg = _config(payload_kg=payload_kg)
     i = simulate_iss(cfg, dac_timing="step-end")
     _same(simulate(cfg), i)
@@ -154,8 +154,8 @@ def test_iss_engine_is_the_emulators_run_in_ieee32(payload_kg):
     """The paper's 4-s run in ieee32 (lb1sf68 in the EPROM): the emulator's clocks are the
     routines' own code's, so codes, cycles and trace are the ISS's, bit for bit, at the
     step end and (with the interrupt) at the store clocks."""
-    from hostsim.iss_loop import simulate_iss
-    from hostsim.simulate import simulate
+    from smc68k.hostsim.iss_loop import simulate_iss
+    from smc68k.hostsim.simulate import simulate
     cfg = _config(payload_kg=payload_kg, arith="ieee32")
     _same(simulate(cfg), simulate_iss(cfg, dac_timing="step-end"))
     cfg = _with_interrupt(cfg)
@@ -168,9 +168,9 @@ def test_iss_engine_is_the_emulators_run_in_fixed_point(word_bits):
     """The paper's 4-s run in native fixed point (word variables beside longs): every
     probe read from the EPROM's RAM equals the emulator's, at the step end and at the
     store clocks."""
-    from emulator.formats.fixed.unit import FixedFormat
-    from hostsim.iss_loop import simulate_iss
-    from hostsim.simulate import simulate
+    from smc68k.emulator.formats.fixed.unit import FixedFormat
+    from smc68k.hostsim.iss_loop import simulate_iss
+    from smc68k.hostsim.simulate import simulate
     cfg = _config(arith=FixedFormat(word_bits))
     _same(simulate(cfg), simulate_iss(cfg, dac_timing="step-end"))
     cfg = _with_interrupt(cfg)
@@ -179,8 +179,8 @@ def test_iss_engine_is_the_emulators_run_in_fixed_point(word_bits):
 
 @needs_iss
 def test_iss_engine_pascal_profile():
-    from hostsim.iss_loop import simulate_iss
-    from hostsim.simulate import simulate
+    from smc68k.hostsim.iss_loop import simulate_iss
+    from smc68k.hostsim.simulate import simulate
     cfg = _config(code="pascal", duration_s=0.5)
     _same(simulate(cfg), simulate_iss(cfg, dac_timing="step-end"))
 
@@ -190,8 +190,8 @@ def test_dac_stores_land_after_the_step_by_the_handlers_constant_clocks():
     """At the store clocks: the interrupt is taken at a BRA.S boundary (0..9 clocks after
     the tick), the step starts a fixed handler prologue later (the first sample also runs
     the latches), each D/A store a fixed epilogue after the step's end."""
-    from emulator.iss import timing
-    from hostsim.iss_loop import simulate_iss
+    from smc68k.emulator.iss import timing
+    from smc68k.hostsim.iss_loop import simulate_iss
     i = simulate_iss(_config(duration_s=0.5), dac_timing="store")
     m = i.meta["iss"]
     assert ((0 <= m["taken"]) & (m["taken"] < 10)).all()
@@ -212,8 +212,8 @@ def test_emulator_with_the_interrupt_is_the_iss_run_at_the_store_clocks(payload_
     """The paper's 4-s run, FFP: the emulator's loop timing the EPROM's handler (--interrupt
     on) and the EPROM on the ISS with each D/A register changing at its store: the same
     codes, cycles, trace, bit for bit."""
-    from hostsim.iss_loop import simulate_iss
-    from hostsim.simulate import simulate
+    from smc68k.hostsim.iss_loop import simulate_iss
+    from smc68k.hostsim.simulate import simulate
     cfg = _with_interrupt(_config(payload_kg=payload_kg))
     i = simulate_iss(cfg, dac_timing="store")
     _same(simulate(cfg), i)
@@ -223,8 +223,8 @@ def test_emulator_with_the_interrupt_is_the_iss_run_at_the_store_clocks(payload_
 
 @needs_iss
 def test_emulator_with_the_interrupt_is_the_iss_run_pascal_profile():
-    from hostsim.iss_loop import simulate_iss
-    from hostsim.simulate import simulate
+    from smc68k.hostsim.iss_loop import simulate_iss
+    from smc68k.hostsim.simulate import simulate
     cfg = _with_interrupt(_config(code="pascal", duration_s=0.5))
     _same(simulate(cfg), simulate_iss(cfg, dac_timing="store"))
 
@@ -233,8 +233,8 @@ def test_emulator_with_the_interrupt_is_the_iss_run_pascal_profile():
 def test_emulators_handler_clocks_are_the_iss_clocks_per_sample():
     """emulator.overheads.handler_cycles against the ISS's clocks: prologue (later samples
     and the first), each store after the step, RTE after D/A2, the idle loop's phase."""
-    from emulator import overheads
-    from hostsim.iss_loop import simulate_iss
+    from smc68k.emulator import overheads
+    from smc68k.hostsim.iss_loop import simulate_iss
     cfg = _with_interrupt(_config(duration_s=0.3))
     i = simulate_iss(cfg, dac_timing="store")
     m = i.meta["iss"]
@@ -252,11 +252,11 @@ def test_emulators_handler_clocks_are_the_iss_clocks_per_sample():
 
 @needs_toolchain
 def test_stored_handler_prices_are_the_timing_models():
-    """bus_counts.json's handler pieces (python3 -m tools.bus_counts) are what the timing
+    """bus_counts.json's handler pieces (smc68k bus-counts) are what the timing
     model gives their texts today, and the texts are the EPROM's (emulator.handler)."""
-    from emulator import handler
-    from emulator.costs import bus_counts
-    from tools.bus_counts import measure_handler
+    from smc68k.emulator import handler
+    from smc68k.emulator.costs import bus_counts
+    from smc68k.tools.calibration.bus_counts import measure_handler
     assert bus_counts.load()["overheads"]["handler"] == measure_handler()
     src = _rom().sources["rom.s"]
     for line in (handler.IDLE, handler.STARTUP_TAIL, handler.CALL, *handler.LATCH_TEST):
@@ -265,7 +265,7 @@ def test_stored_handler_prices_are_the_timing_models():
 
 @needs_iss
 def test_cli_rom_and_run_engine_iss(tmp_path, capsys):
-    from tools import cli
+    from smc68k.tools import cli
     assert cli.main(["rom", "--out", str(tmp_path), "--format", "json"]) == 0
     out = json.loads(capsys.readouterr().out)
     assert {p.split("/")[-1] for p in out["files"]} >= {"firmware.s28", "firmware.elf"}

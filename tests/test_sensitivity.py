@@ -1,4 +1,4 @@
-"""``smc68k budget --sensitivity`` (tools/sensitivity.py) on a small subset of its variants."""
+"""``smc68k budget --sensitivity`` (tools/reports/sensitivity.py) on a small subset of its variants."""
 import json
 import subprocess
 import sys
@@ -6,12 +6,12 @@ from dataclasses import replace
 
 import pytest
 
-from emulator import formats, overheads
-from emulator import ops as O
-from emulator.program import C_OP
-from hostsim.config import Config
-from hostsim.simulate import simulate
-from tools import sensitivity as S
+from smc68k.emulator import formats, overheads
+from smc68k.emulator import ops as O
+from smc68k.emulator.program import C_OP
+from smc68k.hostsim.config import Config
+from smc68k.hostsim.simulate import simulate
+from smc68k.tools.reports import sensitivity as S
 
 
 def test_the_variants_cover_codes_checks_wait_states_and_overheads():
@@ -69,7 +69,7 @@ def test_the_report_renders_in_every_format():
 @pytest.mark.parametrize("args", [["--sensitivity", "--trace", "x.npz"],
                                   ["--sensitivity", "--format", "yaml"]])
 def test_cli_errors_exit_2_one_line(args):
-    p = subprocess.run([sys.executable, "-m", "tools.cli", "budget", *args],
+    p = subprocess.run([sys.executable, "-m", "smc68k", "budget", *args],
                        capture_output=True, text=True)
     assert p.returncode == 2
     assert len(p.stderr.strip().splitlines()) == 1

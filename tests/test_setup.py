@@ -9,13 +9,13 @@ import pytest
 from hypothesis import given, strategies as st
 from numba import njit
 
-from emulator import overheads
-from emulator.errors import ConfigError
-from emulator.peripherals import PERIOD_S_RANGE, BoardConfig, periods_to_reach
-from hostsim import checks, loop
-from hostsim.arm_params import P_MP
-from hostsim.config import Config, Scenario
-from hostsim.simulate import plant_setup, prepare
+from smc68k.emulator import overheads
+from smc68k.emulator.errors import ConfigError
+from smc68k.emulator.peripherals import PERIOD_S_RANGE, BoardConfig, periods_to_reach
+from smc68k.hostsim import checks, loop
+from smc68k.hostsim.arm_params import P_MP
+from smc68k.hostsim.config import Config, Scenario
+from smc68k.hostsim.simulate import plant_setup, prepare
 
 HOSTSIM = pathlib.Path(__file__).resolve().parent.parent / "hostsim"
 
@@ -104,7 +104,7 @@ def test_a_fixed_delay_is_whole_clocks_of_the_runs_own_machine():
 
 
 def test_the_iss_refuses_a_setup_with_a_delay():
-    from hostsim.iss_loop import run_iss
+    from smc68k.hostsim.iss_loop import run_iss
     with pytest.raises(ConfigError, match="none on the ISS"):
         run_iss(prepare(Config(scenario=Scenario(duration_s=0.1)), delay_s=0.001))
 
@@ -131,8 +131,8 @@ def test_every_name_a_hostsim_module_exports_exists(path):
 
 
 def test_the_wait_state_bound_is_the_boards_for_the_iss_too():
-    from emulator import peripherals
-    from emulator.iss import target
+    from smc68k.emulator import peripherals
+    from smc68k.emulator.iss import target
     assert target.MAX_WAIT_STATES is peripherals.MAX_WAIT_STATES
     BoardConfig(wait_states=peripherals.MAX_WAIT_STATES)
     with pytest.raises(ConfigError, match="wait_states"):

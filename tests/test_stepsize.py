@@ -5,12 +5,12 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from emulator.errors import ConfigError
-from hostsim import stepsize
-from hostsim.arm_params import ArmParams
-from hostsim.config import Config, Scenario
-from hostsim.plant import derivatives
-from hostsim.simulate import simulate
+from smc68k.emulator.errors import ConfigError
+from smc68k.hostsim import stepsize
+from smc68k.hostsim.arm_params import ArmParams
+from smc68k.hostsim.config import Config, Scenario
+from smc68k.hostsim.plant import derivatives
+from smc68k.hostsim.simulate import simulate
 
 TABLE = ArmParams()
 PERIOD = Config().board.period_s

@@ -6,10 +6,10 @@ import math
 
 import pytest
 
-from hostsim.config import Config
-from tools.cli import main
-from tools.sweep_run import run_one
-from tools.sweep_spec import parse_spec, run_key
+from smc68k.hostsim.config import Config
+from smc68k.tools.cli import main
+from smc68k.tools.studies.sweep_run import run_one
+from smc68k.tools.studies.sweep_spec import parse_spec, run_key
 
 SPEC = """
 [sweep]
@@ -112,13 +112,13 @@ pytest.importorskip("pyarrow", reason="needs the sweep extra (pyarrow)")
 
 
 def _rows(directory):
-    from tools.sweep_table import read_table
+    from smc68k.tools.studies.sweep_table import read_table
     return repr(read_table(directory).to_pylist())     # nan compares equal in text
 
 
 def test_interrupted_sweep_resumed_equals_an_uninterrupted_one(tmp_path, scheduler):
-    from tools.sweep import run_sweep
-    from tools.sweep_table import read_table
+    from smc68k.tools.studies.sweep import run_sweep
+    from smc68k.tools.studies.sweep_table import read_table
     spec = tmp_path / "small.toml"
     spec.write_text(SPEC)
     whole = run_sweep(spec, tmp_path / "whole", scheduler=scheduler, progress=False)
@@ -152,8 +152,8 @@ def test_resume_refuses_another_spec(tmp_path, scheduler, capsys):
 
 
 def test_report_draws_a_plot_per_factor(tmp_path, scheduler):
-    from tools.sweep import run_sweep
-    from tools.sweep_report import report
+    from smc68k.tools.studies.sweep import run_sweep
+    from smc68k.tools.studies.sweep_report import report
     spec = tmp_path / "small.toml"
     spec.write_text(SPEC)
     run_sweep(spec, tmp_path / "s", scheduler=scheduler, progress=False)

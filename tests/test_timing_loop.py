@@ -5,12 +5,12 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from emulator.iss import toolchain
+from smc68k.emulator.iss import toolchain
 
-from emulator.peripherals import BoardConfig, next_tick
-from hostsim.config import Config, Scenario
-from hostsim.simulate import simulate
-from tools.cli import main
+from smc68k.emulator.peripherals import BoardConfig, next_tick
+from smc68k.hostsim.config import Config, Scenario
+from smc68k.hostsim.simulate import simulate
+from smc68k.tools.cli import main
 
 
 def test_next_tick_is_the_first_tick_after_the_computation():
@@ -67,7 +67,7 @@ def test_float64_budget_always_fits():
 
 
 def test_speed_from_ticks_is_the_nominal_speed_without_overruns_and_saves_an_overrunning_loop():
-    from firmware.config import FirmwareConfig
+    from smc68k.firmware.config import FirmwareConfig
     ticks = Config(firmware=FirmwareConfig(speed_from_ticks=True))
     a = simulate(Config(), arith="float64")
     b = simulate(ticks, arith="float64")

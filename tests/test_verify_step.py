@@ -11,17 +11,17 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from emulator import ops as O
-from emulator import formats
-from emulator.costs import inline
-from emulator.executor import initial_words
-from emulator import codegen
-from emulator.iss import toolchain
-from firmware.config import FirmwareConfig
-from hostsim.config import Config, Scenario
-from hostsim.simulate import program_for, simulate
-from tools import verify_step as V
-from emulator.costs.statements import INLINE
+from smc68k.emulator import ops as O
+from smc68k.emulator import formats
+from smc68k.emulator.costs import inline
+from smc68k.emulator.executor import initial_words
+from smc68k.emulator import codegen
+from smc68k.emulator.iss import toolchain
+from smc68k.firmware.config import FirmwareConfig
+from smc68k.hostsim.config import Config, Scenario
+from smc68k.hostsim.simulate import program_for, simulate
+from smc68k.tools.checks import verify_step as V
+from smc68k.emulator.costs.statements import INLINE
 
 M32 = 0xFFFFFFFF
 REASON_FFP = toolchain.missing(libgcc=False)
@@ -96,7 +96,7 @@ def test_inline_path_names_the_calibration_paths():
 
 def test_missing_iss_exits_2_with_the_reason(monkeypatch, capsys):
     monkeypatch.setattr(toolchain, "missing", lambda **kw: "machine68k is not installed (x)")
-    from tools.cli import main
+    from smc68k.tools.cli import main
     assert main(["verify-step", "--samples", "2"]) == 2
     assert "machine68k is not installed" in capsys.readouterr().err
     assert main(["verify-step", "--arith", "float64"]) == 2

@@ -3,13 +3,13 @@ word and fraction lengths) and its table reads on the ISS, against the executor.
 import numpy as np
 import pytest
 
-from emulator import codegen, formats
-from emulator import ops as O
-from emulator.errors import ConfigError
-from emulator.formats.fixed.unit import FixedFormat
-from emulator.iss import toolchain
-from hostsim.config import Config, Scenario
-from tools import verify_step as V
+from smc68k.emulator import codegen, formats
+from smc68k.emulator import ops as O
+from smc68k.emulator.errors import ConfigError
+from smc68k.emulator.formats.fixed.unit import FixedFormat
+from smc68k.emulator.iss import toolchain
+from smc68k.hostsim.config import Config, Scenario
+from smc68k.tools.checks import verify_step as V
 
 REASON = toolchain.missing(libgcc=False)
 needs_iss = pytest.mark.skipif(REASON is not None, reason=f"needs the ISS: {REASON}")
@@ -57,7 +57,7 @@ def test_fixed_step_on_the_68000_equals_the_executor():
 @needs_iss
 def test_a_wrong_shift_is_caught_at_its_operation():
     cfg = Config(scenario=Scenario(arith="fixed", duration_s=4 * Config().board.period_s))
-    from hostsim.simulate import simulate
+    from smc68k.hostsim.simulate import simulate
     trace = simulate(cfg)
     prog = trace.program
     inputs = V.inputs_from_trace(prog, trace)[:2]
@@ -75,7 +75,7 @@ def test_a_wrong_shift_is_caught_at_its_operation():
 
 
 def test_the_68000_form_refuses_what_it_cannot_compute():
-    from hostsim.simulate import program_for, ranged_program
+    from smc68k.hostsim.simulate import program_for, ranged_program
     cfg = Config()
     unit = FixedFormat(overflow="wrap", code="exact")
     prog = ranged_program(cfg, unit, program_for(cfg.firmware, cfg.board, unit.capabilities))

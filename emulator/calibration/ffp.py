@@ -11,10 +11,10 @@ from __future__ import annotations
 
 import re
 
-from emulator import ops
-from emulator.costs import profiles
-from emulator.formats.ffp import costs, kernels
-from emulator.formats.ffp.unit import UNIT
+from smc68k.emulator import ops
+from smc68k.emulator.costs import profiles
+from smc68k.emulator.formats.ffp import costs, kernels
+from smc68k.emulator.formats.ffp.unit import UNIT
 
 from . import harness
 

@@ -6,7 +6,7 @@ register-count shifts (emulator/formats/fixed/forms.py measures them).
 """
 from __future__ import annotations
 
-from emulator.formats.fixed import forms
+from smc68k.emulator.formats.fixed import forms
 
 from . import harness
 

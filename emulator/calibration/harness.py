@@ -15,11 +15,11 @@ from __future__ import annotations
 import datetime
 from importlib import metadata
 
-from emulator import ops
-from emulator.codegen import fill_operands
-from emulator.costs import profiles
-from emulator.iss import target, toolchain
-from emulator.iss.timing import Cost
+from smc68k.emulator import ops
+from smc68k.emulator.codegen import fill_operands
+from smc68k.emulator.costs import profiles
+from smc68k.emulator.iss import target, toolchain
+from smc68k.emulator.iss.timing import Cost
 
 __all__ = ["STUB_RTS", "VARIABLES", "operands", "harness_data", "stub", "registers",
            "inline_routine", "inline_routines", "inline_source", "inline_image", "inline_board",

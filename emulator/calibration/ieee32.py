@@ -15,12 +15,12 @@ import time
 
 import numpy as np
 
-from emulator import ops
-from emulator.costs import profiles
-from emulator.formats import ieee32
-from emulator.formats.ieee32 import costs
-from emulator.formats.ieee32.unit import UNIT
-from emulator.iss import lb1sf68, toolchain
+from smc68k.emulator import ops
+from smc68k.emulator.costs import profiles
+from smc68k.emulator.formats import ieee32
+from smc68k.emulator.formats.ieee32 import costs
+from smc68k.emulator.formats.ieee32.unit import UNIT
+from smc68k.emulator.iss import lb1sf68, toolchain
 
 from . import harness, measure, sampling
 from .search import slowest

@@ -8,9 +8,9 @@ the clocks of the step's frame (:func:`.harness.frame`).
 """
 from __future__ import annotations
 
-from emulator import ops
-from emulator.costs import profiles
-from emulator.costs.statements import INLINE
+from smc68k.emulator import ops
+from smc68k.emulator.costs import profiles
+from smc68k.emulator.costs.statements import INLINE
 
 from . import harness
 

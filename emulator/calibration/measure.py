@@ -19,7 +19,7 @@ import re
 
 import numpy as np
 
-from emulator import ops
+from smc68k.emulator import ops
 
 from .harness import STUB_RTS
 
@@ -53,7 +53,7 @@ class Bench:
     """The rewritten lb1sf68 image on a Board, ready to measure."""
 
     def __init__(self):
-        from emulator.iss import lb1sf68, target
+        from smc68k.emulator.iss import lb1sf68, target
         self.image = lb1sf68.image()
         self.board = target.Board(self.image)
         self._ranges = {}

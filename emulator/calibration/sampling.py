@@ -16,7 +16,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from emulator import ops
+from smc68k.emulator import ops
 
 __all__ = ["operands", "directed", "BINARY", "UNARY"]
 

@@ -14,8 +14,8 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from emulator import ops
-from emulator.formats.ieee32 import costs
+from smc68k.emulator import ops
+from smc68k.emulator.formats.ieee32 import costs
 
 from . import sampling
 

@@ -4,8 +4,8 @@ A wait state adds one clock to every bus cycle, so a statement's clocks on a boa
 ``k`` wait states are its clocks at zero plus ``k`` times its bus cycles.  The counts of
 the inline statements (per branch path, in the order of ``statements.INLINE``) and of
 the statements around each FFP routine call are measured on the instruction-level 68000
-(``CallResult.reads + writes``, the routine's own bus cycles taken off) by ``python3 -m
-tools.bus_counts``, which writes ``bus_counts.json`` beside this file: the gcc profile's
+(``CallResult.reads + writes``, the routine's own bus cycles taken off) by ``smc68k
+bus-counts``, which writes ``bus_counts.json`` beside this file: the gcc profile's
 at the top level, each other code profile's (and the pascal step's frame: its entry and
 exit, a procedure's call + entry and exit) under ``profiles`` by the profile's key.
 """
@@ -17,8 +17,8 @@ from pathlib import Path
 
 import numpy as np
 
-from emulator import ops
-from emulator.costs.statements import INLINE, MAX_PATHS
+from smc68k.emulator import ops
+from smc68k.emulator.costs.statements import INLINE, MAX_PATHS
 
 __all__ = ["TABLE_PATH", "load", "inline_bus", "ffp_call_bus", "frame_bus"]
 

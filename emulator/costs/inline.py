@@ -17,11 +17,11 @@ from pathlib import Path
 
 import numpy as np
 
-from emulator import ops
-from emulator.costs import tables
-from emulator.costs.statements import INLINE, MAX_PATHS, inline_path
-from emulator.errors import ConfigError
-from emulator.program import C_C, C_OP
+from smc68k.emulator import ops
+from smc68k.emulator.costs import tables
+from smc68k.emulator.costs.statements import INLINE, MAX_PATHS, inline_path
+from smc68k.emulator.errors import ConfigError
+from smc68k.emulator.program import C_C, C_OP
 
 __all__ = ["INLINE_PATH", "table_path", "INLINE_OPS", "MAX_PATHS", "load_inline", "load_paths", "load_json",
            "cycles", "path_label", "worst_paths"]

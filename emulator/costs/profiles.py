@@ -73,9 +73,9 @@ from pathlib import Path
 
 import numpy as np
 
-from emulator import ops
-from emulator.errors import ConfigError
-from emulator.program import C_BLOCK, C_C, C_LINE
+from smc68k.emulator import ops
+from smc68k.emulator.errors import ConfigError
+from smc68k.emulator.program import C_BLOCK, C_C, C_LINE
 
 __all__ = ["PROFILES", "DEFAULT", "RANGE_CHECKS", "CodeProfile", "get", "of_program",
            "from_key", "attach", "call_statements", "procedures", "frame_cycles", "machine_code", "C_FRAME", "PASCAL_DIR",
@@ -124,7 +124,7 @@ class CodeProfile:
     # -- texts ------------------------------------------------------------------
     def sequence(self, op: int, c: int = 0) -> str:
         """The 68000 text of inline ``op`` (placeholders ``in_a`` ...; IDIFF: port width c)."""
-        from emulator.costs import statements
+        from smc68k.emulator.costs import statements
         return self._checked(op, statements.sequence(op, c))
 
     def _checked(self, op: int, text: str) -> str:
@@ -136,7 +136,7 @@ class CodeProfile:
     def inline(self) -> dict:
         """``{opcode: (text, paths)}`` as ``statements.INLINE`` for this profile (RLOAD's
         check bound: the calibration table's, length 4)."""
-        from emulator.costs.statements import INLINE
+        from smc68k.emulator.costs.statements import INLINE
         return {op: (self._checked(op, text).replace("{bound}", "3"), paths)
                 for op, (text, paths) in INLINE.items()}
 
@@ -259,7 +259,7 @@ def frame_cycles(program, profile: CodeProfile | None = None, table=None) -> np.
     if not profile.structured or program.n_ops == 0:
         return out
     if table is None:
-        from emulator.costs import inline
+        from smc68k.emulator.costs import inline
         table = inline.load_json(profile=profile)["frame"]
     for _name, k0, k1 in procedures(program):
         out[k0] += table["proc_entry"]["cycles"]

@@ -13,8 +13,8 @@ charges the clocks of the branch path each operation takes (:func:`inline_path`)
 """
 from numba import njit
 
-from emulator import ops
-from emulator.peripherals import ENCODER_BITS
+from smc68k.emulator import ops
+from smc68k.emulator.peripherals import ENCODER_BITS
 
 __all__ = ["INLINE", "MAX_PATHS", "DIFF_BITS", "inline_path", "diff_sequence", "sequence"]
 

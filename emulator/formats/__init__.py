@@ -13,7 +13,7 @@ format may name variants of itself (``fixed16``: 16-bit words throughout), which
 tools reach a format's options, calibrations, wait states and scaling through the
 unit's hooks (:mod:`emulator.formats.unit`), never by its name.
 
->>> from emulator import formats
+>>> from smc68k.emulator import formats
 >>> formats.get("ffp").capabilities
 frozenset({'sincos'})
 """
@@ -21,7 +21,7 @@ from __future__ import annotations
 
 import importlib
 
-from emulator.errors import ConfigError
+from smc68k.emulator.errors import ConfigError
 
 from .unit import Calibration, NumberFormat
 
@@ -29,8 +29,8 @@ __all__ = ["NumberFormat", "Calibration", "get", "register", "unregister", "name
            "variant_names", "is_registered", "available", "BUILTIN", "REFERENCE"]
 
 # name -> module whose ``UNIT`` is the format (imported on first use)
-BUILTIN = {"float64": "emulator.formats.float64.unit", "ffp": "emulator.formats.ffp.unit",
-           "ieee32": "emulator.formats.ieee32.unit", "fixed": "emulator.formats.fixed.unit"}
+BUILTIN = {"float64": "smc68k.emulator.formats.float64.unit", "ffp": "smc68k.emulator.formats.ffp.unit",
+           "ieee32": "smc68k.emulator.formats.ieee32.unit", "fixed": "smc68k.emulator.formats.fixed.unit"}
 _REGISTRY: dict = {}
 #: The format every other is compared with: the host's float64, no rounding of its own.
 REFERENCE = "float64"

@@ -50,7 +50,7 @@ The optional hooks, each with a default, through which the tools reach a format
 - its own command-line options: :meth:`~NumberFormat.add_options`,
   :meth:`~NumberFormat.options_given`, :meth:`~NumberFormat.from_options`;
 - configurations named on their own: :meth:`~NumberFormat.variants`;
-- what ``smc68k calibrate`` and ``python3 -m tools.bus_counts`` measure for it:
+- what ``smc68k calibrate`` and ``smc68k bus-counts`` measure for it:
   :meth:`~NumberFormat.calibrations` (:class:`Calibration`),
   :meth:`~NumberFormat.bus_calibrations`;
 - how a table names it: :attr:`~NumberFormat.label`; what its runtime is built from:
@@ -67,8 +67,9 @@ from typing import Callable
 
 import numpy as np
 
-from emulator import ops as O
-from emulator.errors import ConfigError
+from smc68k.emulator import ops as O
+from smc68k.emulator.program import C_LINE, C_OP
+from smc68k.emulator.errors import ConfigError
 
 __all__ = ["FLAGS", "OVERFLOW", "UNDERFLOW", "INVALID", "DIVZERO", "N_FLAGS", "NumberFormat",
            "WordFormat", "Calibration", "flag_names", "resolve"]
@@ -167,7 +168,6 @@ class NumberFormat:
     capabilities: frozenset = frozenset()
     exceptions: tuple = ()
     timed: bool = True
-    exact_costs: bool = True       # False: a fitted cost model (held to the ISS within a tolerance)
     runtime_needs: tuple = ()      # parts of the cross toolchain its runtime is built from
     bus_model: str = ""            # how wait states are priced, for a report's notes
 
@@ -218,7 +218,7 @@ class NumberFormat:
     def inline_cost(self, program=None) -> np.ndarray:
         """Clocks per (inline opcode, branch path): the measured table of ``program``'s code
         profile (emulator.costs.profiles; none given: gcc), or zeros if untimed."""
-        from emulator.costs import inline, profiles
+        from smc68k.emulator.costs import inline, profiles
         if not self.timed:
             return np.zeros((O.N_OPCODES, inline.MAX_PATHS), np.int64)
         return inline.load_paths(profile=profiles.of_program(program) if program is not None
@@ -226,11 +226,11 @@ class NumberFormat:
 
     def op_wcet(self, program, table=None) -> np.ndarray:
         """Static worst-case clocks of each operation of ``program`` (int64 per row)."""
-        ops = program.code[:, 0]
+        ops = program.code[:, C_OP]
         if not self.timed:
             return np.zeros(len(ops), np.int64)
         table = self.prepare(program) if table is None else table
-        from emulator.costs import inline, profiles
+        from smc68k.emulator.costs import inline, profiles
         out = inline.worst_paths(program.code, self.inline_cost(program))   # the slowest path
         runtime = O.IS_RUNTIME[ops]
         out[runtime] = [self.wcet(table, int(op)) for op in ops[runtime]]
@@ -365,7 +365,7 @@ class NumberFormat:
         """
         return self
 
-    # -- what smc68k calibrate and tools.bus_counts measure for it -------------------
+    # -- what smc68k calibrate and tools.calibration.bus_counts measure for it -------------------
     def calibrations(self) -> tuple:
         """The cost tables this unit's model reads that ``smc68k calibrate`` measures.
 
@@ -379,7 +379,7 @@ class NumberFormat:
 
     def bus_calibrations(self, profile) -> dict:
         """The parts of emulator/costs/bus_counts.json this unit's wait-state model reads,
-        for code ``profile`` (``python3 -m tools.bus_counts`` measures them).
+        for code ``profile`` (``smc68k bus-counts`` measures them).
 
         Parameters
         ----------
@@ -399,11 +399,11 @@ class NumberFormat:
     # -- what programs may use ------------------------------------------------
     def check(self, program) -> None:
         """Refuse, before any run, a program with a RUNTIME opcode this format lacks."""
-        used = set(int(op) for op in program.code[:, 0]) if program.n_ops else set()
+        used = set(int(op) for op in program.code[:, C_OP]) if program.n_ops else set()
         missing = sorted(op for op in used if O.IS_RUNTIME[op] and op not in self.opcodes)
         if missing:
-            k = int(np.nonzero(program.code[:, 0] == missing[0])[0][0])
-            path, line = program.lines[int(program.code[k, 6])]
+            k = int(np.nonzero(program.code[:, C_OP] == missing[0])[0][0])
+            path, line = program.lines[int(program.code[k, C_LINE])]
             raise ConfigError(
                 "arith", f"a format whose runtime has {O.NAMES[missing[0]]} (the program uses it "
                 f"at {path}:{line}); {self.name} has "
@@ -462,7 +462,7 @@ class WordFormat(NumberFormat):
 
     def prepare(self, program=None):
         """The costs module's table in ``program``'s code profile (none given: gcc)."""
-        from emulator.costs import profiles
+        from smc68k.emulator.costs import profiles
         return self.costs.load_table(profile=profiles.of_program(program)
                                      if program is not None else None)
 

@@ -11,7 +11,7 @@ from __future__ import annotations
 import numpy as np
 from numba import vectorize
 
-from emulator.errors import require
+from smc68k.emulator.errors import require
 
 __all__ = ["WORD_MAX", "INT32", "INT32_WHAT", "checked", "WordAPI"]
 

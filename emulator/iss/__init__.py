@@ -8,7 +8,7 @@ Harness API
 -----------
 ::
 
-    from emulator.iss import toolchain, target
+    from smc68k.emulator.iss import toolchain, target
 
     reason = toolchain.missing()          # None, or why it cannot run + how to install
     img = toolchain.assemble(["ffp.s", ("glue.s", text)], base=0x1000)

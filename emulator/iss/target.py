@@ -32,13 +32,13 @@ from __future__ import annotations
 import dataclasses
 from typing import Mapping, Sequence
 
-from emulator.errors import integer_within
-from emulator.peripherals import MAX_WAIT_STATES
+from smc68k.emulator.errors import integer_within
+from smc68k.emulator.peripherals import MAX_WAIT_STATES
 
 from . import timing
 from .toolchain import INSTALL_MACHINE68K, Image
 
-__all__ = ["Board", "CallResult", "CPUFault"]
+__all__ = ["Board", "CallResult", "CPUFault", "CPUState", "SharedMachine"]
 
 FAULT_STUBS = 0x400
 RETURN_STUB = 0x600
@@ -95,7 +95,7 @@ class CallResult:
         return self.d[0] - (1 << 32) if self.d[0] & 0x80000000 else self.d[0]
 
 
-class _CPUState:
+class CPUState:
     """timing.State over the live machine."""
 
     __slots__ = ("_r", "_sr", "r16")
@@ -112,10 +112,10 @@ class _CPUState:
         return self._sr()
 
 
-class _Shared:
+class SharedMachine:
     """The process's one machine68k Machine (its C state is global) and its two traps."""
 
-    _instance: "_Shared | None" = None
+    _instance: "SharedMachine | None" = None
 
     def __init__(self, ram_kib: int):
         try:
@@ -132,7 +132,7 @@ class _Shared:
         self.stub_cycles: int | None = None
 
     @classmethod
-    def get(cls, ram_kib: int) -> "_Shared":
+    def get(cls, ram_kib: int) -> "SharedMachine":
         inst = cls._instance
         if inst is None or inst.ram_kib != ram_kib:
             if inst is not None:
@@ -197,7 +197,7 @@ class Board:
         one machine; a board that was not the last one used sets it up again (vectors,
         stubs, its image) before it runs: memory contents do not survive a switch.
         """
-        sh = _Shared.get(self.ram_kib)
+        sh = SharedMachine.get(self.ram_kib)
         self._shared = sh
         if sh.owner is self:
             return
@@ -216,7 +216,7 @@ class Board:
         # every data access and fault on odd word/long addresses as a 68000 would.
         mem.set_trace_mode(bool(self.strict))
         mem.set_trace_func(self._on_access if self.strict else None)
-        self._state = _CPUState(self.cpu, mem)
+        self._state = CPUState(self.cpu, mem)
         sh.owner = self
         self._load()
         if sh.stub_cycles is None:

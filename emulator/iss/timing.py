@@ -61,7 +61,7 @@ import dataclasses
 import re
 from typing import Callable, Protocol
 
-from emulator.formats import clocks68k
+from smc68k.emulator.formats import clocks68k
 
 __all__ = ["Timed", "Cost", "State", "UnknownInstruction", "decode", "divu_cycles",
            "divs_cycles", "mulu_cycles", "muls_cycles", "condition", "EA_NAMES", "EXCEPTIONS",

@@ -22,8 +22,8 @@ import dataclasses
 
 import numpy as np
 
-from emulator.iss import timing
-from emulator.iss.target import CPUFault, _CPUState, _Shared
+from smc68k.emulator.iss import timing
+from smc68k.emulator.iss.target import CPUFault, CPUState, SharedMachine
 
 from . import memory_map as M
 
@@ -68,7 +68,7 @@ class RomBoard:
         self._n_ops = step.program.n_ops
         self.encoders = [0, 0]
         self.clock = 0
-        self._sh = _Shared.get(_RAM_KIB)
+        self._sh = SharedMachine.get(_RAM_KIB)
         self._sh.owner = self                  # other Boards reload themselves after this
         m = self._sh.machine
         self.machine, self.cpu, self.mem = m, m.cpu, m.mem
@@ -78,7 +78,7 @@ class RomBoard:
         self.mem.set_special_range_read_funcs(M.IO_PAGE, 1, self._r8, self._r16, self._r32)
         self.mem.set_special_range_write_funcs(M.IO_PAGE, 1, self._w8, self._w16, self._w32)
         self._decoded: dict = {}
-        self._state = _CPUState(self.cpu, self.mem)
+        self._state = CPUState(self.cpu, self.mem)
         self.fault = None
         self.timer_started = None
         self.startup_clocks = self._reset()
@@ -199,7 +199,7 @@ class RomBoard:
 
     def interrupt(self, tick_clock: int) -> Interrupt:
         """The timer's interrupt for the tick at ``tick_clock``, through the handler's RTE."""
-        if _Shared._instance is not self._sh or self._sh.owner is not self:
+        if SharedMachine._instance is not self._sh or self._sh.owner is not self:
             raise RuntimeError("RomBoard: another board used the process's machine68k since")
         bra = self._bra      # the background loop's BRA.S: interrupts are taken between them
         if self._idle_since < tick_clock:

@@ -28,8 +28,8 @@ import dataclasses
 import tempfile
 from pathlib import Path
 
-from emulator import handler as H
-from emulator.errors import ConfigError
+from smc68k.emulator import handler as H
+from smc68k.emulator.errors import ConfigError
 
 from . import memory_map as M
 from .srec import to_srec
@@ -83,8 +83,8 @@ class RomImage:
 
 def rom_source(program, profile, board) -> str:
     """``rom.s``: vectors, start-up, the timer handler and the fault stubs (GNU as)."""
-    from emulator import overheads
-    from emulator.codegen import split_statement
+    from smc68k.emulator import overheads
+    from smc68k.emulator.codegen import split_statement
 
     n_real = len(program.real_init)
 
@@ -153,8 +153,8 @@ def rom_source(program, profile, board) -> str:
 def build_rom(program, arith, profile, board) -> RomImage:
     """Link the firmware of ``program`` (emulator.program.Program, traced for ``board``) in
     number format ``arith`` and code ``profile`` into an EPROM image."""
-    from emulator import codegen, formats
-    from emulator.iss import toolchain
+    from smc68k.emulator import codegen, formats
+    from smc68k.emulator.iss import toolchain
 
     unit = formats.get(arith)
     if not unit.has_68000_form:

@@ -3,7 +3,7 @@
 Import them in your own tests::
 
     from hypothesis import given
-    from emulator.testing import boards, joint_motions
+    from smc68k.emulator.testing import boards, joint_motions
 
     @given(boards().flatmap(lambda b: joint_motions(b)))
     def test_my_speed_filter(motion): ...

@@ -7,10 +7,10 @@ from dataclasses import fields, replace
 import numpy as np
 from hypothesis import reject, strategies as st
 
-from emulator.errors import nonnegative, require, within
-from emulator.peripherals import BoardConfig
-from firmware.config import FirmwareConfig
-from hostsim.arm_params import ArmParams, rigid_body_parameters
+from smc68k.emulator.errors import nonnegative, require, within
+from smc68k.emulator.peripherals import BoardConfig
+from smc68k.firmware.config import FirmwareConfig
+from smc68k.hostsim.arm_params import ArmParams, rigid_body_parameters
 
 from .ports import port_speed_limit
 
@@ -60,7 +60,7 @@ def arm_states(arm: ArmParams | None = None, board: BoardConfig | None = None,
     --------
     >>> from hypothesis import given
     >>> import numpy as np
-    >>> from hostsim.plant import TwoLinkArm
+    >>> from smc68k.hostsim.plant import TwoLinkArm
     >>> @given(arm_states())
     ... def test_inertia_is_positive_definite(x):
     ...     assert np.all(np.linalg.eigvalsh(TwoLinkArm().mass_matrix(x[:2])) > 0)
@@ -165,7 +165,7 @@ def eq37_arms(firmware: FirmwareConfig | None = None, max_payload_kg: float = 2.
     Examples
     --------
     >>> from hypothesis import given
-    >>> from hostsim.arm_params import rigid_body_parameters
+    >>> from smc68k.hostsim.arm_params import rigid_body_parameters
     >>> @given(eq37_arms())
     ... def test_table_iv_covers_it(arm):
     ...     assert FirmwareConfig().eq37_holds(rigid_body_parameters(arm))
@@ -219,7 +219,7 @@ def eq37_firmwares(arm: ArmParams | None = None, headroom: float = 3.0, **given)
     Examples
     --------
     >>> from hypothesis import given
-    >>> from hostsim.arm_params import rigid_body_parameters
+    >>> from smc68k.hostsim.arm_params import rigid_body_parameters
     >>> @given(eq37_firmwares())
     ... def test_eq37(cfg):
     ...     assert cfg.eq37_holds(rigid_body_parameters(ArmParams()))
@@ -264,7 +264,7 @@ def disturbances(max_offset: float = 0.5, max_amplitude: float = 0.5, max_omega:
     Examples
     --------
     >>> from hypothesis import given
-    >>> from hostsim.config import Scenario
+    >>> from smc68k.hostsim.config import Scenario
     >>> @given(disturbances())
     ... def test_scenario_takes_it(d):
     ...     Scenario(disturbance=d)

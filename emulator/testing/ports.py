@@ -7,10 +7,10 @@ from dataclasses import dataclass, fields
 import numpy as np
 from hypothesis import strategies as st
 
-from emulator.errors import integer_within, positive, require, within
-from emulator.peripherals import (CLOCK_HZ_RANGE, DAC_BITS, DAC_GAIN_ERROR_RANGE, DAC_OFFSET_SHARE,
-                                  DAC_VOLTS_RANGE, ENCODER_BITS, GEAR_RANGE, MIN_COUNTS_PER_TURN,
-                                  PERIOD_S_RANGE, BoardConfig)
+from smc68k.emulator.errors import integer_within, positive, require, within
+from smc68k.emulator.peripherals import (CLOCK_HZ_RANGE, DAC_BITS, DAC_GAIN_ERROR_RANGE, DAC_OFFSET_SHARE,
+                                         DAC_VOLTS_RANGE, ENCODER_BITS, GEAR_RANGE, MIN_COUNTS_PER_TURN,
+                                         PERIOD_S_RANGE, BoardConfig)
 
 __all__ = ["boards", "encoder_counts", "joint_motions", "Motion", "dac_codes", "drive_volts",
            "PORT_MOD", "PORT_HALF", "port_speed_limit"]
@@ -119,7 +119,7 @@ def encoder_counts(max_step: int | None = None, min_size: int = 2, max_size: int
     Examples
     --------
     >>> from hypothesis import given
-    >>> from emulator.peripherals import count_difference
+    >>> from smc68k.emulator.peripherals import count_difference
     >>> count_difference(0, 0xFFFF)           # one count forward, across the wrap
     1
     >>> @given(encoder_counts(max_step=100))
@@ -218,7 +218,7 @@ def joint_motions(board: BoardConfig, max_accel: float = 100.0, max_speed: float
     --------
     >>> from hypothesis import given
     >>> import numpy as np
-    >>> from emulator.peripherals import BoardConfig
+    >>> from smc68k.emulator.peripherals import BoardConfig
     >>> @given(joint_motions(BoardConfig(), max_accel=5.0))
     ... def test_speed_changes_slowly(m):
     ...     assert (abs(np.diff(m.omega, axis=0)) <= 5.0 * m.period_s + 1e-12).all()

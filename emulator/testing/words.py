@@ -3,12 +3,12 @@ from __future__ import annotations
 
 from hypothesis import strategies as st
 
-from emulator.errors import require
-from emulator.formats.ffp import LARGEST as FFP_LARGEST
-from emulator.formats.fixed import FixedSpec
-from emulator.formats.fixed.spec import WORD_BITS as FIXED_WORD_BITS
-from emulator.formats.fixed.specialize import FRAC_MAX_WORDS, FRAC_MIN_WORDS, OVERFLOW, ROUNDING
-from emulator.formats.ieee32 import DEFAULT_NAN
+from smc68k.emulator.errors import require
+from smc68k.emulator.formats.ffp import LARGEST as FFP_LARGEST
+from smc68k.emulator.formats.fixed import FixedSpec
+from smc68k.emulator.formats.fixed.spec import WORD_BITS as FIXED_WORD_BITS
+from smc68k.emulator.formats.fixed.specialize import FRAC_MAX_WORDS, FRAC_MIN_WORDS, OVERFLOW, ROUNDING
+from smc68k.emulator.formats.ieee32 import DEFAULT_NAN
 
 __all__ = ["ffp_words", "ieee32_words", "fixed_specs", "fixed_words", "FFP_KINDS",
            "IEEE32_KINDS"]
@@ -54,7 +54,7 @@ def ffp_words(kinds=FFP_KINDS):
     Examples
     --------
     >>> from hypothesis import given
-    >>> from emulator.formats import ffp
+    >>> from smc68k.emulator.formats import ffp
     >>> @given(ffp_words(kinds=("general",)))
     ... def test_negation_is_exact(w):
     ...     assert ffp.decode(ffp.neg(w)) == -ffp.decode(w)
@@ -102,7 +102,7 @@ def ieee32_words(kinds=IEEE32_KINDS):
     Examples
     --------
     >>> from hypothesis import given
-    >>> from emulator.formats import ieee32
+    >>> from smc68k.emulator.formats import ieee32
     >>> @given(ieee32_words(kinds=("nan",)))
     ... def test_nan_in_nan_out(w):
     ...     assert ieee32.add(w, 0) == ieee32.DEFAULT_NAN
@@ -196,7 +196,7 @@ def fixed_words(spec: FixedSpec):
     Examples
     --------
     >>> from hypothesis import given
-    >>> from emulator.formats import fixed
+    >>> from smc68k.emulator.formats import fixed
     >>> spec = fixed.FixedSpec(16, 8)
     >>> @given(fixed_words(spec))
     ... def test_value_is_exact(w):

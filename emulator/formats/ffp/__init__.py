@@ -26,10 +26,10 @@ This module is the checked Python API (emulator.formats.words): scalars give int
 """
 import numpy as np
 
-from emulator import ops as O
-from emulator.errors import ConfigError, require
+from smc68k.emulator import ops as O
+from smc68k.emulator.errors import ConfigError, require
 
-from emulator.formats.words import INT32, INT32_WHAT, WordAPI, checked
+from smc68k.emulator.formats.words import INT32, INT32_WHAT, WordAPI, checked
 from . import codec as _codec
 from . import kernels
 

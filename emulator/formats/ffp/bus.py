@@ -5,8 +5,8 @@ The cycle models (addsub, multiply, divide, compare, convert, trig) add named bl
 constants along the path a routine takes.  A 68000 instruction's clocks include its
 bus cycles (the manual's ``n(r/w)``) and a wait state adds one clock to each, so a
 path's clocks at ``k`` wait states are its clocks plus ``k`` times the bus cycles of
-the blocks it ran.  The bus count of each block is not typed in: ``python3 -m
-tools.ffp_bus`` runs the models with every block constant tagged (Python integers,
+the blocks it ran.  The bus count of each block is not typed in: ``smc68k
+ffp-bus`` runs the models with every block constant tagged (Python integers,
 one 20-bit counter field per constant above the clocks) beside the routines on the
 instruction-level 68000, and solves ``visits @ bus = reads + writes`` over the cases
 of ``verify-ffp`` (typical, uniform, directed: every block is reached) for integer

@@ -20,8 +20,8 @@ from pathlib import Path
 import numpy as np
 from numba import njit
 
-from emulator import ops
-from emulator.costs import tables
+from smc68k.emulator import ops
+from smc68k.emulator.costs import tables
 
 from . import kernels
 

@@ -10,7 +10,7 @@ gives -1/0/1, ``from_int`` takes and ``to_int`` gives a signed int32 value.
 """
 from numba import njit
 
-from emulator import ops as O
+from smc68k.emulator import ops as O
 
 from .addsub import SUB_ENTRY, add_core, add, add_v, cycles_add, cycles_sub, sub, sub_v, wcet_add, wcet_sub
 from .compare import cmp_core, abs_, cmp, cycles_abs, cycles_cmp, cycles_neg, neg, wcet_abs, wcet_cmp, \

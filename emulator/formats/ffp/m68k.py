@@ -5,7 +5,7 @@ are written); the register-count shifts take 8 + 2n for a long (n = count mod 64
 Every other instruction the FFP routines use has a fixed time, written next to its
 block in each model.
 """
-from emulator.formats.clocks68k import DIVU_MAX, MULU_MAX, divu, mulu, ones16
+from smc68k.emulator.formats.clocks68k import DIVU_MAX, MULU_MAX, divu, mulu, ones16
 
 __all__ = ["M32", "ones16", "mulu", "divu", "MULU_MAX", "DIVU_MAX", "DB_TRUE", "DB_LOOP",
            "DB_EXPIRED", "BCC_S_TAKEN", "BCC_S_NOT", "MOVEQ"]

@@ -96,7 +96,7 @@ SHIFT = 90                          # move.l, rol, lsl, move.l, rol, lsl, moveq,
 #                                     and.l, or.l, and.l, add.b, tst.l  (+ 2s for each of 5 shifts)
 FRAC_LOW = 10 + 4                   # bpl.s taken, moveq #0,d7
 FRAC_HIGH = 8 + 4 + 6 + 6 + 4       # bpl.s not, addq.b, not.l, not.l, moveq #0,d7
-# .Lnorm has no 32-bit step: the top long is never zero (tools.ffp_paths.least_reduced_top_long)
+# .Lnorm has no 32-bit step: the top long is never zero (tools.checks.ffp_paths.least_reduced_top_long)
 NORM_COMMON = 14 + 12               # cmp.l #0xffff, bls.w not
 NORM_TO16 = 14 + 10                 # cmp.l, bls.w taken
 N16 = 4 + 4 + 4 + 4 + 8 + 4         # swap, swap, move.w, clr.w, add.w #16, tst.l

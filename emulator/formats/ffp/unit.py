@@ -13,9 +13,9 @@ from pathlib import Path
 import numpy as np
 from numba import njit
 
-from emulator import ops as O
-from emulator.costs import profiles
-from emulator.formats.unit import DIVZERO, OVERFLOW, UNDERFLOW, Calibration, WordFormat
+from smc68k.emulator import ops as O
+from smc68k.emulator.costs import profiles
+from smc68k.emulator.formats.unit import DIVZERO, OVERFLOW, UNDERFLOW, Calibration, WordFormat
 
 from . import codec, costs
 from .addsub import SUB_ENTRY, add_core
@@ -31,7 +31,7 @@ __all__ = ["FFP", "UNIT", "real_op", "value", "RUNTIME_DIR"]
 WAIT_STATES = O.N_OPCODES      # the table's last entry: the board's wait states
 RUNTIME_DIR = Path(__file__).resolve().parents[3] / "firmware" / "runtime" / "ffp"
 _SIGN = 0x80
-_MEASURED = "emulator.calibration.ffp"       # above the formats: named, not imported
+_MEASURED = "smc68k.emulator.calibration.ffp"       # above the formats: named, not imported
 
 
 @njit(cache=True)
@@ -134,7 +134,7 @@ class FFP(WordFormat):
         each statement's clocks (in ``program``'s code profile; none: gcc) plus its bus
         cycles times ``wait_states`` (emulator/costs/bus_counts.json), and the routines
         priced the same way (ffp/bus.py)."""
-        from emulator.costs import bus_counts, profiles
+        from smc68k.emulator.costs import bus_counts, profiles
         profile = profiles.of_program(program) if program is not None else None
         out = np.array(table, dtype=float)
         out[:WAIT_STATES] += wait_states * bus_counts.ffp_call_bus(profile)

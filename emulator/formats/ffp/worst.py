@@ -36,7 +36,7 @@ from __future__ import annotations
 
 from functools import lru_cache
 
-from emulator import ops as O
+from smc68k.emulator import ops as O
 
 from . import addsub, compare, convert, divide, multiply, trig
 from .bus import split

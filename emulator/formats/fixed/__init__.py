@@ -25,8 +25,8 @@ arrays give int64 (and bool) arrays, binary operations broadcasting.
 """
 import numpy as np
 
-from emulator import ops as _O
-from emulator.errors import require
+from smc68k.emulator import ops as _O
+from smc68k.emulator.errors import require
 
 from . import kernels, m68k, specialize
 from .spec import WORD_BITS, FixedSpec

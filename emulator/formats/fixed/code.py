@@ -38,8 +38,8 @@ from __future__ import annotations
 import re
 from pathlib import Path
 
-from emulator import ops as O
-from emulator.errors import ConfigError
+from smc68k.emulator import ops as O
+from smc68k.emulator.errors import ConfigError
 
 from .specialize import EVEN, FLOOR, NEAREST, SATURATE, ZERO
 from .trig import TURN_K

@@ -15,8 +15,8 @@ from pathlib import Path
 import numpy as np
 from numba import njit
 
-from emulator.costs import tables
-from emulator.costs.tables import locate
+from smc68k.emulator.costs import tables
+from smc68k.emulator.costs.tables import locate
 
 from . import code, forms
 from .code import (ALWAYS, B_NZ, B_Z, FITS, N_WHEN, OVF_HI, OVF_LO, PER_ONE_B, PER_ONE_Q,
@@ -93,9 +93,9 @@ def _row(instrs: tuple, c: tuple) -> np.ndarray:
 
 def bus_row(instrs) -> np.ndarray:
     """Bus cycles (the manual's ``r + w``) per condition of a statement, int64: each form's
-    as measured (``python3 -m tools.bus_counts``: its clocks at one wait state less at
+    as measured (``smc68k bus-counts``: its clocks at one wait state less at
     none, emulator/costs/bus_counts.json); a rate (per bit, per one) is internal clocks."""
-    from emulator.costs import bus_counts
+    from smc68k.emulator.costs import bus_counts
     bus = bus_counts.load()["fixed_forms"]
     row = np.zeros(N_WHEN, np.int64)
     for _, form, _count, when, times in instrs:

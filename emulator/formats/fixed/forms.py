@@ -154,7 +154,7 @@ def source() -> str:
 def _measured(wait_states: int = 0) -> dict:
     """``{case key: clocks}`` of every case's measured instruction on a board with
     ``wait_states``."""
-    from emulator.iss import target, toolchain
+    from smc68k.emulator.iss import target, toolchain
 
     far = "\t.text\n\t.globl fm_far\nfm_far:\n\trts\n"
     img = toolchain.assemble([("fixed_forms.s", source()), ("far.s", far)])

@@ -30,7 +30,7 @@ The 68000 primitives (MULS.W, DIVS.W, ASR, ...) are in :mod:`.m68k`.
 import numpy as np
 from numba import njit
 
-from emulator import ops as _O
+from smc68k.emulator import ops as _O
 
 from .addsub import add as add_k, cmp as cmp_k, sub as sub_k
 from .convert import (abs_ as abs_k, from_int as from_int_k, neg as neg_k, quantize as quantize_k,

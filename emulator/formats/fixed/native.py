@@ -61,10 +61,10 @@ import math
 
 import numpy as np
 
-from emulator import ops as O
-from emulator.errors import ConfigError
+from smc68k.emulator import ops as O
+from smc68k.emulator.errors import ConfigError
 
-from emulator.formats.clocks68k import changes16, ones16
+from smc68k.emulator.formats.clocks68k import changes16, ones16
 
 from .costs import clocks, clocks_of
 from .m68k import shift_long

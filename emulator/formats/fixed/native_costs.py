@@ -17,7 +17,7 @@ import functools
 
 import numpy as np
 
-from emulator.formats.clocks68k import DIVU_MAX
+from smc68k.emulator.formats.clocks68k import DIVU_MAX
 
 from . import forms
 from .costs import clocks, clocks_of
@@ -52,9 +52,9 @@ def _row(instrs: tuple, c: tuple) -> np.ndarray:
 
 
 def bus_row(instrs) -> np.ndarray:
-    """Bus cycles (``r + w``) per path, as measured for each form (``python3 -m
-    tools.bus_counts``); rates are internal clocks and add none."""
-    from emulator.costs import bus_counts
+    """Bus cycles (``r + w``) per path, as measured for each form (``smc68k
+    bus-counts``); rates are internal clocks and add none."""
+    from smc68k.emulator.costs import bus_counts
     bus = bus_counts.load()["fixed_forms"]
     out = np.zeros(ROW, np.int64)
     out[:N_PATHS] = path_clocks(instrs, lambda e: e[4] * bus[e[1]] if e[1] in forms.FORMS

@@ -14,8 +14,8 @@ of the prepared table from column ``base`` (:data:`.native.PARAMS`).
 """
 from numba import njit
 
-from emulator import ops as O
-from emulator.formats.clocks68k import changes16, divu, ones16
+from smc68k.emulator import ops as O
+from smc68k.emulator.formats.clocks68k import changes16, divu, ones16
 
 from . import native as N
 from .m68k import lsl_long, sext, shift_long

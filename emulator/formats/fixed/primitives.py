@@ -5,7 +5,7 @@ shifts of 64 or more are undefined in the machine, so they are not attempted.
 """
 from numba import njit
 
-from emulator.formats.bits import bit_length
+from smc68k.emulator.formats.bits import bit_length
 
 __all__ = ["bit_length", "MOD_BITS", "MOD_MASK", "low_bits", "floor_shift", "sign_mag"]
 

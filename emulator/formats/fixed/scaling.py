@@ -20,8 +20,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from emulator import ops as O
-from emulator.errors import ConfigError, require
+from smc68k.emulator import ops as O
+from smc68k.emulator.errors import ConfigError, require
 
 from .specialize import FRAC_MAX_WORDS, FRAC_MIN_WORDS, OVERFLOW, ROUNDING
 

@@ -33,7 +33,7 @@ from functools import cached_property
 import numpy as np
 from numba import njit
 
-from emulator.errors import require
+from smc68k.emulator.errors import require
 
 from .rounding import round_fit
 from .specialize import INTERP_BITS, NEAREST, EVEN

@@ -34,10 +34,11 @@ from pathlib import Path
 import numpy as np
 from numba import njit
 
-from emulator import ops as O
-from emulator.costs import profiles
-from emulator.errors import ConfigError, require
-from emulator.formats.unit import DIVZERO, OVERFLOW, Calibration, NumberFormat
+from smc68k.emulator import ops as O
+from smc68k.emulator.program import C_LINE, C_OP
+from smc68k.emulator.costs import profiles
+from smc68k.emulator.errors import ConfigError, require
+from smc68k.emulator.formats.unit import DIVZERO, OVERFLOW, Calibration, NumberFormat
 
 from . import code, costs, forms, kernels, native, native_costs
 from .addsub import cmp as cmp_k, sum_terms
@@ -69,7 +70,7 @@ NP = len(COLUMNS)
 COST = NP + native.N_PARAMS
 N_COLS = COST + max(costs.N_WHEN, native_costs.ROW)
 PREPARED_KEPT = 8        # programs whose prepared tables a unit keeps
-_MEASURED = "emulator.calibration.fixed"     # above the formats: named, not imported
+_MEASURED = "smc68k.emulator.calibration.fixed"     # above the formats: named, not imported
 # the unit's setting -> the command-line option that sets it (FixedFormat.add_options)
 OPTIONS = {"word_bits": "--word-bits", "margin_bits": "--margin-bits", "rounding": "--rounding",
            "overflow": "--overflow", "scaling": "--scaling", "code": "--fixed-code"}
@@ -205,7 +206,6 @@ class FixedFormat(NumberFormat):
                  "clocks)")
     exceptions = ("overflow", "divzero")
     capabilities = frozenset({"sincos"})
-    exact_costs = True           # verify-step: every operation's clocks equal the ISS's
     real_op = real_op
     value = value
 
@@ -298,7 +298,7 @@ class FixedFormat(NumberFormat):
         unit, default = self.from_options(args), FixedFormat()
         return tuple(opt for k, opt in OPTIONS.items() if getattr(unit, k) != getattr(default, k))
 
-    # -- what smc68k calibrate and tools.bus_counts measure -----------------------------
+    # -- what smc68k calibrate and tools.calibration.bus_counts measure -----------------------------
     def calibrations(self) -> tuple:
         """``fixed_costs.json``: the clocks of the statements' instruction forms and rates
         (emulator.calibration.fixed)."""
@@ -484,7 +484,7 @@ class FixedFormat(NumberFormat):
         if program is None:
             raise ConfigError("program", "the program of the prepared table", None)
         for k in range(min(out.shape[0], program.n_ops)):
-            if not O.IS_RUNTIME[int(program.code[k, 0])]:
+            if not O.IS_RUNTIME[int(program.code[k, C_OP])]:
                 continue
             instrs = self.instructions(program, k, table)
             if int(out[k, MODE]) == NATIVE:
@@ -506,8 +506,8 @@ class FixedFormat(NumberFormat):
     def op_wcet(self, program, table=None) -> np.ndarray:
         """Static worst case per operation: each operation's own statement (its shifts)."""
         table = self.prepare(program) if table is None else table
-        ops = program.code[:, 0]
-        from emulator.costs import inline, profiles
+        ops = program.code[:, C_OP]
+        from smc68k.emulator.costs import inline, profiles
         out = inline.worst_paths(program.code, self.inline_cost(program))   # the slowest path
         for k in np.nonzero(O.IS_RUNTIME[ops])[0]:
             out[k] = self._row_wcet(table, k)
@@ -517,7 +517,7 @@ class FixedFormat(NumberFormat):
         """The 68000 text of every operation of ``program`` (None for inline opcodes)."""
         table = self.prepare(program) if table is None else table
         return [costs.text(self.instructions(program, k, table)) if O.IS_RUNTIME[int(op)]
-                else None for k, op in enumerate(program.code[:, 0])]
+                else None for k, op in enumerate(program.code[:, C_OP])]
 
     # -- the 68000 form (code generation) -----------------------------------------
     def _check_68000_form(self, program, table) -> None:
@@ -527,7 +527,7 @@ class FixedFormat(NumberFormat):
                                       "table read", self.sine)
         if self.code == "native":           # the kernels compute what every native shape does
             return
-        for k, op in enumerate(program.code[:, 0]):
+        for k, op in enumerate(program.code[:, C_OP]):
             op = int(op)
             if not O.IS_RUNTIME[op]:
                 continue
@@ -535,7 +535,7 @@ class FixedFormat(NumberFormat):
             if why is None and op == O.DIV and int(table[k, OVF]) != SATURATE:
                 why = "a quotient under wrap (its zero-divisor case saturates)"
             if why:
-                path, line = program.lines[int(program.code[k, 6])]
+                path, line = program.lines[int(program.code[k, C_LINE])]
                 raise ConfigError("scaling", f"fraction lengths the 68000 statements compute "
                                              f"exactly (op {k} {O.NAMES[op]} at {path}:{line}: "
                                              f"{why}; or --fixed-code native)", None)

@@ -12,8 +12,8 @@ import math
 import numpy as np
 from numba import njit
 
-from emulator import ops as O
-from emulator.formats.unit import NumberFormat
+from smc68k.emulator import ops as O
+from smc68k.emulator.formats.unit import NumberFormat
 
 from . import cmp, decode, encode, to_int
 

@@ -18,7 +18,7 @@ Layers, bottom up (SoftFloat's shape):
 This module is the checked Python API: scalars give ints, arrays (broadcast
 for binary operations) give int64 arrays.
 """
-from emulator.formats.words import WordAPI
+from smc68k.emulator.formats.words import WordAPI
 from . import codec as _codec
 from . import kernels
 from .specialize import DEFAULT_NAN

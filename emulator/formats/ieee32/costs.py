@@ -41,9 +41,9 @@ from numba import njit
 
 import re
 
-from emulator import ops
-from emulator.costs import tables
-from emulator.errors import ConfigError, ToolMissing
+from smc68k.emulator import ops
+from smc68k.emulator.costs import tables
+from smc68k.emulator.errors import ConfigError, ToolMissing
 
 from . import lb1sf68_rows, replay
 
@@ -52,7 +52,7 @@ __all__ = ["TABLE_PATH", "BUS_PATH", "with_wait_states", "SFCALLS", "PASCAL_CALL
            "wcet", "meta", "py_cycles", "py_wcet", "SUPPORTED", "WRAPPER", "WCET", "MIN"]
 
 TABLE_PATH = Path(__file__).resolve().parent / "lb1sf68.json"
-# the bus cycles of the statements and the routines' largest: python3 -m tools.ieee32_bus
+# the bus cycles of the statements and the routines' largest: smc68k ieee32-bus
 BUS_PATH = TABLE_PATH.with_name("lb1sf68_bus.json")
 # the statements around each call, as the measurement harness runs them (call_<op> stubs)
 SFCALLS = Path(__file__).resolve().parents[2] / "iss" / "sfcalls.s"
@@ -98,7 +98,7 @@ def load_json(path: str | None = None, profile=None) -> dict:
 @functools.lru_cache(maxsize=1)
 def _program() -> tuple:
     """The linked lb1sf68 image decoded for :mod:`.replay` (needs the cross toolchain)."""
-    from emulator.iss import lb1sf68, toolchain
+    from smc68k.emulator.iss import lb1sf68, toolchain
     reason = toolchain.missing(machine=False)
     if reason:
         raise ToolMissing("arith", "a format whose runtime is installed here (ieee32 runs "

@@ -16,7 +16,7 @@ __all__ = ["add", "sub", "mul", "div", "neg", "abs_", "cmp", "from_int", "to_int
 
 from numba import njit  # noqa: E402
 
-from emulator import ops as _O  # noqa: E402
+from smc68k.emulator import ops as _O  # noqa: E402
 
 
 @njit(cache=True)

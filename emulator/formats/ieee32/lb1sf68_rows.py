@@ -207,7 +207,7 @@ def build(image, stop: int | None = None):
     data-dependent timings (n_dyn, 1 + DYN_KEYS * 3: what it depends on, then
     clocks/reads/writes per key), and the instruction addresses.
     """
-    from emulator.iss import timing
+    from smc68k.emulator.iss import timing
 
     data, base = image.data, image.base
     stop = image.writable if stop is None else stop

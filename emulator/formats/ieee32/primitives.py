@@ -5,7 +5,7 @@ operations build on (``bit_length`` is the formats' shared one, :mod:`emulator.f
 """
 from numba import njit
 
-from emulator.formats.bits import bit_length
+from smc68k.emulator.formats.bits import bit_length
 
 __all__ = ["shift_right_jam", "bit_length"]
 

@@ -16,17 +16,17 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from emulator import ops as O
-from emulator.costs import profiles
-from emulator.formats.unit import (DIVZERO, INVALID, OVERFLOW, UNDERFLOW, Calibration,
-                                   WordFormat)
+from smc68k.emulator import ops as O
+from smc68k.emulator.costs import profiles
+from smc68k.emulator.formats.unit import (DIVZERO, INVALID, OVERFLOW, UNDERFLOW, Calibration,
+                                          WordFormat)
 
 from . import codec, costs, kernels
 from .fields import EXP_MAX, FRAC_BITS, FRAC_MASK, MAG_MASK
 
 __all__ = ["IEEE32", "UNIT", "real_op", "value", "events"]
 
-_MEASURED = "emulator.calibration.ieee32"     # above the formats: named, not imported
+_MEASURED = "smc68k.emulator.calibration.ieee32"     # above the formats: named, not imported
 
 
 @njit(cache=True)
@@ -106,7 +106,6 @@ class IEEE32(WordFormat):
                    "costs exact: the routines' own code run for its clocks")
     opcodes = frozenset(O.RUNTIME_OPS) - {O.SINCOS}
     exceptions = ("overflow", "underflow", "invalid", "divzero")
-    exact_costs = True           # the routines' code run for its clocks (replay.py)
     runtime_needs = ("libgcc",)
     real_op = real_op
     value = value
@@ -116,7 +115,7 @@ class IEEE32(WordFormat):
     def with_wait_states(self, table, wait_states, program=None):
         """``table`` for a board with ``wait_states`` (costs.with_wait_states: the routines'
         bus cycles counted as they run)."""
-        from emulator.costs import profiles
+        from smc68k.emulator.costs import profiles
         profile = profiles.of_program(program) if program is not None else None
         return costs.with_wait_states(table, wait_states, profile)
 
@@ -124,7 +123,7 @@ class IEEE32(WordFormat):
         return costs.call_statements(profile=profile)
 
     def runtime_sources(self):
-        from emulator.iss import lb1sf68
+        from smc68k.emulator.iss import lb1sf68
         rewritten, _ = lb1sf68.sources()
         return [*rewritten, *lb1sf68.our_sources()]
 

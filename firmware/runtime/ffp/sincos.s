@@ -141,7 +141,7 @@ ffp_sincos:
 | ---- normalise |u| = [D1 : D2] * 2^(-64-n), D1 bit 31 clear.  D1 is never zero, so there
 | is no 32-bit step: over every FFP word it is at least 5 after the reduction (e >= 64)
 | and above 2^30 for e < 64 (Q >= Mw * W0 / 2^32 with Mw >= 2^31), by an exhaustive run
-| of steps 2-3 (tools.ffp_paths.least_reduced_top_long; the truncated partial products
+| of steps 2-3 (tools.checks.ffp_paths.least_reduced_top_long; the truncated partial products
 | move it by at most 1).  So .Ln16 leaves D1 >= 2^16 and the bit loop ends.
 .Lnorm:
         cmp.l   #0xffff,%d1             | 14

@@ -1,0 +1,4 @@
+"""``python3 -m smc68k``: the ``smc68k`` command line."""
+from smc68k.tools.cli import main
+
+raise SystemExit(main())

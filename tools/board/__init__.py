@@ -1,0 +1,1 @@
+"""The board: the firmware as burnt into the EPROM."""

@@ -1,0 +1,1 @@
+"""Fixed-point design: scalings proposed from range logs and checked in a run."""
