@@ -107,6 +107,22 @@ def test_a_row_says_whether_the_loop_controlled_the_arm_in_time(settings, verdic
     assert row["status"] == "ok" and row["verdict"] == verdict
 
 
+def test_a_study_table_prints_each_run_s_verdict_in_the_order_of_its_value():
+    """A run that ran but lost the arm or overran is not "ok" in the table: its verdict is
+    printed, and the rows follow the factor's value."""
+    from smc68k.tools.studies.sweep_report import judged, table_lines
+    base = {"max_error_rad_j1": 0.1, "max_error_rad_j2": 0.1, "chattering_volts_j1": 0.0,
+            "chattering_volts_j2": 0.0, "overruns": 0}
+    rows = [dict(base, **{"board.period_s": 0.015, "status": "ok", "verdict": "ok"}),
+            dict(base, **{"board.period_s": 0.005, "status": "ok", "overruns": 18,
+                          "verdict": "tracking,overruns"}),
+            dict(base, **{"board.period_s": 0.01, "status": "diverged", "verdict": "divergence"})]
+    assert [judged(r) for r in rows] == ["ok", "FAILED tracking,overruns", "diverged"]
+    lines = table_lines("board.period_s", {"ieee32": rows})
+    assert [line.split()[-1] for line in lines[2:]] == ["tracking,overruns", "diverged", "ok"]
+    assert lines[1].rstrip().endswith("verdict")
+
+
 pytest.importorskip("distributed", reason="needs the sweep extra (dask.distributed)")
 pytest.importorskip("pyarrow", reason="needs the sweep extra (pyarrow)")
 
@@ -138,6 +154,20 @@ def test_interrupted_sweep_resumed_equals_an_uninterrupted_one(tmp_path, schedul
     failed = [r for r in table.to_pylist() if r["status"] != "ok"]
     assert [r["scenario.payload_kg"] for r in failed] == [60.0] and "kg" in failed[0]["message"]
     assert run_sweep(spec, tmp_path / "cut", scheduler=scheduler, resume=True)["ran"] == 0
+
+
+def test_refused_settings_are_rows_and_exit_2_unless_kept_going(tmp_path, scheduler, capsys):
+    """A grid value the configuration refuses (60 kg) is a config-error row; the sweep says
+    how many at the end and exits 2, or 0 with --keep-going."""
+    from smc68k.tools.studies.sweep_table import read_table
+    spec = tmp_path / "small.toml"
+    spec.write_text(SPEC)
+    assert main(["sweep", str(spec), "--out", str(tmp_path / "a"), "--scheduler", scheduler]) == 2
+    err = capsys.readouterr().err
+    assert "1 of 9 runs" in err and "config-error" in err and "--keep-going" in err
+    assert len(read_table(tmp_path / "a")) == 9          # the table is written all the same
+    assert main(["sweep", str(spec), "--out", str(tmp_path / "b"), "--scheduler", scheduler,
+                 "--keep-going"]) == 0
 
 
 def test_resume_refuses_another_spec(tmp_path, scheduler, capsys):

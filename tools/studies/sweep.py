@@ -170,6 +170,9 @@ def add_args(p) -> None:
                    help="run only what DIR does not hold yet (the same SPEC)")
     p.add_argument("--batch", type=int, metavar="N",
                    help="runs per task (default: 8 tasks per worker, at most 64 runs each)")
+    p.add_argument("--keep-going", action="store_true",
+                   help="exit 0 even when settings of the SPEC were refused (config-error "
+                        "rows); without it such a sweep exits 2 after writing its table")
 
 
 def report_line(name, out_dir, result) -> str:
@@ -177,7 +180,7 @@ def report_line(name, out_dir, result) -> str:
     st = ", ".join(f"{k} {v}" for k, v in sorted(result["statuses"].items())) or "-"
     text = (f"sweep {name}: {result['runs']} runs, {result['done_before']} already in {out_dir}, "
             f"{result['ran']} run now ({st}) in {result['parts']} parts on {result['workers']} "
-            f"workers, batch {result['batch']}, {result['wall_s']:.1f} s")
+            f"workers, batch {result['batch'] or '-'}, {result['wall_s']:.1f} s")
     if result["stopped"]:
         text += f"; {result['stopped']} left (--resume)"
     return text
@@ -199,4 +202,12 @@ def main(args) -> int:
                          f"(--resume runs the rest)\n")
         return 130
     print(report_line(study.name, args.out, result))
+    refused = result["statuses"].get("config-error", 0)
+    if refused and not args.keep_going:
+        # settings out of range are the SPEC's mistake: the table keeps them as rows (with
+        # the configuration's message), the exit status says the study is not what was meant
+        sys.stderr.write(f"smc68k sweep: {refused} of {result['ran']} runs have settings the "
+                         f"configuration refuses (status config-error, the reason in each "
+                         f"row's message): mend the SPEC, or give --keep-going\n")
+        return 2
     return 0

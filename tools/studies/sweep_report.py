@@ -25,7 +25,7 @@ from smc68k.tools.studies import sweep_table as tables
 from smc68k.tools.studies.sweep_spec import field_default, parse_spec
 
 __all__ = ["main", "show", "run_preset", "quantization", "factor_rows", "report", "read_rows", "QUICK_DURATION_S",
-           "PRESET"]
+           "PRESET", "judged", "table_lines"]
 
 QUICK_DURATION_S = 1.0
 PRESET = "quantization.toml"
@@ -155,16 +155,32 @@ def _styles(rows, series) -> dict:
                  _MARKERS[fmts.index(lb.partition(" ")[0]) % len(_MARKERS)]) for lb in labels}
 
 
-def _table_lines(factor, groups) -> list:
+def judged(row) -> str:
+    """What a row says of its run: the verdict of a run that ran (ok, or the checks it
+    failed: hostsim.verdict), else why it did not (its status)."""
+    if row["status"] != "ok":
+        return row["status"]
+    return "ok" if row.get("verdict", "ok") == "ok" else f"FAILED {row['verdict']}"
+
+
+def _by_value(factor):
+    """Rows in the order of their ``factor``'s value (numbers before text)."""
+    def key(row):
+        v = row[factor]
+        return (0, v, "") if isinstance(v, (int, float)) and v == v else (1, 0, str(v))
+    return key
+
+
+def table_lines(factor, groups) -> list:
     out = [f"{factor}:", f"  {'series':28s} {'value':>12s} {'max|e| j1':>10s} {'j2':>8s} "
-                         f"{'chat V j1':>10s} {'j2':>8s} {'overruns':>8s}  status"]
+                         f"{'chat V j1':>10s} {'j2':>8s} {'overruns':>8s}  verdict"]
     for label, rs in groups.items():
-        for r in rs:
+        for r in sorted(rs, key=_by_value(factor)):
             v = r[factor]
             shown = f"{v:.6g}" if isinstance(v, float) else str(v)
             out.append(f"  {label[:28]:28s} {shown:>12s} {r['max_error_rad_j1']:10.4g} "
                        f"{r['max_error_rad_j2']:8.4g} {r['chattering_volts_j1']:10.4g} "
-                       f"{r['chattering_volts_j2']:8.4g} {r['overruns']:8d}  {r['status']}")
+                       f"{r['chattering_volts_j2']:8.4g} {r['overruns']:8d}  {judged(r)}")
     return out
 
 
@@ -208,7 +224,7 @@ def report(in_dir, out_dir=None) -> tuple[list, list]:
         fig.savefig(path, dpi=110)
         plt.close(fig)
         paths.append(path)
-        lines += _table_lines(factor, groups)
+        lines += table_lines(factor, groups)
         for k, metric in enumerate(("max_error", "chattering_volts_j1")):
             ax = axes_all[k, i]
             if metric == "max_error":
