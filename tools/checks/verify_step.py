@@ -63,8 +63,9 @@ def statements(arith, profile=None) -> dict[int, str]:
     """
     unit = formats.get(arith)
     if not unit.has_68000_form:
-        raise ValueError(f"arith: {unit.name} is the host's format, not a 68000 one; verify-step "
-                         f"runs a format with a 68000 runtime")
+        raise ConfigError("arith", "a format with a 68000 form: one of " + ", ".join(
+            n for n in formats.names() if formats.get(n).has_68000_form),
+            f"{unit.name} (the host's format)")
     return (profile or profiles.get()).statements(unit)
 
 
@@ -422,16 +423,6 @@ def _config(args):
     return replace(cfg, scenario=sc)
 
 
-def _format(arith):
-    """The unit of ``--arith``, refused when it has no 68000 form."""
-    unit = formats.get(arith)
-    if not unit.has_68000_form:
-        raise ConfigError("--arith", "a format with a 68000 form: one of " + ", ".join(
-            n for n in formats.names() if formats.get(n).has_68000_form),
-            f"{arith} (the host's format)")
-    return unit
-
-
 def add_args(p) -> None:
     """The options of ``smc68k verify-step``."""
     add_config_args(p, duration=False)
@@ -453,9 +444,9 @@ def needs(args):
 
 def run(args) -> int:
     """``smc68k verify-step``: exit 0 when the ISS and the executor agree everywhere."""
-    _format(args.arith)
-    cfg = _long_enough(_config(args), args.samples)
-    statements(cfg.scenario.arith, cfg.scenario.code_profile)   # the profile has its texts
+    cfg = _config(args)
+    statements(cfg.scenario.arith, cfg.scenario.code_profile)   # a 68000 form with its texts
+    cfg = _long_enough(cfg, args.samples)
     result = verify(cfg, samples=args.samples, show_progress=args.format == "text")
     print(report(result).render(args.format))
     return 0 if result["ok"] else 1
