@@ -20,7 +20,7 @@ from smc68k.hostsim.checks import config_warnings
 from smc68k.hostsim.config import Config, Scenario
 from smc68k.hostsim.simulate import simulate
 from smc68k.hostsim.trace import Trace
-from smc68k.tools.cli import main
+from smc68k.tools.cli.entry import main
 
 SHORT = Scenario(duration_s=1.0, arith="float64")
 REASON = toolchain.missing(libgcc=False)

@@ -447,7 +447,7 @@ def test_lb1sf68_wait_states_and_musashi_accesses():
 @needs_iss
 def test_wait_states_tool(capsys):
     from smc68k.tools.checks import wait_states
-    from smc68k.tools.cli import main
+    from smc68k.tools.cli.entry import main
     assert main(["wait-states", "--samples", "2", "--wait-states", "2"]) == 0
     out = capsys.readouterr().out
     assert "ffp sincos" in out and "mismatches" in out

@@ -10,7 +10,7 @@ import sys
 import pytest
 
 from smc68k.emulator.iss import toolchain
-from smc68k.tools.cli import main
+from smc68k.tools.cli.entry import main
 
 EXTREMES = ("0", "-1", "nan", "inf", "-inf", "1e-300", "1e300", "-8e6")
 HUGE_INT = "999999999999"

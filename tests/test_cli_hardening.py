@@ -17,7 +17,7 @@ import pytest
 from smc68k.hostsim.config import Config, Scenario
 from smc68k.hostsim.simulate import simulate
 from smc68k.hostsim.trace import Trace, TraceFileError
-from smc68k.tools.cli import PIPE_CLOSED, main
+from smc68k.tools.cli.entry import PIPE_CLOSED, main
 
 
 @pytest.fixture(scope="module")

@@ -25,7 +25,7 @@ from smc68k.firmware.config import FirmwareConfig
 from smc68k.hostsim.config import Config, Scenario
 from smc68k.hostsim.simulate import ranged_program
 from smc68k.hostsim.simulate import program_for
-from smc68k.tools.cli import main
+from smc68k.tools.cli.entry import main
 
 PASCAL = profiles.get("pascal", True)
 UNCHECKED = profiles.get("pascal", False)

@@ -10,7 +10,7 @@ from smc68k.hostsim import checks
 from smc68k.hostsim.config import (TRACE_BYTES_PER_SAMPLE, TRACE_LIMIT_BYTES, PROBE_COLUMNS, Config,
                                    Scenario, holding_payload_kg)
 from smc68k.hostsim.verdict import Thresholds, verdict
-from smc68k.tools.cli import main
+from smc68k.tools.cli.entry import main
 
 
 # --- ranges ---------------------------------------------------------------------------------

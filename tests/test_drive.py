@@ -14,7 +14,7 @@ from smc68k.hostsim.drive import DriveParams, derived, plant_vector, table_agree
 from smc68k.hostsim.plant import derivatives, derivatives_electric, rk4_advance
 from smc68k.hostsim.simulate import simulate
 from smc68k.hostsim.trace import Trace
-from smc68k.tools.cli import main
+from smc68k.tools.cli.entry import main
 
 ARM = ArmParams()
 GEAR = Config().board.gear

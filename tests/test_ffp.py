@@ -336,7 +336,7 @@ def test_runtime_equals_model_on_the_68000():
 @pytest.mark.iss
 @pytest.mark.skipif(_iss_missing() is not None, reason=str(_iss_missing()))
 def test_verify_command_exit_status(capsys):
-    from smc68k.tools.cli import main
+    from smc68k.tools.cli.entry import main
     assert main(["verify-ffp", "--samples", "5", "--routines", "neg,cmp", "--seed", "3"]) == 0
     assert "0 mismatches" in capsys.readouterr().out
     with pytest.raises(SystemExit) as exc:        # a bad option: argparse's one line

@@ -19,7 +19,7 @@ from smc68k.hostsim.config import Config, Scenario
 from smc68k.hostsim.simulate import simulate
 from smc68k.hostsim.trace import Trace
 from smc68k.tools.reports.budget import budget_report, listing_report
-from smc68k.tools.cli import main
+from smc68k.tools.cli.entry import main
 
 HOME = (-0.5235987755982988, 0.0)
 KP = 20.0          # V/rad: the drive's back-EMF (h2) damps it

@@ -170,6 +170,6 @@ def test_the_variants_are_units_of_their_word_length():
 
 
 def test_scale_refuses_a_scaling_file(capsys):
-    from smc68k.tools.cli import main
+    from smc68k.tools.cli.entry import main
     assert main(["scale", "--scaling", "x.json", "--duration", "0.1"]) == 2
     assert "--scaling" in capsys.readouterr().err

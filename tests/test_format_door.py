@@ -123,7 +123,7 @@ def toy():
 
 def _cli(capsys, *argv):
     """``smc68k ARGV`` in this process: (exit status, stdout, stderr)."""
-    from smc68k.tools.cli import main
+    from smc68k.tools.cli.entry import main
     try:
         code = main(list(argv))
     except SystemExit as exc:              # --help, or a parser's error

@@ -87,16 +87,26 @@ def _module_name(path: Path) -> str:
 
 
 def _imports(path: Path) -> set:
-    """The project modules ``path`` imports at module level (``smc68k.`` stripped)."""
-    out = set()
+    """The project modules ``path`` imports at module level (``smc68k.`` stripped), relative
+    imports resolved, and with each the packages above it that the import runs first (an
+    ``__init__`` that imports more is part of the import)."""
+    me = _module_name(path)
+    package = me if path.name == "__init__.py" else me.rpartition(".")[0]
+    named = set()
     for node in ast.parse(path.read_text(), str(path)).body:
-        names = []
         if isinstance(node, ast.Import):
-            names = [a.name for a in node.names]
-        elif isinstance(node, ast.ImportFrom) and node.level == 0 and node.module:
-            names = [node.module] + [f"{node.module}.{a.name}" for a in node.names]
-        out |= {n.removeprefix("smc68k.") for n in names if n.startswith("smc68k.")}
-    return out
+            named |= {a.name.removeprefix("smc68k.") for a in node.names
+                      if a.name.startswith("smc68k.")}
+        elif isinstance(node, ast.ImportFrom) and node.level:
+            base = ".".join(package.split(".")[:len(package.split(".")) - node.level + 1])
+            module = f"{base}.{node.module}" if node.module else base
+            named |= {module} | {f"{module}.{a.name}" for a in node.names}
+        elif isinstance(node, ast.ImportFrom) and (node.module or "").startswith("smc68k."):
+            module = node.module.removeprefix("smc68k.")
+            named |= {module} | {f"{module}.{a.name}" for a in node.names}
+    mine = {".".join(me.split(".")[:k]) for k in range(1, me.count(".") + 2)}
+    above = {".".join(m.split(".")[:k]) for m in named for k in range(1, m.count(".") + 1)}
+    return (named | above) - mine
 
 
 def _layer(module: str) -> int:
@@ -124,8 +134,6 @@ def test_no_circle_of_module_level_imports():
     def visit(m, path):
         state[m] = "open"
         for n in sorted(graph[m]):
-            if n.startswith(m + "."):           # a package importing its own submodule
-                continue
             if state.get(n) == "open":
                 circle.append(path[path.index(n):] + [n] if n in path else [m, n])
             elif n not in state:

@@ -7,7 +7,7 @@ import pytest
 from smc68k.hostsim.config import Config, Scenario
 from smc68k.hostsim.simulate import simulate
 from smc68k.hostsim.trace import ARRAYS, Trace
-from smc68k.tools.cli import main
+from smc68k.tools.cli.entry import main
 
 
 @pytest.mark.parametrize("arith", ["float64", "ffp"])

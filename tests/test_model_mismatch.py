@@ -10,7 +10,7 @@ from smc68k.firmware.pd import PDConfig
 from smc68k.hostsim.arm_params import ArmParams
 from smc68k.hostsim.config import Config
 from smc68k.hostsim.simulate import simulate
-from smc68k.tools.cli import main
+from smc68k.tools.cli.entry import main
 
 
 def test_the_firmwares_model_is_the_plants_nominal():

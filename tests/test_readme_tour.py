@@ -1,7 +1,7 @@
 """The README's tour, run end to end: every command in it runs and exits as the README says.
 
 The commands are read from README.md itself (the block under "A short tour"), so the tour
-cannot go stale; each runs in-process (tools.cli.main) in a scratch folder, with the
+cannot go stale; each runs in-process (tools.cli.entry.main) in a scratch folder, with the
 user's data directory there too (``smc68k calibrate`` writes into it).
 """
 import re
@@ -11,7 +11,7 @@ from pathlib import Path
 import pytest
 
 from smc68k.emulator.iss import toolchain
-from smc68k.tools.cli import main
+from smc68k.tools.cli.entry import main
 
 README = Path(__file__).resolve().parents[1] / "README.md"
 # commands the README says fail on purpose, and their exit status

@@ -7,7 +7,7 @@ from pathlib import Path
 import pytest
 
 from smc68k.emulator.iss import toolchain
-from smc68k.tools.cli import main
+from smc68k.tools.cli.entry import main
 
 ROOT = Path(__file__).resolve().parents[1]
 

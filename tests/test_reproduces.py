@@ -9,7 +9,7 @@ from smc68k.firmware.config import FirmwareConfig
 from smc68k.hostsim.arm_params import ArmParams, rigid_body_parameters
 from smc68k.hostsim.simulate import simulate
 from smc68k.hostsim.ultimate_bound import s_bound, s_max
-from smc68k.tools.cli import main
+from smc68k.tools.cli.entry import main
 from smc68k.tools.studies.reproduces_report import CHATTER_FREE_V, chatter_free, shrink
 
 

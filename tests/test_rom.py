@@ -265,7 +265,7 @@ def test_stored_handler_prices_are_the_timing_models():
 
 @needs_iss
 def test_cli_rom_and_run_engine_iss(tmp_path, capsys):
-    from smc68k.tools import cli
+    from smc68k.tools.cli import entry as cli
     assert cli.main(["rom", "--out", str(tmp_path), "--format", "json"]) == 0
     out = json.loads(capsys.readouterr().out)
     assert {p.split("/")[-1] for p in out["files"]} >= {"firmware.s28", "firmware.elf"}

@@ -7,7 +7,7 @@ import math
 import pytest
 
 from smc68k.hostsim.config import Config
-from smc68k.tools.cli import main
+from smc68k.tools.cli.entry import main
 from smc68k.tools.studies.sweep_run import run_one
 from smc68k.tools.studies.sweep_spec import parse_spec, run_key
 

@@ -10,7 +10,7 @@ from smc68k.emulator.iss import toolchain
 from smc68k.emulator.peripherals import BoardConfig, next_tick
 from smc68k.hostsim.config import Config, Scenario
 from smc68k.hostsim.simulate import simulate
-from smc68k.tools.cli import main
+from smc68k.tools.cli.entry import main
 
 
 def test_next_tick_is_the_first_tick_after_the_computation():

@@ -96,7 +96,7 @@ def test_inline_path_names_the_calibration_paths():
 
 def test_missing_iss_exits_2_with_the_reason(monkeypatch, capsys):
     monkeypatch.setattr(toolchain, "missing", lambda **kw: "machine68k is not installed (x)")
-    from smc68k.tools.cli import main
+    from smc68k.tools.cli.entry import main
     assert main(["verify-step", "--samples", "2"]) == 2
     assert "machine68k is not installed" in capsys.readouterr().err
     assert main(["verify-step", "--arith", "float64"]) == 2

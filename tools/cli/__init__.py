@@ -1,4 +1,5 @@
-"""The command line: the ``smc68k`` entry, its table of subcommands, the options they share."""
-from .entry import PIPE_CLOSED, main, pipe_closed, version
+"""The command line: the ``smc68k`` entry (:mod:`.entry`), its table of subcommands
+(:mod:`.commands`), and the options, paths and progress bars the commands share.
 
-__all__ = ["main", "version", "PIPE_CLOSED", "pipe_closed"]
+The package itself imports nothing, so a command's module can take the shared options
+without importing the table of every command."""
