@@ -15,7 +15,7 @@ from numba.extending import register_jitable
 
 __all__ = ["BoardConfig", "CLOCK_HZ_RANGE", "PERIOD_S_RANGE", "MIN_COUNTS_PER_TURN", "GEAR_RANGE",
            "DAC_VOLTS_RANGE", "DAC_BITS", "ENCODER_BITS", "DAC_OFFSET_SHARE", "DAC_GAIN_ERROR_RANGE",
-           "MAX_WAIT_STATES", "MAX_LOGGED", "PERIOD_TOLERANCE", "encoder_port", "wrap_diff",
+           "MAX_WAIT_STATES", "MAX_LOGGED", "PERIOD_TOLERANCE", "max_counts_per_turn", "encoder_port", "wrap_diff",
            "encoder_count", "count_difference", "dac_volts", "ideal_dac_volts", "nearest_dac_code",
            "next_tick", "periods_to_reach"]
 
@@ -33,6 +33,14 @@ PERIOD_S_RANGE = (1e-5, 1.0)
 # Encoder counts per motor turn: at least one line in quadrature (4 counts); at most what
 # keeps one joint turn (counts_per_turn * gear) inside the firmware's signed 32-bit count.
 MIN_COUNTS_PER_TURN = 4
+
+
+def max_counts_per_turn(gear: float) -> int:
+    """The most encoder counts per motor turn a board of ``gear`` takes: one joint turn
+    (``counts_per_turn * gear`` counts) inside the firmware's signed 32-bit count."""
+    return int(2**31 // gear)
+
+
 # Gear: 1 (direct drive) to 1000 (beyond the largest harmonic-drive ratios, about 1:320).
 GEAR_RANGE = (1.0, 1000.0)
 # D/A full scale: the amplifier inputs of the time took from ±1 V to ±24 V.
@@ -95,7 +103,7 @@ class BoardConfig:
         within("period_s", self.period_s, *PERIOD_S_RANGE, "s")
         within("gear", self.gear, *GEAR_RANGE)
         integer_within("counts_per_turn", self.counts_per_turn, MIN_COUNTS_PER_TURN,
-                       int(2**31 // self.gear))
+                       max_counts_per_turn(self.gear))
         within("dac_volts", self.dac_volts, *DAC_VOLTS_RANGE, "V")
         integer_within("dac_bits", self.dac_bits, DAC_BITS[0], DAC_BITS[-1])
         integer_within("encoder_bits", self.encoder_bits, *ENCODER_BITS)

@@ -5,6 +5,8 @@ whose numbers would mean something other than what they seem to (a payload chang
 that never lands, a summary "after the transient" with no sample after it, a
 controller whose guarantee does not hold).  Each check is a small function of the
 Config; :func:`config_warnings` runs them all, so every command can show the same lines.
+After a run, :func:`overrun_warnings` says by how much a step outgrew the period (the
+verdict counts the samples it missed, not the cycles).
 """
 from __future__ import annotations
 
@@ -17,7 +19,7 @@ from smc68k.firmware.trajectory import evaluate
 from smc68k.hostsim.arm_params import rigid_body_parameters
 from smc68k.hostsim.config import Config
 
-__all__ = ["config_warnings", "CHECKS"]
+__all__ = ["config_warnings", "overrun_warnings", "CHECKS"]
 
 
 
@@ -115,3 +117,16 @@ CHECKS = (_payload_changes_after_the_end, _no_sample_after_the_transient, _encod
 def config_warnings(cfg: Config) -> list[str]:
     """Every warning for ``cfg``, one sentence each (empty for the paper's defaults)."""
     return [text for check in CHECKS for text in check(cfg)]
+
+
+def overrun_warnings(cfg: Config, summary: dict) -> list[str]:
+    """After a run of ``cfg``: its longest step (``summary["cycles"]``, of
+    :meth:`hostsim.trace.Trace.summary`) against the cycles of the period, when it does not fit."""
+    b, cycles = cfg.board, summary["cycles"]
+    if cycles["max"] <= b.budget_cycles:
+        return []
+    return [f"a step takes {cycles['mean']:,.0f} cycles on average and {cycles['max']:,} at "
+            f"most, more than the {b.budget_cycles:,} cycles of the {b.period_s * 1e3:g}-ms "
+            f"period at {b.clock_hz / 1e6:g} MHz: {summary['overruns']:,} of "
+            f"{summary['steps']:,} samples overran (a longer --period or a faster --clock-hz "
+            f"fits it; smc68k budget says where the cycles go)"]

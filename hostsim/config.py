@@ -19,7 +19,7 @@ from smc68k.hostsim.arm_params import ArmParams, gravity_coefficients_k
 from smc68k.hostsim.drive import DriveParams, derived
 
 __all__ = ["Scenario", "Config", "DEFAULT_ARITH", "holding_payload_kg", "PROBE_COLUMNS",
-           "TRACE_BYTES_PER_SAMPLE", "TRACE_LIMIT_BYTES", "ADDRESS_SPACE_BYTES",
+           "TRACE_BYTES_PER_SAMPLE", "TRACE_LIMIT_BYTES", "ADDRESS_SPACE_BYTES", "SUBSTEPS",
            "LONGEST_RUN_S"]
 
 DEFAULT_ARITH = "ffp"    # the board's own REAL: Motorola Fast Floating Point
@@ -37,6 +37,9 @@ TRACE_LIMIT_BYTES = 8 * 2**30
 # The longest run any configuration allows (the most samples at the longest period): a
 # payload change later than this can land in no run.
 LONGEST_RUN_S = (TRACE_LIMIT_BYTES // TRACE_BYTES_PER_SAMPLE) * PERIOD_S_RANGE[1]
+# RK4 steps per sample period: 1 (the period is far below the arm's time constants) to
+# 10,000 (past any step size the tests of convergence need, tests/test_stepsize.py).
+SUBSTEPS = (1, 10_000)
 # The 68000's 24-bit address bus: every ROM table must fit in 16 MiB.
 ADDRESS_SPACE_BYTES = 2**24
 
@@ -76,12 +79,22 @@ def holding_payload_kg(arm: ArmParams, board: BoardConfig, drive: DriveParams | 
     return max(0.0, float(limits.min()))
 
 
+def _number_or_as_given(value, otherwise=None):
+    """``value`` as a float when it is a number, else ``otherwise`` (default: ``value``
+    itself, for :class:`Config` to refuse with the whole range)."""
+    try:
+        return float(value)
+    except (TypeError, ValueError):
+        return value if otherwise is None else otherwise
+
+
 @dataclass(frozen=True)
 class Scenario:
     """What happens during a run.
 
     ``payload_kg`` at the start; ``payload_changes``: ((time_s, kg), ...) applied at
-    the first tick at or after each time (a load put on or taken off mid-run);
+    the first tick at or after each time (a load put on or taken off mid-run); each
+    payload from 0 to what the drives hold, checked by :class:`Config`;
     ``disturbance``: ((offset, amplitude, omega), (…)) per joint, u_r of Eq. 21 in N m;
     ``initial_offset``: the arm's start minus the trajectory's start (rad);
     ``substeps``: RK4 steps per sample period (a step is split at the D/A write);
@@ -100,7 +113,8 @@ class Scenario:
 
     def __post_init__(self):
         positive("duration_s", self.duration_s)
-        nonnegative("payload_kg", self.payload_kg)
+        # the payloads' range (0 to what the drives hold) needs the arm, the board and the
+        # drives: Config checks it, so that every bad payload is told the whole range
         changes = []
         for i, change in enumerate(self.payload_changes):
             try:
@@ -110,8 +124,7 @@ class Scenario:
             require(nonnegative(f"payload_changes[{i}].time_s", t) <= LONGEST_RUN_S,
                     f"payload_changes[{i}].time_s",
                     f"from 0 to {LONGEST_RUN_S:.3g} s (the longest run allowed)", t)
-            changes.append((float(t),
-                            nonnegative(f"payload_changes[{i}].kg", kg)))
+            changes.append((float(t), _number_or_as_given(kg)))
         require(all(a[0] <= b[0] for a, b in zip(changes, changes[1:])), "payload_changes",
                 "in order of time", self.payload_changes)
         object.__setattr__(self, "payload_changes", tuple(changes))
@@ -121,8 +134,9 @@ class Scenario:
         off = np.asarray(self.initial_offset, dtype=float)
         require(off.shape == (2,) and bool(np.all(np.abs(off) < 3.2)), "initial_offset",
                 "two angles within ±3.2 rad", self.initial_offset)
-        require(isinstance(self.substeps, (int, np.integer)) and 1 <= self.substeps <= 10000,
-                "substeps", "an integer from 1 to 10000", self.substeps)
+        require(isinstance(self.substeps, (int, np.integer)) and not isinstance(self.substeps, bool)
+                and SUBSTEPS[0] <= self.substeps <= SUBSTEPS[1],
+                "substeps", f"an integer from {SUBSTEPS[0]:,} to {SUBSTEPS[1]:,}", self.substeps)
         require(bool(np.all(d[:, 2] >= 0)), "disturbance omega", "a frequency >= 0 rad/s",
                 self.disturbance)
         nonnegative("transient_s", self.transient_s)
@@ -173,7 +187,7 @@ class Config:
                   f"and {self.drive.current_limit_a:g} A")
         for name, kg in [("payload_kg", sc.payload_kg)] + [
                 (f"payload_changes[{i}].kg", c[1]) for i, c in enumerate(sc.payload_changes)]:
-            require(kg <= limit, name,
+            require(0 <= _number_or_as_given(kg, math.nan) <= limit, name,
                     f"from 0 to {limit:.1f} kg (beyond, the drives cannot hold the arm "
                     f"against gravity at {limits})", kg)
         if getattr(self.firmware, "trajectory_table", False):

@@ -11,9 +11,11 @@ from dataclasses import dataclass
 
 from smc68k.emulator.errors import integer_within, within
 
-__all__ = ["Thresholds", "verdict", "CHECK_NAMES"]
+__all__ = ["Thresholds", "verdict", "CHECK_NAMES", "MAX_OVERRUNS"]
 
 CHECK_NAMES = ("divergence", "tracking", "saturation", "overruns")
+# far past the samples of any run the trace's memory allows (hostsim.config.TRACE_LIMIT_BYTES)
+MAX_OVERRUNS = 2**62
 
 
 @dataclass(frozen=True)
@@ -35,7 +37,7 @@ class Thresholds:
     def __post_init__(self):
         within("max_error_rad", self.max_error_rad, 0.0, 2 * math.pi, "rad")
         within("max_saturation_share", self.max_saturation_share, 0.0, 1.0)
-        integer_within("max_overruns", self.max_overruns, 0, 2**62)
+        integer_within("max_overruns", self.max_overruns, 0, MAX_OVERRUNS)
 
 
 def verdict(summary: dict, thresholds: Thresholds | None = None) -> dict:

@@ -83,12 +83,18 @@ def pytest_make_collect_report(collector):
 
 
 @pytest.fixture(scope="module")
-def scheduler():
-    """A two-worker Dask cluster on 127.0.0.1, for the tests that pass ``--scheduler``."""
-    dask = pytest.importorskip("distributed", reason="needs the sweep extra (dask.distributed)")
+def scheduler(tmp_path_factory):
+    """A two-worker Dask cluster on 127.0.0.1, for the tests that pass ``--scheduler``; its
+    scratch space (and lock files) in a folder of the session's, not the shared temp dir."""
+    distributed = pytest.importorskip("distributed",
+                                      reason="needs the sweep extra (dask.distributed)")
+    import dask.config
     from smc68k.tools.studies.sweep_cluster import LOCALHOST
-    with dask.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, host=LOCALHOST,
-                           dashboard_address=None) as cluster:
+    scratch = str(tmp_path_factory.mktemp("dask-scratch"))
+    with dask.config.set({"temporary-directory": scratch}), \
+            distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                                     host=LOCALHOST, dashboard_address=None,
+                                     local_directory=scratch) as cluster:
         yield cluster.scheduler_address
 
 

@@ -53,7 +53,7 @@ def test_logging_cycles_equal_the_iss():
     from smc68k.tools.calibration import bus_counts
     for n in (1, 6):
         for wrap in (False, True):
-            for ws in (0, 1):
+            for ws in (0, 1, 3):        # 3: bus cycles times the wait states, not added once
                 r = bus_counts.log_run(n, wrap, ws)
                 assert overheads.logging_cycles(n, ws, wrap) == r.cycles - 16 - 4 * ws
 
@@ -66,7 +66,7 @@ def test_interrupt_entry_text_equals_the_iss():
            + "\tlea 16(sp),sp\n\trts\n\t.data\ntimer_tsr:\t.long 0\n")   # drop the saves
     img = toolchain.assemble([("t.s", src)])
     t = bus_counts_table()["isr_entry"]
-    for ws in (0, 1):
+    for ws in (0, 1, 3):
         r = target.Board(img, wait_states=ws).call("isr_t")
         # less the harness's LEA d16(An) 8(2/0) and RTS 16(4/0)
         assert r.cycles - 24 - 6 * ws == t["clocks"] + ws * t["bus"]

@@ -4,6 +4,7 @@ Each case either exits 2 with exactly one stderr line that names the option, or 
 (exit 0 or 1) without a traceback.  Runs are kept short by the commands' fast options;
 what would run long (a huge duration, a huge sample count) must be refused up front.
 """
+import re
 import subprocess
 import sys
 
@@ -179,3 +180,74 @@ def test_verify_step_extremes(option, value, capsys, tmp_path, monkeypatch):
         raise AssertionError("traceback") from None
     lines = cap.err.strip().splitlines()
     assert rc == 2 and len(lines) == 1 and option in lines[0]
+
+
+@pytest.mark.parametrize("command", ["figures", "rom"])
+@pytest.mark.parametrize("out, in_the_way", [("afile", ""), ("afile/sub", " (in the way of 'afile/sub')")])
+def test_an_output_folder_that_is_an_existing_file_is_named_as_such(command, out, in_the_way,
+                                                                    capsys, tmp_path, monkeypatch):
+    """Not errno's "File exists" or "Not a directory": the option, the file, that it is a file."""
+    if command == "rom" and toolchain.missing():
+        pytest.skip(toolchain.missing())
+    (tmp_path / "afile").write_text("x")
+    rc, cap = _outcome([command, "--out", out], capsys, tmp_path, monkeypatch)
+    assert rc == 2 and cap.out == "" and "Traceback" not in cap.err
+    assert cap.err == (f"smc68k {command}: error: --out: must be a folder to write into, not the "
+                       f"existing file 'afile'{in_the_way}\n")
+    assert (tmp_path / "afile").read_text() == "x"
+
+
+@pytest.mark.parametrize("argv", [["run", "--payload", "-1"], ["run", "--payload", "nan"],
+                                  ["run", "--payload-change", "1:-1"],
+                                  ["budget", "--payload", "-0.5"]])
+def test_a_payload_below_zero_is_told_the_whole_range(argv, capsys, tmp_path, monkeypatch):
+    """The lower limit's message names the upper one too (it was "a finite number >= 0")."""
+    rc, cap = _outcome(argv, capsys, tmp_path, monkeypatch)
+    lines = cap.err.strip().splitlines()
+    assert rc == 2 and len(lines) == 1 and cap.out == "", cap.err
+    assert argv[1] in lines[0] and "from 0 to 49.7 kg" in lines[0], lines[0]
+
+
+@pytest.mark.parametrize("argv, allowed", [
+    (["run", "--dac-bits", "40"], "from 8 to 16"),
+    (["run", "--dac-bits", "12.5"], "from 8 to 16"),
+    (["run", "--wait-states", "99"], "from 0 to 15"),
+    (["budget", "--wait-states", "-1"], "from 0 to 15"),
+    (["run", "--substeps", "0"], "from 1 to 10,000"),
+    (["run", "--encoder-bits", "33"], "from 8 to 32"),
+    (["run", "--logging", "65"], "from 0 to 64"),
+    (["run", "--counts-per-turn", "3"], "from 4 to 35,791,394"),
+    (["run", "--max-overruns", "-1"], "from 0 to"),
+    (["bench", "--repeats", "0"], "from 1 to"),
+    (["sweep", "spec.toml", "--workers", "0"], "from 1 to 256"),
+    (["sweep", "spec.toml", "--batch", "0"], "from 1 to 10,000"),
+    (["calibrate", "--seed", "-1"], "from 0 to 4,294,967,295"),
+])
+def test_an_integer_option_out_of_range_names_its_range(argv, allowed, capsys, tmp_path,
+                                                        monkeypatch):
+    """argparse's own "invalid int value" named no range."""
+    option = next(w for w in argv if w.startswith("--"))
+    rc, cap = _outcome(argv, capsys, tmp_path, monkeypatch)
+    lines = cap.err.strip().splitlines()
+    assert rc == 2 and len(lines) == 1 and cap.out == "" and "Traceback" not in cap.err
+    assert option in lines[0] and f"must be an integer {allowed}" in lines[0], lines[0]
+
+
+def test_a_step_longer_than_the_period_is_told_in_cycles(capsys, tmp_path, monkeypatch):
+    """An FFP step of some 60,000 cycles cannot fit the 800 of a 0.1-ms period: the
+    warning says so in cycles, not only through the verdict's count of overruns."""
+    rc, cap = _outcome(["run", "--period", "0.0001", "--arith", "ffp", "--duration", "0.01"],
+                       capsys, tmp_path, monkeypatch)
+    assert rc in (0, 1) and "Traceback" not in cap.err
+    warning = [w for w in cap.err.splitlines() if "cycles of the" in w]
+    assert len(warning) == 1, cap.err
+    assert warning[0].startswith("smc68k run: warning: a step takes ")
+    assert "more than the 800 cycles of the 0.1-ms period at 8 MHz" in warning[0]
+    steps = re.search(r"and ([\d,]+) at most", warning[0])
+    assert steps and int(steps.group(1).replace(",", "")) > 800, warning[0]
+
+
+def test_a_step_that_fits_its_period_gets_no_cycle_warning(capsys, tmp_path, monkeypatch):
+    rc, cap = _outcome(["run", "--arith", "ffp", "--duration", "0.05"], capsys, tmp_path,
+                       monkeypatch)
+    assert rc == 0 and "cycles of the" not in cap.err, cap.err

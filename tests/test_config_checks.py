@@ -1,5 +1,6 @@
 """Validation at the door (ranges, memory, payload), the warnings, the verdict, paths, progress."""
 import io
+import math
 
 import pytest
 
@@ -79,6 +80,24 @@ def test_the_heaviest_payload_needs_full_scale_to_hold_the_arm_out():
         Config(scenario=Scenario(payload_changes=((1.0, 1e6),)))
 
 
+@pytest.mark.parametrize("bad", [-1.0, -1e-9, math.nan, -math.inf, math.inf, "heavy", None])
+def test_a_payload_out_of_range_is_told_both_limits(bad):
+    """Below zero or not a number, as above the limit: one message with the whole range
+    (it was "a finite number >= 0", the upper limit only when that was passed)."""
+    with pytest.raises(ConfigError, match=r"^payload_kg: must be from 0 to 49.7 kg") as e:
+        Config(scenario=Scenario(payload_kg=bad))
+    assert e.value.name == "payload_kg"
+    with pytest.raises(ConfigError, match=r"^payload_changes\[1\].kg: must be from 0 to 49.7 kg"):
+        Config(scenario=Scenario(payload_changes=((1.0, 2.0), (2.0, bad))))
+
+
+def test_the_payloads_limits_themselves_are_allowed():
+    cfg = Config()
+    top = holding_payload_kg(cfg.arm, cfg.board)
+    for kg in (0, 0.0, top):
+        assert Config(scenario=Scenario(payload_kg=kg, payload_changes=((1.0, kg),)))
+
+
 def test_with_the_electrics_the_amplifiers_limits_bound_the_payload_too():
     """At rest a drive holds Kt N i, i = min(gain v, amp volts) / R at most the current
     limit: with limits that do not bind it is the rigid drive's payload; a current limit
@@ -138,6 +157,18 @@ def test_cli_prints_warnings_as_lines_and_still_runs(capsys):
                "--payload", "5"])
     err = capsys.readouterr().err.strip().splitlines()
     assert rc == 0 and len(err) == 3 and all(ln.startswith("smc68k run: warning: ") for ln in err)
+
+
+def test_a_step_longer_than_the_period_is_warned_of_in_cycles():
+    """After the run: the longest step against the period's cycles, warned of only when it
+    does not fit (a step of exactly the period fits)."""
+    cfg = Config()                                  # 8 MHz x 15 ms: 120,000 cycles
+    ran = {"steps": 10, "overruns": 0, "cycles": {"min": 1, "mean": 90_000.0, "max": 120_000}}
+    assert checks.overrun_warnings(cfg, ran) == []
+    ran = {"steps": 10, "overruns": 3, "cycles": {"min": 1, "mean": 100_500.4, "max": 120_001}}
+    text, = checks.overrun_warnings(cfg, ran)
+    assert ("a step takes 100,500 cycles on average and 120,001 at most, more than the "
+            "120,000 cycles of the 15-ms period at 8 MHz: 3 of 10 samples overran") in text
 
 
 # --- verdict --------------------------------------------------------------------------------

@@ -181,6 +181,22 @@ def test_resume_refuses_another_spec(tmp_path, scheduler, capsys):
                     "--resume", "sweep.json")
 
 
+def test_a_local_sweep_leaves_nothing_in_the_temporary_directory(tmp_path, monkeypatch):
+    """The local cluster's scratch space (dask-scratch-space and its lock files) is a
+    folder of the sweep's own, removed at the end."""
+    import tempfile
+    from smc68k.tools.studies.sweep import run_sweep
+    temp = tmp_path / "tmp"
+    temp.mkdir()
+    monkeypatch.setenv("TMPDIR", str(temp))             # the worker processes' too
+    monkeypatch.setattr(tempfile, "tempdir", str(temp))
+    spec = tmp_path / "two.toml"
+    spec.write_text("[base]\nscenario.duration_s = 0.1\nscenario.arith = 'float64'\n"
+                    "[[grid]]\nboard.dac_bits = [8, 12]\n")
+    assert run_sweep(spec, tmp_path / "out", workers=1, progress=False)["ran"] == 2
+    assert sorted(p.name for p in temp.iterdir()) == []
+
+
 def test_report_draws_a_plot_per_factor(tmp_path, scheduler):
     from smc68k.tools.studies.sweep import run_sweep
     from smc68k.tools.studies.sweep_report import report

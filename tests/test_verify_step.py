@@ -175,3 +175,16 @@ def test_report_renders(ffp_run):
     text = V.report(r).render("text")
     assert "3 samples" in text and "OK" in text
     assert V.report(r).render("json").startswith("{")
+
+
+@pytest.mark.parametrize("wait_states", [2, 3])
+@pytest.mark.parametrize("arith", [pytest.param("ffp", marks=needs_ffp),
+                                   pytest.param("ieee32", marks=needs_ieee)])
+def test_wait_states_are_priced_as_the_68000_runs_them(arith, wait_states):
+    """Every operation's clocks at 2 and 3 wait states, the statements' bus cycles and the
+    routines' alike: at 0 and 1 a sum of bus cycles added once cannot be told from their
+    product with the wait states."""
+    c = Config(scenario=Scenario(arith=arith))
+    r = V.verify(replace(c, board=replace(c.board, wait_states=wait_states)), samples=8)
+    assert r["op_cycle_mismatches"] == r["inline_op_cycle_mismatches"] == 0, r["examples"]
+    assert r["ok"]

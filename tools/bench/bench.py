@@ -15,6 +15,7 @@ import sys
 import time
 
 from smc68k.emulator import formats
+from smc68k.tools.cli.options import integer_range
 
 __all__ = ["MAX_REPEATS", "realtime_factor", "best_times", "warm_cli_seconds", "add_args", "main"]
 
@@ -82,7 +83,9 @@ def warm_cli_seconds() -> float:
 def add_args(p):
     p.add_argument("--duration", type=float, default=40.0, metavar="S",
                    help="simulated seconds per timed run (default %(default)s)")
-    p.add_argument("--repeats", type=int, default=5, help="timed runs per format, best kept")
+    p.add_argument("--repeats", type=integer_range(1, MAX_REPEATS), default=5,
+                   help=f"timed runs per format, best kept, 1 to {MAX_REPEATS:,} (default "
+                        f"%(default)s)")
     p.add_argument("--arith", action="append", choices=formats.names(),
                    help="formats to time (default: all available)")
     p.add_argument("--no-cli", action="store_true", help="skip the warm `smc68k run` timing")
@@ -91,12 +94,11 @@ def add_args(p):
 
 
 def main(args) -> int:
-    from smc68k.emulator.errors import integer_within, positive
+    from smc68k.emulator.errors import positive
     if args.sweep:
         from smc68k.tools.bench import bench_sweep
         return bench_sweep.main(args)
     positive("--duration", args.duration)          # the upper bound: the trace's memory (Config)
-    integer_within("--repeats", args.repeats, 1, MAX_REPEATS)
     from smc68k.tools.bench.bench_steps import step_job
     names = args.arith or list(formats.available())
     jobs = {name: _simulate_job(name, args.duration) for name in names}

@@ -11,7 +11,7 @@ from __future__ import annotations
 import tempfile
 import time
 
-from smc68k.emulator.errors import integer_within
+from smc68k.tools.cli.options import integer_range
 
 __all__ = ["study", "bare_seconds", "sweep_seconds", "add_args", "main", "MAX_RUNS"]
 
@@ -50,12 +50,11 @@ def add_args(p) -> None:
     p.add_argument("--sweep", action="store_true",
                    help="instead: a sweep's runs per second on 1 and 2 workers, and its "
                         "overhead against the bare loop")
-    p.add_argument("--sweep-runs", type=int, default=600, metavar="N",
-                   help="runs of the --sweep benchmark (default %(default)s)")
+    p.add_argument("--sweep-runs", type=integer_range(1, MAX_RUNS), default=600, metavar="N",
+                   help=f"runs of the --sweep benchmark, 1 to {MAX_RUNS:,} (default %(default)s)")
 
 
 def main(args) -> int:
-    integer_within("--sweep-runs", args.sweep_runs, 1, MAX_RUNS)
     s = study(args.sweep_runs)
     bare = bare_seconds(s)
     one, batch = sweep_seconds(s, 1)

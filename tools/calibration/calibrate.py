@@ -49,7 +49,6 @@ measured by emulator.calibration.
 from __future__ import annotations
 
 import json
-import tempfile
 import time
 from pathlib import Path
 
@@ -59,7 +58,8 @@ from smc68k.emulator.costs import inline as inline_costs
 from smc68k.emulator.costs import profiles, tables
 from smc68k.emulator.formats.unit import Calibration
 from smc68k.emulator.errors import ConfigError
-from smc68k.tools.cli.options import integer_range
+from smc68k.tools.cli.options import SEEDS, integer_range
+from smc68k.tools.cli.paths import writable_dir
 
 __all__ = ["add_args", "run", "targets", "inline_calibrations", "MAX_SAMPLES", "MAX_SEARCH"]
 
@@ -95,15 +95,7 @@ def _out_dir(args) -> Path | None:
     """The directory to write, checked before any work (None: the package's own)."""
     if args.package:
         return None
-    d = Path(args.out) if args.out else tables.user_dir()
-    try:
-        d.mkdir(parents=True, exist_ok=True)
-        with tempfile.NamedTemporaryFile(dir=d):
-            pass
-    except OSError as exc:
-        raise ConfigError("--out", "a directory this user can write",
-                          f"{str(d)!r}: {exc.strerror or exc}") from None
-    return d
+    return Path(writable_dir(args.out if args.out else tables.user_dir(), "--out"))
 
 
 def add_args(p) -> None:
@@ -111,7 +103,8 @@ def add_args(p) -> None:
     names = sorted(targets())
     p.add_argument("--samples", type=integer_range(10, MAX_SAMPLES), default=4000,
                    help=f"random operand pairs per op (10 to {MAX_SAMPLES:,}; default %(default)s)")
-    p.add_argument("--seed", type=int, default=1, help="seed of the operand sample")
+    p.add_argument("--seed", type=integer_range(*SEEDS), default=1,
+                   help="seed of the operand sample")
     p.add_argument("--search", type=integer_range(0, MAX_SEARCH), default=200_000,
                    help="worst-case search steps per op (bit flips on the replayed routines, "
                         "from the slowest of 200,000 seeded pairs; default %(default)s)")

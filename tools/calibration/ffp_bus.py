@@ -21,7 +21,7 @@ import numpy as np
 from smc68k.emulator.formats.ffp import bus as B
 from smc68k.emulator.iss import target, toolchain
 from smc68k.tools.checks import verify_ffp as V
-from smc68k.tools.cli.options import integer_range
+from smc68k.tools.cli.options import SEEDS, integer_range
 
 __all__ = ["add_args", "needs", "run", "measure", "tagged_visits", "solve"]
 
@@ -138,7 +138,7 @@ def add_args(p) -> None:
     """The options of ``smc68k ffp-bus``."""
     p.add_argument("--samples", type=integer_range(1, V.MAX_SAMPLES), default=300,
                    help="typical operands per routine, as verify-ffp's (default %(default)s)")
-    p.add_argument("--seed", type=int, default=1)
+    p.add_argument("--seed", type=integer_range(*SEEDS), default=1)
     p.add_argument("--check", action="store_true",
                    help="compare with the stored table instead of writing it")
 

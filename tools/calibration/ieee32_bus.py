@@ -24,7 +24,7 @@ from smc68k.emulator.calibration import measure as cal
 from smc68k.emulator.costs import profiles
 from smc68k.emulator.formats.ieee32 import costs
 from smc68k.emulator.iss import target
-from smc68k.tools.cli.options import integer_range
+from smc68k.tools.cli.options import SEEDS, integer_range
 
 __all__ = ["add_args", "run", "measure"]
 
@@ -89,7 +89,7 @@ def add_args(p) -> None:
     """The options of ``smc68k ieee32-bus``."""
     p.add_argument("--samples", type=integer_range(1, 100_000), default=1000,
                    help="random operand pairs per opcode (1 to 100,000; default %(default)s)")
-    p.add_argument("--seed", type=int, default=1)
+    p.add_argument("--seed", type=integer_range(*SEEDS), default=1)
 
 
 def run(args) -> int:

@@ -34,7 +34,7 @@ from smc68k.emulator.formats import ffp
 from smc68k.emulator.formats.ffp import kernels as K
 from smc68k.emulator.iss import coverage, target, toolchain
 from smc68k.tools.checks import ffp_paths
-from smc68k.tools.cli.options import integer_range
+from smc68k.tools.cli.options import SEEDS, integer_range
 from smc68k.tools.cli.progress import progress_bar
 from smc68k.tools.reports.report import FORMATS, Report, Table
 
@@ -371,7 +371,7 @@ def add_args(p) -> None:
     """The options of ``smc68k verify-ffp``."""
     p.add_argument("--samples", type=integer_range(1, MAX_SAMPLES), default=2000,
                    help=f"typical operands per routine (1 to {MAX_SAMPLES:,}; default %(default)s)")
-    p.add_argument("--seed", type=int, default=1)
+    p.add_argument("--seed", type=integer_range(*SEEDS), default=1)
     p.add_argument("--routines", type=_routines, default=list(ROUTINES),
                    help="comma-separated subset of " + ",".join(ROUTINES))
     p.add_argument("--format", choices=FORMATS, default="text")

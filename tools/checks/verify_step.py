@@ -39,7 +39,7 @@ from smc68k.emulator.iss import target
 from smc68k.emulator.peripherals import BoardConfig
 from smc68k.emulator.program import latched, C_C, C_DST, C_LINE, C_OP, Program
 from smc68k.hostsim.simulate import program_for, ranged_program, simulate
-from smc68k.tools.cli.options import add_config_args, config_from_args, integer_range
+from smc68k.tools.cli.options import SEEDS, add_config_args, config_from_args, integer_range
 from smc68k.tools.cli.progress import progress_bar
 from smc68k.tools.reports.report import FORMATS, Report, Table
 
@@ -429,7 +429,7 @@ def add_args(p) -> None:
     p.add_argument("--samples", type=integer_range(1, MAX_SAMPLES), default=50,
                    help="steps of the closed loop to check (default %(default)s; "
                         "the paper's 4 s at 15 ms are 267)")
-    p.add_argument("--seed", type=integer_range(0, 2**32 - 1), default=None,
+    p.add_argument("--seed", type=integer_range(*SEEDS), default=None,
                    help="start the arm at a seeded random offset of up to ±0.05 rad per joint "
                         "(default: the paper's start)")
     p.add_argument("--format", choices=FORMATS, default="text")

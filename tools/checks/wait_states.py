@@ -25,7 +25,7 @@ from smc68k.emulator.calibration import sampling
 from smc68k.emulator.iss import lb1sf68, target, toolchain
 from smc68k.emulator.peripherals import MAX_WAIT_STATES
 from smc68k.tools.checks import verify_ffp
-from smc68k.tools.cli.options import integer_range
+from smc68k.tools.cli.options import SEEDS, integer_range
 from smc68k.tools.reports.report import FORMATS, Report, Table
 
 __all__ = ["add_args", "needs", "run", "measure", "report", "FFP", "IEEE32"]
@@ -109,7 +109,7 @@ def add_args(p) -> None:
     """The options of ``smc68k wait-states``."""
     p.add_argument("--samples", type=integer_range(1, 100_000), default=300,
                    help="operands per routine (1 to 100,000; default %(default)s)")
-    p.add_argument("--seed", type=int, default=1)
+    p.add_argument("--seed", type=integer_range(*SEEDS), default=1)
     p.add_argument("--wait-states", type=integer_range(1, MAX_WAIT_STATES), default=1,
                    help=f"wait states of the slow board (1 to {MAX_WAIT_STATES}; "
                         "default %(default)s)")

@@ -11,18 +11,18 @@ import numpy as np
 from smc68k.emulator import formats
 from smc68k.emulator.errors import ConfigError
 from smc68k.emulator.iss import toolchain
-from smc68k.hostsim.checks import config_warnings
+from smc68k.hostsim.checks import config_warnings, overrun_warnings
 from smc68k.hostsim.config import DEFAULT_ARITH, Config
 from smc68k.hostsim.iss_loop import simulate_iss
 from smc68k.hostsim.simulate import simulate
 from smc68k.hostsim.trace import Trace
-from smc68k.hostsim.verdict import Thresholds, verdict
+from smc68k.hostsim.verdict import MAX_OVERRUNS, Thresholds, verdict
 from smc68k.tools.board import rom
 from smc68k.tools.calibration import bus_counts, calibrate, ffp_bus, ieee32_bus
 from smc68k.tools.checks import verify_ffp, verify_step, wait_states
 from smc68k.tools.cli.options import (add_code_args, add_config_args, add_delay_args,
                                       config_from_args, delay_from_args, for_the_command_line,
-                                      refuse)
+                                      integer_range, refuse)
 from smc68k.tools.cli.options import summary as doc_summary
 from smc68k.tools.cli.paths import readable_file, writable_dir
 from smc68k.tools.cli.progress import progress_bar
@@ -78,9 +78,10 @@ class Command:
     description: str = ""
 
 
-def warn(command: str, cfgs) -> None:
-    """Write each warning of :func:`hostsim.checks.config_warnings` for ``cfgs`` once."""
-    for text in dict.fromkeys(w for cfg in cfgs for w in config_warnings(cfg)):
+def warn(command: str, cfgs, more=()) -> None:
+    """Write each warning of :func:`hostsim.checks.config_warnings` for ``cfgs``, then each
+    of ``more``, once."""
+    for text in dict.fromkeys([w for cfg in cfgs for w in config_warnings(cfg)] + list(more)):
         sys.stderr.write(f"smc68k {command}: warning: {text}\n")
 
 
@@ -173,7 +174,8 @@ def _run_args(p):
     v.add_argument("--max-saturation", type=float, default=Thresholds.max_saturation_share,
                    metavar="SHARE",
                    help="largest share of samples at a D/A limit, per joint (default %(default)s)")
-    v.add_argument("--max-overruns", type=int, default=Thresholds.max_overruns, metavar="N",
+    v.add_argument("--max-overruns", type=integer_range(0, MAX_OVERRUNS),
+                   default=Thresholds.max_overruns, metavar="N",
                    help="most steps longer than the period (default %(default)s)")
 
 
@@ -196,6 +198,7 @@ def _run(args) -> int:
     else:
         trace = _simulate(cfg, not args.json, **delay)
     summary = trace.summary()
+    warn("run", [], overrun_warnings(cfg, summary))
     judged = verdict(summary, thresholds)
     report = _summary_report(summary)
     if delay:
@@ -530,8 +533,9 @@ COMMANDS = {
         rom, "write the complete firmware as burnt into the EPROM: S-records, ELF with "
              "symbols, the generated assembly"),
     "scale": _module_command(
-        scale, "propose a fixed-point scaling from float64 range logs, check it in a fixed "
-               "run, write it as JSON"),
+        scale, "propose a fixed-point scaling from float64 range logs or proved ranges, bound "
+               "its round-off, rank each value's share of the error, choose word lengths "
+               "under a tolerance; write it as JSON"),
     "verify-ffp": _module_command(
         verify_ffp, "run the FFP runtime on the instruction-level 68000 against its model: "
                     "result and cycle mismatches"),

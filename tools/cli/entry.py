@@ -4,6 +4,7 @@ from __future__ import annotations
 import os
 import sys
 
+from smc68k.emulator import jitcache
 from smc68k.emulator.errors import ConfigError
 from smc68k.emulator.iss import toolchain
 from smc68k.tools.cli import commands
@@ -49,6 +50,7 @@ def main(argv=None) -> int:
         if reason:
             sys.stderr.write(f"smc68k {args.command}: cannot run: {reason}\n")
             return 2
+        jitcache.announce_compiling()      # a cold cache: say why the first run waits
         return command.run(args)
     except ConfigError as exc:
         sys.stderr.write(f"smc68k {args.command}: error: {for_the_command_line(exc)}\n")

@@ -19,14 +19,15 @@ import smc68k.firmware as laws
 from smc68k.emulator import formats
 from smc68k.emulator.costs import profiles, tables
 from smc68k.emulator.errors import ConfigError, within
-from smc68k.emulator.peripherals import DAC_BITS, ENCODER_BITS, BoardConfig
+from smc68k.emulator.peripherals import (DAC_BITS, ENCODER_BITS, MAX_LOGGED, MAX_WAIT_STATES,
+                                         MIN_COUNTS_PER_TURN, BoardConfig, max_counts_per_turn)
 from smc68k.firmware.config import (SPEED_ESTIMATES, SWITCHING_LAWS, FirmwareConfig, ModelMismatch,
                                     Trajectory434)
 from smc68k.hostsim.arm_params import ArmParams
-from smc68k.hostsim.config import DEFAULT_ARITH, Config, Scenario
+from smc68k.hostsim.config import DEFAULT_ARITH, SUBSTEPS, Config, Scenario
 from smc68k.hostsim.drive import DriveParams
 
-__all__ = ["OneLineParser", "integer_range", "summary", "add_arith_arg", "add_format_options", "add_code_args", "add_payload_args", "add_scenario_args", "add_board_args",
+__all__ = ["OneLineParser", "integer_range", "SEEDS", "summary", "add_arith_arg", "add_format_options", "add_code_args", "add_payload_args", "add_scenario_args", "add_board_args",
            "add_firmware_args", "add_world_args", "world_from_args", "add_config_args", "add_delay_args", "delay_from_args", "refuse",
            "config_from_args",
            "join_negative_values", "option_name", "for_the_command_line", "FIRMWARE_RANGES"]
@@ -78,6 +79,9 @@ def _change(text):
 _triple.__name__ = "list of one or three comma-separated numbers"
 _six.__name__ = "list of six comma-separated numbers (O1,A1,W1,O2,A2,W2)"
 _change.__name__ = "T:KG pair"
+
+#: The seeds of the seeded commands (``--seed``): what numpy's generators take.
+SEEDS = (0, 2**32 - 1)
 
 _VALUE = re.compile(r"-(\d|\.\d|inf|nan)", re.IGNORECASE)
 
@@ -205,8 +209,9 @@ def add_scenario_args(p, duration=True):
     if duration:
         g.add_argument("--duration", type=float, default=Scenario.duration_s, metavar="S",
                        help="simulated time (default %(default)s s)")
-    g.add_argument("--substeps", type=int, default=Scenario.substeps,
-                   help="RK4 steps per sample period (default %(default)s)")
+    g.add_argument("--substeps", type=integer_range(*SUBSTEPS), default=Scenario.substeps,
+                   help=f"RK4 steps per sample period, {SUBSTEPS[0]} to {SUBSTEPS[1]:,} "
+                        f"(default %(default)s)")
 
 
 def add_board_args(p):
@@ -215,12 +220,17 @@ def add_board_args(p):
                    help="sample period (default %(default)s s)")
     b.add_argument("--clock-hz", type=float, default=BoardConfig.clock_hz,
                    help="CPU clock (default %(default)g Hz)")
-    b.add_argument("--counts-per-turn", type=int, default=BoardConfig.counts_per_turn,
-                   help="encoder counts per motor turn (default %(default)s)")
-    b.add_argument("--encoder-bits", type=int, default=BoardConfig.encoder_bits, metavar="N",
+    most = max_counts_per_turn(BoardConfig.gear)
+    b.add_argument("--counts-per-turn", type=integer_range(MIN_COUNTS_PER_TURN, most),
+                   default=BoardConfig.counts_per_turn,
+                   help=f"encoder counts per motor turn, {MIN_COUNTS_PER_TURN} to {most:,} "
+                        f"(default %(default)s)")
+    b.add_argument("--encoder-bits", type=integer_range(*ENCODER_BITS),
+                   default=BoardConfig.encoder_bits, metavar="N",
                    help=f"encoder port width, {ENCODER_BITS[0]}-{ENCODER_BITS[1]} bits (default "
                         f"%(default)s; the firmware's wrap-safe difference follows it)")
-    b.add_argument("--dac-bits", type=int, default=BoardConfig.dac_bits, metavar="N",
+    b.add_argument("--dac-bits", type=integer_range(DAC_BITS[0], DAC_BITS[-1]),
+                   default=BoardConfig.dac_bits, metavar="N",
                    help=f"D/A width, {DAC_BITS[0]}-{DAC_BITS[-1]} bits (default %(default)s)")
     b.add_argument("--dac-volts", type=float, default=BoardConfig.dac_volts, metavar="V",
                    help="D/A full scale ±V (default %(default)s)")
@@ -230,12 +240,13 @@ def add_board_args(p):
     b.add_argument("--dac-gain-error", type=float, default=BoardConfig.dac_gain_error,
                    metavar="G", help="the converter's relative gain error (0.01: 1 %% high; "
                                      "default 0)")
-    b.add_argument("--wait-states", type=int, default=0, metavar="N",
-                   help="bus wait states, 0-15 (default 0; emulator.overheads)")
+    b.add_argument("--wait-states", type=integer_range(0, MAX_WAIT_STATES), default=0,
+                   metavar="N",
+                   help=f"bus wait states, 0-{MAX_WAIT_STATES} (default 0; emulator.overheads)")
     b.add_argument("--interrupt", choices=("on", "off"), default="off",
                    help="the step runs in the timer interrupt handler (default off)")
-    b.add_argument("--logging", type=int, default=0, metavar="N",
-                   help="values logged to RAM per sample, 0-64 (default 0: off)")
+    b.add_argument("--logging", type=integer_range(0, MAX_LOGGED), default=0, metavar="N",
+                   help=f"values logged to RAM per sample, 0-{MAX_LOGGED} (default 0: off)")
 
 
 def add_firmware_args(p):

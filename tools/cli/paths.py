@@ -18,9 +18,15 @@ def writable_dir(path, option: str) -> str:
 
     Returns the path as a string; raises :class:`ConfigError` naming ``option`` otherwise.
     The folder is created now because the command would create it anyway; the probe
-    file is removed at once.
+    file is removed at once.  A file where the folder (or one of its parents) should be
+    is named as such: the errno text ("File exists", "Not a directory") says neither.
     """
     path = os.fspath(path)
+    blocker = _existing_file_on(path)
+    if blocker is not None:
+        where = "" if blocker == path else f" (in the way of {path!r})"
+        raise ConfigError(option, f"a folder to write into, not the existing file "
+                                  f"{blocker!r}{where}")
     try:
         os.makedirs(path, exist_ok=True)
         with tempfile.TemporaryFile(dir=path):
@@ -29,6 +35,17 @@ def writable_dir(path, option: str) -> str:
         raise ConfigError(option, "a folder that can be created and written",
                           f"{path}: {exc.strerror or exc}") from None
     return path
+
+
+def _existing_file_on(path: str):
+    """``path`` or its nearest existing parent when that is not a folder, else None."""
+    probe = path
+    while probe and not os.path.exists(probe):
+        parent = os.path.dirname(probe)
+        if parent == probe:
+            return None
+        probe = parent
+    return probe if probe and not os.path.isdir(probe) else None
 
 
 def writable_file(path, option: str) -> str:

@@ -18,6 +18,7 @@ import time
 
 from smc68k.emulator.errors import ConfigError, integer_within, require
 from smc68k.hostsim.config import Config
+from smc68k.tools.cli.options import integer_range
 from smc68k.tools.studies import sweep_table as tables
 from smc68k.tools.studies.sweep_run import failed, run_batch
 from smc68k.tools.studies.sweep_spec import Study, field_default, load_spec
@@ -164,12 +165,14 @@ def add_args(p) -> None:
     p.add_argument("--scheduler", metavar="ADDRESS",
                    help="a running Dask scheduler (e.g. tcp://HOST:8786) instead of a local "
                         "cluster")
-    p.add_argument("--workers", type=int, default=2,
-                   help="worker processes of the local cluster (default %(default)s)")
+    p.add_argument("--workers", type=integer_range(1, MAX_WORKERS), default=2,
+                   help=f"worker processes of the local cluster, 1 to {MAX_WORKERS} "
+                        f"(default %(default)s)")
     p.add_argument("--resume", action="store_true",
                    help="run only what DIR does not hold yet (the same SPEC)")
-    p.add_argument("--batch", type=int, metavar="N",
-                   help="runs per task (default: 8 tasks per worker, at most 64 runs each)")
+    p.add_argument("--batch", type=integer_range(1, MAX_BATCH), metavar="N",
+                   help=f"runs per task, 1 to {MAX_BATCH:,} (default: {BATCHES_PER_WORKER} tasks "
+                        f"per worker, at most {MAX_AUTO_BATCH} runs each)")
     p.add_argument("--keep-going", action="store_true",
                    help="exit 0 even when settings of the SPEC were refused (config-error "
                         "rows); without it such a sweep exits 2 after writing its table")

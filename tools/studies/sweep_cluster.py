@@ -1,12 +1,14 @@
 """Dask for the sweep: a client on a local cluster (or the user's), and a warm-up per worker.
 
 The local cluster's scheduler, workers and nannies listen on 127.0.0.1 only, with no
-dashboard: the default sweep opens nothing beyond this machine.
+dashboard: the default sweep opens nothing beyond this machine; their scratch space is a
+folder of the sweep's own, removed when it ends.
 """
 from __future__ import annotations
 
 import logging
 import re
+import tempfile
 from contextlib import contextmanager
 
 import dask
@@ -64,14 +66,18 @@ def client_for(scheduler=None, workers: int = 2):
             yield client
         return
     # the workers' statistical profiler samples the task thread every 10 ms and takes the
-    # GIL to do it: off, it costs the loop nothing
-    with dask.config.set({"distributed.worker.profile.enabled": False}):
-        cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
-                               host=LOCALHOST, dashboard_address=None,
-                               silence_logs=logging.ERROR)
-    try:
-        with Client(cluster) as client:
-            client.wait_for_workers(workers)   # so that every one is warmed before tasks
-            yield client
-    finally:
-        cluster.close()
+    # GIL to do it: off, it costs the loop nothing.  The scheduler's, nannies' and workers'
+    # scratch folders (and their lock files) go to a folder of this sweep, removed at the
+    # end, not to the temporary directory's shared dask-scratch-space.
+    with tempfile.TemporaryDirectory(prefix="smc68k-dask-", ignore_cleanup_errors=True) as scratch:
+        with dask.config.set({"distributed.worker.profile.enabled": False,
+                              "temporary-directory": scratch}):
+            cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
+                                   host=LOCALHOST, dashboard_address=None,
+                                   silence_logs=logging.ERROR, local_directory=scratch)
+        try:
+            with Client(cluster) as client:
+                client.wait_for_workers(workers)   # so that every one is warmed before tasks
+                yield client
+        finally:
+            cluster.close()
