@@ -24,7 +24,8 @@ from smc68k.hostsim.simulate import range_logs, simulate
 from smc68k.emulator.program import C_DST
 
 __all__ = ["DEFAULT_PAYLOADS", "scenario_configs", "range_logs", "propose_scaling",
-           "open_loop_errors", "report", "overflows_by_value"]
+           "open_loop_errors", "open_loop_inputs", "logged_ranges", "report",
+           "overflows_by_value"]
 
 def propose_scaling(cfg, unit, extra=()):
     """``(scaling, program, max_abs, traces)``: ``unit``'s proposal (``unit.propose``) from
@@ -58,14 +59,29 @@ def open_loop_errors(program, unit, inputs: dict):
     return err, codes[0], codes[1], ms[1]
 
 
-def _inputs(trace, program):
+def open_loop_inputs(trace, program):
+    """``{input name: one reading per step}`` of a float64 ``trace``, for
+    :func:`open_loop_errors`."""
     names = {"encoder1": trace.counts[:, 0], "encoder2": trace.counts[:, 1], "tick": trace.ticks}
     return {name: names[name] for name in program.inputs}
 
 
-def report(cfg, unit, scaling, program, max_abs, traces) -> dict:
-    """The proposal as JSON: per value its name, range, format; after fixed runs its overflows
-    (closed loop, per scenario, summed) and its error against float64 on the same readings."""
+def logged_ranges(traces):
+    """Each real slot's ``(lo, hi)`` over the range-logged runs ``traces``."""
+    lo = np.min([t.program.real_range[:, 0] for t in traces], axis=0)
+    hi = np.max([t.program.real_range[:, 1] for t in traces], axis=0)
+    return lo, hi
+
+
+def report(cfg, unit, scaling, program, max_abs, traces, analysis=None, bound=None) -> dict:
+    """The proposal as JSON: per value its name, ranges, format; after fixed runs its overflows
+    (closed loop, per scenario, summed) and its error against float64 on the same readings.
+
+    ``analysis`` (hostsim.proved_scaling.StaticAnalysis) adds each value's proved range
+    (or the reason it has none) and the bits between logged and proved magnitude;
+    ``bound`` (emulator.analysis.roundoff.RoundoffBound) each value's round-off bound and,
+    at the top, the D/A codes' (``dac_error_bound_codes``).
+    """
     overflows = np.zeros(len(program.real_init), np.int64)
     runs = []
     for c, ref in zip(scenario_configs(cfg), traces):
@@ -73,25 +89,54 @@ def report(cfg, unit, scaling, program, max_abs, traces) -> dict:
         per_op = tr.op_flags[:, 0]
         for k in np.nonzero(per_op)[0]:
             overflows[int(program.code[k, C_DST])] += int(per_op[k])
-        err, c64, cfx, _ = open_loop_errors(program, unit, _inputs(ref, program))
+        err, c64, cfx, _ = open_loop_errors(program, unit, open_loop_inputs(ref, program))
         dac = max(int(np.abs(cfx[n] - c64[n]).max()) for n in program.outputs)
         runs.append({"payload_kg": c.scenario.payload_kg, "status": tr.status,
                      "overflows": int(tr.op_flags[:, 0].sum()),
                      "max_abs_dac_delta": dac,
                      "tracking_rms_rad": _rms(tr), "float64_tracking_rms_rad": _rms(ref),
+                     "max_abs_error_rad": float(np.abs(tr.error).max()),
                      "_err": err})
     err = np.max([r.pop("_err") for r in runs], axis=0)
+    lo, hi = logged_ranges(traces)
+    rnd, ovf, sat = unit.value_modes(scaling)
     values = []
     for s in range(len(program.real_init)):
-        values.append({"slot": s, "name": program.slot_name("real", s),
-                       "kind": program.real_kind[s],
-                       "line": program.where(program.real_line[s]),
-                       "max_abs": float(max_abs[s]), "word_bits": int(scaling.words[s]),
-                       "frac_bits": int(scaling.frac[s]), "lsb": 2.0 ** -int(scaling.frac[s]),
-                       "why": scaling.why[s] if scaling.why else "",
-                       "overflows": int(overflows[s]), "max_error": float(err[s])})
-    return {"format": unit.description, "scaling": scaling.to_json(), "runs": runs,
-            "overflows": int(overflows.sum()), "values": values}
+        v = {"slot": s, "name": program.slot_name("real", s), "kind": program.real_kind[s],
+             "line": program.where(program.real_line[s]),
+             "max_abs": float(max_abs[s]), "logged_range": [float(lo[s]), float(hi[s])],
+             "word_bits": int(scaling.words[s]), "frac_bits": int(scaling.frac[s]),
+             "lsb": 2.0 ** -int(scaling.frac[s]), "rounding": rnd[s], "overflow": ovf[s],
+             "saturates": bool(sat[s]), "why": scaling.why[s] if scaling.why else "",
+             "overflows": int(overflows[s]), "max_error": float(err[s]),
+             "contribution": None}
+        if analysis is not None:
+            r = analysis.ranges
+            if r.proved()[s]:
+                v["proved_range"] = [float(r.real_lo[s]), float(r.real_hi[s])]
+                v["unproved_reason"] = None
+                m = float(max(abs(lo[s]), abs(hi[s])))
+                v["margin_bits"] = (float(np.log2(r.max_abs()[s] / m)) if m > 0
+                                    and r.max_abs()[s] > 0 else 0.0)
+            else:
+                v["proved_range"], v["unproved_reason"] = None, r.reason[s]
+                v["margin_bits"] = None
+        if bound is not None:
+            b = float(bound.real[s])
+            v["error_bound"] = b if np.isfinite(b) else None
+        values.append(v)
+    doc = {"format": unit.description, "scaling": scaling.to_json(), "runs": runs,
+           "overflows": int(overflows.sum()), "values": values}
+    if analysis is not None:
+        doc["input_bounds"] = list(analysis.bounds.notes)
+        doc["proved_share"] = analysis.proved_share
+        doc["logged_inside_proved"] = bool(analysis.ranges.holds(lo, hi).all())
+    if bound is not None:
+        d = bound.dac_codes
+        doc["dac_error_bound_codes"] = int(d) if np.isfinite(d) else None
+        doc["dac_error_bound_reason"] = (None if np.isfinite(d) else
+                                         next((r for r in bound.reason if r), "unbounded"))
+    return doc
 
 
 def _rms(trace):

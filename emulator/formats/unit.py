@@ -292,7 +292,7 @@ class NumberFormat:
         return {}
 
     # -- a scaling per value ----------------------------------------------------
-    def propose(self, program, max_abs):
+    def propose(self, program, max_abs, proved=False, words=None):
         """A scaling of ``program`` from its real slots' largest magnitudes.
 
         Parameters
@@ -301,6 +301,12 @@ class NumberFormat:
             The traced program (its real slots).
         max_abs : ndarray
             Each real slot's largest magnitude (a range-logged float64 run).
+        proved : bool or array of bool
+            The magnitudes are proved bounds (emulator.analysis.static_ranges, with the
+            round-off added), for every slot or per slot: no margin, and those values'
+            code need not check for overflow.
+        words : sequence of int, optional
+            Each slot's word length, where the format has a choice (a search's).
 
         Returns
         -------
@@ -323,6 +329,12 @@ class NumberFormat:
         """True when the unit has a scaling per value to propose (overrides :meth:`propose`):
         the formats ``smc68k scale`` works for."""
         return type(self).propose is not NumberFormat.propose
+
+    def local_errors(self, program):
+        """This format's own error per operation of ``program``, for the round-off bound
+        against float64 (:class:`emulator.analysis.roundoff.LocalErrors`); None, the
+        default, where the format has no such model."""
+        return None
 
     # -- its own command-line options ---------------------------------------------
     def add_options(self, parser) -> None:

@@ -71,7 +71,7 @@ from .m68k import shift_long
 from .specialize import EVEN, FLOOR, NEAREST, ZERO
 
 __all__ = ["path_clocks", "worst_clocks", "shifted_word", "KINDS", "PARAMS", "N_PARAMS", "N_COND", "N_PATHS", "CONDITIONS", "SIN_K",
-           "ALWAYS", "shape", "text", "interval_of"]
+           "ALWAYS", "shape", "text", "interval_of", "common_fraction"]
 
 #: Condition bits a statement may branch on; its clocks are tabulated per combination.
 N_COND = 6
@@ -349,9 +349,9 @@ def _high_word(s, needs):
 
 
 # -- operations ----------------------------------------------------------------------------------
-def _align(fa, wa, fb, wb):
+def common_fraction(fa, wa, fb, wb):
     """The common fraction of two operands: the finer one's unless an operand would leave its
-    long, and each operand's shift to it."""
+    long, and each operand's shift to it (a sum is computed there, in 32 bits)."""
     g = min(max(fa, fb), fa + 32 - wa, fb + 32 - wb)
     return g, g - fa, g - fb
 
@@ -409,7 +409,7 @@ def _sum(op, wa, fa, wb, fb, wo, fo, rnd, sat, ca, cb):
             out += (_branch("bvc.s 9f", C_V, False)
                     + _on(C_V, _saturate(wo, C_HI, true_when_pos=False)) + [_i("9:", None)])
         return out + _store("d0", "in_r", wo), p
-    g, ka, kb = _align(fa, wa, fb, wb)
+    g, ka, kb = common_fraction(fa, wa, fb, wb)
     p[P_KA], p[P_KB] = ka, kb
     out, ra = _operand(x, wa, fa, g, ca, "d0")
     if cb is not None:
@@ -439,7 +439,7 @@ def _sum_range(op, ra, rb):
 
 def _cmp(wa, fa, wb, fb, ca, cb):
     p = _params(K_CMP, O.CMP, wa, wb, 32, FLOOR, False)
-    g, p[P_KA], p[P_KB] = _align(fa, wa, fb, wb)
+    g, p[P_KA], p[P_KB] = common_fraction(fa, wa, fb, wb)
     out, _ = _operand("in_a", wa, fa, g, ca, "d0")
     if cb is not None:
         out += [_i(f"cmpi.l #{shifted_word(cb, p[P_KB]) & 0xFFFFFFFF:#x},d0", "cmp.l #,dn")]

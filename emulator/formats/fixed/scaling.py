@@ -23,6 +23,7 @@ import numpy as np
 from smc68k.emulator import ops as O
 from smc68k.emulator.errors import ConfigError, require
 
+from .native import common_fraction
 from .specialize import FRAC_MAX_WORDS, FRAC_MIN_WORDS, OVERFLOW, ROUNDING
 
 __all__ = ["Scaling", "fingerprint", "copy_groups", "propose", "integer_bits", "CONST_REL_16",
@@ -172,7 +173,7 @@ def _word_frac(m, w, margin):
     return min(max(_frac(m, w, margin), FRAC_MIN_WORDS * w), FRAC_MAX_WORDS * w)
 
 
-def _counts(program, max_abs, margin_bits) -> dict:
+def _counts(program, max_abs, margins) -> dict:
     """Real slots that carry an integer exactly: an I2F result whose integer a 16-bit word
     cannot hold to one unit, and what a chain of constant gains and offsets makes of it
     (a sensor reading in radians, a speed).  ``{slot: why}``."""
@@ -180,7 +181,7 @@ def _counts(program, max_abs, margin_bits) -> dict:
     out = {}
     for k, (op, d, a, b, c) in enumerate(program.code[:, :5]):
         d, a, b = int(d), int(a), int(b)
-        if op == O.I2F and _frac(max_abs[d], 16, margin_bits) < 0:
+        if op == O.I2F and _frac(max_abs[d], 16, int(margins[d])) < 0:
             out[d] = f"the integer of op {k} (i2f) to one unit: 32 bits"
         elif op in (O.MUL, O.ADD, O.SUB):
             for x, y in ((a, b), (b, a)):
@@ -190,9 +191,10 @@ def _counts(program, max_abs, margin_bits) -> dict:
     return out
 
 
-def _word_lengths(program, max_abs, margin_bits) -> tuple:
-    """The proposal's word length of each slot and why (see :func:`propose`)."""
-    counts = _counts(program, max_abs, margin_bits)
+def _word_lengths(program, max_abs, margins) -> tuple:
+    """The proposal's word length of each slot and why (see :func:`propose`), with
+    ``margins[s]`` margin bits for slot ``s``."""
+    counts = _counts(program, max_abs, margins)
     words, why = [], []
     for s in range(len(program.real_init)):
         m = float(max_abs[s])
@@ -205,15 +207,51 @@ def _word_lengths(program, max_abs, margin_bits) -> tuple:
                 words.append(32), why.append(f"a constant 16 bits hold to {err:.1e} of its value")
             else:
                 words.append(16), why.append("a constant 16 bits hold")
-        elif _frac(m, 16, margin_bits) < 16 * FRAC_MIN_WORDS:
+        elif _frac(m, 16, int(margins[s])) < 16 * FRAC_MIN_WORDS:
             words.append(32), why.append("a range beyond a 16-bit word's fraction lengths")
         else:
-            words.append(16), why.append(f"the range and {margin_bits} margin bits fit 16 bits")
+            words.append(16), why.append(f"the range and {int(margins[s])} margin bits fit "
+                                         f"16 bits")
     return words, why
 
 
+def _shared(frac, groups) -> list:
+    """Each copy group's smallest fraction length, for every member."""
+    best = {}
+    for s, g in enumerate(groups):
+        best[g] = min(best.get(g, frac[s]), frac[s])
+    return [best[g] for g in groups]
+
+
+def _sums_in_a_long(program, max_abs, words, frac, groups, proved) -> list:
+    """Fraction lengths with which every sum into a proved value fits its 32-bit register.
+
+    The code adds at the operands' common fraction ``g`` (:func:`.native.common_fraction`)
+    before it rescales to the result's: a result that fits its word can still have
+    overflowed the long there, and a proved value's code checks nothing.  So where
+    ``2^(31 - g)`` does not exceed the result's magnitude, the finer operands give up
+    fraction bits (a guard bit, as a programmer keeps one) until it does.
+    """
+    frac = list(frac)
+    rows = [(int(d), int(a), int(b)) for op, d, a, b in program.code[:, :4].tolist()
+            if op in (O.ADD, O.SUB) and proved[int(d)]]
+    changed = True
+    while changed:
+        changed = False
+        for d, a, b in rows:
+            g, _, _ = common_fraction(frac[a], words[a], frac[b], words[b])
+            room = 31 - integer_bits(float(max_abs[d]))
+            if g > room:
+                for x in (a, b):
+                    if frac[x] > room:
+                        frac[x] = room
+                frac = _shared(frac, groups)
+                changed = True
+    return frac
+
+
 def propose(program, max_abs, word_bits=None, margin_bits: int = 2, rounding=None,
-            overflow=None) -> Scaling:
+            overflow=None, proved=False, words=None) -> Scaling:
     """The word and fraction length of each real slot from its largest magnitude ``max_abs``.
 
     ``word_bits`` 16 or 32 gives every slot that word; None (mixed) gives 16 bits where
@@ -225,7 +263,10 @@ def propose(program, max_abs, word_bits=None, margin_bits: int = 2, rounding=Non
     word, the smaller fraction length).  ``rounding``/``overflow``: one mode for every
     slot, recorded in the scaling (None: left to the unit).  With at least
     :data:`SAFE_MARGIN_BITS` margin bits the logged ranges rule overflow out, so the
-    values' code needs no saturation check (``saturates`` False).
+    values' code needs no saturation check (``saturates`` False); so do ``proved``
+    magnitudes (bounds of every value the format can compute: static ranges plus the
+    round-off), with no margin: ``proved`` is one flag, or one per real slot.  ``words``
+    sets each slot's word length instead (a word-length search's choice).
     """
     require(word_bits in (None, 16, 32), "word_bits", "16, 32 or None (per value)", word_bits)
     top = 30 if word_bits is None else word_bits - 2
@@ -234,8 +275,14 @@ def propose(program, max_abs, word_bits=None, margin_bits: int = 2, rounding=Non
     max_abs = np.asarray(max_abs, float)
     n = len(program.real_init)
     require(max_abs.shape == (n,), "ranges", f"one magnitude per real slot ({n})", max_abs.shape)
-    if word_bits is None:
-        words, why = _word_lengths(program, max_abs, margin_bits)
+    proved = np.broadcast_to(np.asarray(proved, bool), (n,))
+    margins = np.where(proved | np.asarray(program.real_is_const, bool), 0, margin_bits)
+    if words is not None:
+        require(word_bits is None and len(words) == n and set(words) <= {16, 32}, "words",
+                f"16 or 32 for each of the {n} real slots, with no one word length", words)
+        words, why = [int(w) for w in words], [f"chosen: {w} bits" for w in words]
+    elif word_bits is None:
+        words, why = _word_lengths(program, max_abs, margins)
     else:
         words, why = [word_bits] * n, [f"--word-bits {word_bits}"] * n
     groups = copy_groups(program)
@@ -252,15 +299,16 @@ def propose(program, max_abs, word_bits=None, margin_bits: int = 2, rounding=Non
     frac = []
     for s in range(n):
         w = words[s]
-        f = _word_frac(max_abs[s], w, 0 if program.real_is_const[s] else margin_bits)
+        f = _word_frac(max_abs[s], w, int(margins[s]))
         frac.append(min(f, w - 2) if s in trig else f)
-    best = {}
-    for s, g in enumerate(groups):
-        best[g] = min(best.get(g, frac[s]), frac[s])
-    frac = [best[g] for g in groups]
+    frac = _shared(frac, groups)
+    if proved.any():
+        frac = _sums_in_a_long(program, max_abs, words, frac, groups, proved)
     # a value with margin bits is at most half its word's range in the logged runs: its code
     # need not check for overflow (an overflow there wraps, and is counted)
-    saturates = tuple(margin_bits < SAFE_MARGIN_BITS for _ in range(n))
+    saturates = tuple(bool(margin_bits < SAFE_MARGIN_BITS and not proved[s]) for s in range(n))
+    why = [w.replace("and 0 margin bits", "(proved)") if proved[s] else w
+           for s, w in enumerate(why)]
     return Scaling(tuple(words), tuple(frac), fingerprint(program), margin_bits,
                    (rounding,) * n if rounding else (), (overflow,) * n if overflow else (),
                    saturates, tuple(why))

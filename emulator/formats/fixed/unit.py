@@ -40,7 +40,7 @@ from smc68k.emulator.costs import profiles
 from smc68k.emulator.errors import ConfigError, require
 from smc68k.emulator.formats.unit import DIVZERO, OVERFLOW, Calibration, NumberFormat
 
-from . import code, costs, forms, kernels, native, native_costs
+from . import code, costs, forms, kernels, native, native_costs, roundoff
 from .addsub import cmp as cmp_k, sum_terms
 from .code import DIV_SHIFT_MAX
 from .divide import div as div_k, quotient_terms
@@ -53,22 +53,10 @@ from .trig import SineTable, interpolate, phase_of, QUARTER, M32
 
 __all__ = ["FixedFormat", "UNIT", "real_op", "value", "COLUMNS", "CODES", "OPTIONS"]
 
-#: The two codes a fixed-point statement can be (the unit's ``code``).
-CODES = ("native", "exact")
-EXACT, NATIVE = 0, 1
+from .layout import (CA, CB, CODES, COLUMNS, COST, EXACT, FA, FB, FC, FO, MODE, NATIVE,  # noqa: F401
+                     NOT_CONST, N_COLS, NP, OPC, OVF, P_INDEX, P_QUARTER, P_TF, RND, SAT,
+                     SINE, SLOT_F, SLOT_OVF, SLOT_RND, SLOT_W, WA, WB, WC, WO)
 
-# columns of the prepared table: per operation k (row k), per real slot s (row s),
-# the ROM sine table (row i), the table's parameters (row 0); then the native statement's
-# parameters (native.PARAMS) and the cost row (exact: costs.WHEN; native: native_costs)
-COLUMNS = ("op", "fa", "fb", "fo", "fc", "wo", "rnd", "ovf", "slot_frac", "sine", "index_bits",
-           "quarter", "table_frac", "mode", "slot_words", "slot_rnd", "slot_ovf", "wa", "wb",
-           "wc", "sat", "ca", "cb")
-(OPC, FA, FB, FO, FC, WO, RND, OVF, SLOT_F, SINE, P_INDEX, P_QUARTER, P_TF, MODE, SLOT_W,
- SLOT_RND, SLOT_OVF, WA, WB, WC, SAT, CA, CB) = range(len(COLUMNS))
-NOT_CONST = -(1 << 62)       # CA/CB of an operand that is not a constant
-NP = len(COLUMNS)
-COST = NP + native.N_PARAMS
-N_COLS = COST + max(costs.N_WHEN, native_costs.ROW)
 PREPARED_KEPT = 8        # programs whose prepared tables a unit keeps
 _MEASURED = "smc68k.emulator.calibration.fixed"     # above the formats: named, not imported
 # the unit's setting -> the command-line option that sets it (FixedFormat.add_options)
@@ -315,11 +303,18 @@ class FixedFormat(NumberFormat):
         """True when :meth:`prepare` needs ``program`` to carry ranges (no scaling given)."""
         return self.scaling is None and getattr(program, "real_range", None) is None
 
-    def propose(self, program, max_abs) -> Scaling:
+    def propose(self, program, max_abs, proved=False, words=None) -> Scaling:
         """A scaling of ``program`` from each real slot's largest magnitude, with this unit's
-        word length and margin (:func:`.scaling.propose`)."""
-        return propose(program, max_abs, self.word_bits, self.margin_bits, self.rounding,
-                       self.overflow)
+        word length and margin (:func:`.scaling.propose`; ``proved``, for every slot or
+        per slot: a bound, no margin and no saturation check; ``words``: each slot's word
+        length, for a unit of mixed words)."""
+        return propose(program, max_abs, self.word_bits, self.margin_bits,
+                       self.rounding, self.overflow, proved=proved, words=words)
+
+    def local_errors(self, program):
+        """Each operation's own error and each constant's quantization error
+        (:func:`.roundoff.local_errors`)."""
+        return roundoff.local_errors(self, program, self.prepare(program))
 
     def with_scaling(self, scaling) -> "FixedFormat":
         """This unit with ``scaling`` (a Scaling or a file) instead of its own."""
@@ -338,8 +333,8 @@ class FixedFormat(NumberFormat):
                                          "from a float64 run with log_ranges)", None)
         return self.propose(program, np.abs(rr).max(axis=1))
 
-    def slot_modes(self, sc: Scaling) -> tuple:
-        """``(rounding codes, overflow codes, saturates)`` per real slot: the unit's modes
+    def value_modes(self, sc: Scaling) -> tuple:
+        """``(rounding, overflow, saturates)`` per real slot, by name: the unit's modes
         where given, else the scaling's, else nearest and saturate.  A value saturates under
         ``saturate`` where its scaling does not rule overflow out (``Scaling.saturates``);
         the unit's own ``overflow="saturate"`` checks every value."""
@@ -348,6 +343,11 @@ class FixedFormat(NumberFormat):
         ovf = [self.overflow or (sc.overflow[s] if sc.overflow else "saturate") for s in range(n)]
         every = self.overflow is not None or not sc.saturates
         sat = [o == "saturate" and (every or bool(sc.saturates[s])) for s, o in enumerate(ovf)]
+        return rnd, ovf, sat
+
+    def slot_modes(self, sc: Scaling) -> tuple:
+        """:meth:`value_modes` as the codes the kernels take."""
+        rnd, ovf, sat = self.value_modes(sc)
         return ([ROUNDING[r] for r in rnd], [OVERFLOW_CODES[o] for o in ovf], sat)
 
     # -- words --------------------------------------------------------------------
