@@ -68,12 +68,16 @@ def test_trace_round_trips_without_pickle(tmp_path):
     (["run", "--period", "-0.01"], "period_s"),
     (["run", "--payload", "-1"], "payload_kg"),
     (["run", "--delta", "0"], "delta[0]"),
-    (["run", "--counts-per-turn", "0"], "counts_per_turn"),
+    (["run", "--counts-per-turn", "0"], "--counts-per-turn"),
     (["run", "--segment-times", "1,0.5,-2"], "trajectory.times[2]"),
     (["run", "--duration", "0"], "duration_s"),
 ])
 def test_bad_input_is_one_line_exit_2(argv, name, capsys):
-    assert main(argv) == 2
+    try:
+        rc = main(argv)
+    except SystemExit as exc:          # refused by the parser itself (an option's range)
+        rc = exc.code
+    assert rc == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and name in err[0] and "must be" in err[0]
 
@@ -93,7 +97,7 @@ def test_unwritable_trace_folder_is_refused_before_the_run(tmp_path, capsys):
     assert main(["run", "--duration", "0.5", "--out", str(blocker / "sub")]) == 2
     cap = capsys.readouterr()
     err = cap.err.strip().splitlines()
-    assert len(err) == 1 and "--out" in err[0] and "Not a directory" in err[0]
+    assert len(err) == 1 and "--out" in err[0] and "not the existing file" in err[0]
     assert cap.out == ""               # refused before the simulation, nothing to print
 
 
