@@ -145,7 +145,14 @@ def disturbance_k(dist, t, out):
 @njit(cache=True)
 def _link_accelerations(p, dist, t, x, tau1, tau2, dx):
     """Write [q', q''] into dx[:4] for the drive torques tau at zero drive acceleration."""
-    q1, q2, qd1, qd2 = x[0], x[1], x[2], x[3]
+    dx[0] = x[2]
+    dx[1] = x[3]
+    dx[2], dx[3] = _accelerations(p, dist, t, x[0], x[1], x[2], x[3], tau1, tau2)
+
+
+@njit(cache=True)
+def _accelerations(p, dist, t, q1, q2, qd1, qd2, tau1, tau2):
+    """q'' of the links for the drive torques tau (Eq. 21 with the drives' inertia)."""
     d11, d12, d22 = _mass_entries(p, q2)
     b11, b12, b21, b22 = _coriolis_entries(p, q2, qd1, qd2)
     g1, g2 = _gravity_entries(p, q1, q2)
@@ -158,10 +165,14 @@ def _link_accelerations(p, dist, t, x, tau1, tau2, dx):
     m11 = d11 + p[P_H1] / p[P_H3]
     m22 = d22 + p[P_H1 + 1] / p[P_H3 + 1]
     det = m11 * m22 - d12 * d12
-    dx[0] = qd1
-    dx[1] = qd2
-    dx[2] = (m22 * r1 - d12 * r2) / det
-    dx[3] = (m11 * r2 - d12 * r1) / det
+    return (m22 * r1 - d12 * r2) / det, (m11 * r2 - d12 * r1) / det
+
+
+@njit(cache=True)
+def _voltage_accelerations(p, dist, t, q1, q2, qd1, qd2, v):
+    """q'' for the volts v held (the drive torque of Eqs. 43-44)."""
+    return _accelerations(p, dist, t, q1, q2, qd1, qd2, (v[0] - p[P_H2] * qd1) / p[P_H3],
+                          (v[1] - p[P_H2 + 1] * qd2) / p[P_H3 + 1])
 
 
 @njit(cache=True)
@@ -237,26 +248,27 @@ def rk4_advance(p, dist, x, v, t0, t1, n):
     if x.shape[0] == N_STATE_ELECTRIC:
         _rk4_electric(p, dist, x, v, t0, t1, n)
         return
+    # scalar state: no work arrays per call (the loop calls this once or twice a sample);
+    # each stage's q' is the previous stage's speeds, as derivatives() writes it
     h = (t1 - t0) / n
-    k1 = np.empty(4)
-    k2 = np.empty(4)
-    k3 = np.empty(4)
-    k4 = np.empty(4)
-    xs = np.empty(4)
+    x0, x1, x2, x3 = x[0], x[1], x[2], x[3]
     for k in range(n):
         t = t0 + k * h
-        derivatives(p, dist, t, x, v, k1)
-        for j in range(4):
-            xs[j] = x[j] + 0.5 * h * k1[j]
-        derivatives(p, dist, t + 0.5 * h, xs, v, k2)
-        for j in range(4):
-            xs[j] = x[j] + 0.5 * h * k2[j]
-        derivatives(p, dist, t + 0.5 * h, xs, v, k3)
-        for j in range(4):
-            xs[j] = x[j] + h * k3[j]
-        derivatives(p, dist, t + h, xs, v, k4)
-        for j in range(4):
-            x[j] += (h / 6.0) * (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j])
+        a1, a2 = _voltage_accelerations(p, dist, t, x0, x1, x2, x3, v)
+        s0, s1 = x0 + 0.5 * h * x2, x1 + 0.5 * h * x3
+        s2, s3 = x2 + 0.5 * h * a1, x3 + 0.5 * h * a2
+        b1, b2 = _voltage_accelerations(p, dist, t + 0.5 * h, s0, s1, s2, s3, v)
+        u0, u1 = x0 + 0.5 * h * s2, x1 + 0.5 * h * s3
+        u2, u3 = x2 + 0.5 * h * b1, x3 + 0.5 * h * b2
+        c1, c2 = _voltage_accelerations(p, dist, t + 0.5 * h, u0, u1, u2, u3, v)
+        w0, w1 = x0 + h * u2, x1 + h * u3
+        w2, w3 = x2 + h * c1, x3 + h * c2
+        d1, d2 = _voltage_accelerations(p, dist, t + h, w0, w1, w2, w3, v)
+        x0 += (h / 6.0) * (x2 + 2.0 * s2 + 2.0 * u2 + w2)
+        x1 += (h / 6.0) * (x3 + 2.0 * s3 + 2.0 * u3 + w3)
+        x2 += (h / 6.0) * (a1 + 2.0 * b1 + 2.0 * c1 + d1)
+        x3 += (h / 6.0) * (a2 + 2.0 * b2 + 2.0 * c2 + d2)
+    x[0], x[1], x[2], x[3] = x0, x1, x2, x3
 
 
 # --- public API ---------------------------------------------------------------------------
