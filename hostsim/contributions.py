@@ -116,7 +116,8 @@ def closed_loop_effect(cfgs, formats: dict, delay_s: float, refs, program):
             _worst(got, "chattering_codes") - _worst(ref, "chattering_codes"), codes)
 
 
-def contributions(cfg, unit, scaling, program, delay_s: float, extra=(), mapper=map) -> list:
+def contributions(cfg, unit, scaling, program, delay_s: float, extra=(), mapper=map,
+                  progress=None) -> list:
     """Every value's :class:`Contribution`, largest growth of max |e| first.
 
     Parameters
@@ -134,6 +135,8 @@ def contributions(cfg, unit, scaling, program, delay_s: float, extra=(), mapper=
     mapper : callable
         ``map`` (default) or a parallel one (a Dask client's, gathered), applied to
         :func:`closed_loop_effect` over the values.
+    progress : callable, optional
+        Called with (values done, values) as each value's effect arrives.
     """
     cfgs = scenario_configs(cfg, extra)
     rounding, _, _ = unit.value_modes(scaling)
@@ -141,8 +144,12 @@ def contributions(cfg, unit, scaling, program, delay_s: float, extra=(), mapper=
                      delay_s=delay_s) for c in cfgs]
     values = values_of(program, scaling, rounding)
     n = len(values)
-    effects = list(mapper(closed_loop_effect, [cfgs] * n, [f for _, f in values],
-                          [delay_s] * n, [refs] * n, [program] * n))
+    effects = []
+    for effect in mapper(closed_loop_effect, [cfgs] * n, [f for _, f in values],
+                         [delay_s] * n, [refs] * n, [program] * n):
+        effects.append(effect)
+        if progress is not None:
+            progress(len(effects), n)
     out = []
     for (slots, fmts), (err, rms, chat, codes) in zip(values, effects):
         s = slots[0]

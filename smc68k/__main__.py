@@ -1,4 +1,5 @@
 """``python3 -m smc68k``: the ``smc68k`` command line."""
 from smc68k.tools.cli.entry import main
 
-raise SystemExit(main())
+if __name__ == "__main__":          # not when a documentation tool imports the package's modules
+    raise SystemExit(main())

@@ -33,7 +33,7 @@ from smc68k.emulator.iss.toolchain import ToolchainMissing
 ON_CI = os.environ.get("CI", "").strip().lower() in ("1", "true", "yes", "on")
 # words every skip reason for a missing tool carries (toolchain.missing()'s messages name
 # the tool and how to install it; the tests' own reasons name what they need)
-_TOOL_WORDS = ("m68k", "machine68k", "libgcc", "lb1sf68", "toolchain")
+_TOOL_WORDS = ("m68k", "machine68k", "libgcc", "lb1sf68", "toolchain", "chromium", "mkdocs")
 
 
 def _for_a_tool(reason: str) -> bool:
@@ -50,7 +50,8 @@ def _skip_reason(report) -> str:
 
 
 def _fail_on_ci(report) -> None:
-    """On CI, a report skipped for a missing tool becomes a failure that says why."""
+    """On CI, a report skipped for a missing tool (the cross toolchain, Chromium) becomes a
+    failure that says why."""
     if not ON_CI or not report.skipped or hasattr(report, "wasxfail"):
         return
     reason = _skip_reason(report)

@@ -1,8 +1,8 @@
-"""The README's fixed-point design table, re-measured by the commands it names.
+"""The fixed-point design table (docs/explanation/fixed-point-design.md), re-measured by the commands it names.
 
 Runs are deterministic, so a figure that differs from its command's output is stale
 text: each row's value is rebuilt from the JSON its command writes and compared with the
-row in README.md.  When one fails, rerun the command and copy its figure in.
+row on the page.  When one fails, rerun the command and copy its figure in.
 """
 import json
 import re
@@ -11,15 +11,16 @@ from pathlib import Path
 
 import pytest
 
+import pages
+
 from smc68k.tools.cli.entry import main
 
-README = Path(__file__).resolve().parents[1] / "README.md"
 SECTION = "## Fixed-point design: proved ranges, a round-off bound, each value's share, word lengths"
 
 
 def rows() -> dict:
     """``{figure: (value, command argv)}`` of the section's table."""
-    lines = README.read_text().splitlines()
+    lines = pages.text().splitlines()
     start = lines.index(SECTION)
     out = {}
     for line in lines[start + 1:]:

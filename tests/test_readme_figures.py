@@ -1,7 +1,7 @@
-"""Figures the README states, re-measured by the commands that make them.
+"""Figures the README and the documentation state, re-measured by the commands that make them.
 
 Runs are deterministic, so a figure that differs from its command's output is stale
-text.  The cheap ones are rerun here and read out of README.md itself: every row of
+text.  The cheap ones are rerun here and read out of the pages themselves (tests/pages.py): every row of
 ``smc68k budget --sensitivity``'s table (the rows' own markdown), the FFP rows of the
 "faster loop" table (``smc68k run --factored --trajectory-table --period P --json``)
 and the EPROM image's sizes (``smc68k rom``).  When one fails, rerun the command the
@@ -13,12 +13,13 @@ from pathlib import Path
 
 import pytest
 
+import pages
+
 from smc68k.emulator.iss import toolchain
 from smc68k.tools.cli.entry import main
 from smc68k.tools.reports.sensitivity import available_ariths, measure, report, variants
 
-README = Path(__file__).resolve().parents[1] / "README.md"
-TEXT = README.read_text()
+TEXT = pages.text()
 LINES = TEXT.splitlines()
 
 

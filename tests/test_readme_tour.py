@@ -1,9 +1,10 @@
 """The README's tour, run end to end: every command in it runs and exits as the README says,
 and writes nowhere git would see.
 
-The commands are read from README.md itself (the block under "A short tour"), so the tour
-cannot go stale; each runs in-process (tools.cli.entry.main) in a scratch folder, with the
-user's data directory there too (``smc68k calibrate`` writes into it).  Each command's
+The commands are read from README.md itself (the block under "A ten-line tour") and from
+the documentation's tour (docs/tour.md, "A short tour"), so the tour cannot go stale;
+each runs in-process (tools.cli.entry.main) in a scratch folder, with the user's data
+directory there too (``smc68k calibrate`` writes into it).  Each command's
 output folder or file (its ``--out``, given or the command's default) must be one the
 repository's .gitignore ignores, or a temporary one: the tour leaves ``git status`` clean.
 """
@@ -20,6 +21,7 @@ from smc68k.tools.cli.entry import main
 from smc68k.tools.cli.options import OneLineParser
 
 README = Path(__file__).resolve().parents[1] / "README.md"
+TOUR = README.parent / "docs" / "tour.md"
 GITIGNORE = README.parent / ".gitignore"
 # commands the README says fail on purpose, and their exit status
 EXPECTED = {"run --arith ieee32 --check": 1, "budget --arith ieee32 --format markdown": 1}
@@ -27,13 +29,14 @@ NEEDS_ISS = ("calibrate", "verify-ffp", "verify-step")
 
 
 def tour():
-    text = README.read_text()
-    block = re.search(r"## A short tour\n+```\n(.*?)```", text, re.S).group(1)
+    """The commands of the README's ten-line tour, then of the documentation's tour."""
     out = []
-    for line in block.splitlines():
-        cmd = line.split("#", 1)[0].strip()
-        if cmd.startswith("smc68k "):
-            out.append(shlex.split(cmd)[1:])
+    for page, heading in ((README, "A ten-line tour"), (TOUR, "A short tour")):
+        block = re.search(rf"## {heading}\n+```\n(.*?)```", page.read_text(), re.S).group(1)
+        for line in block.splitlines():
+            cmd = line.split("#", 1)[0].strip()
+            if cmd.startswith("smc68k "):
+                out.append(shlex.split(cmd)[1:])
     return out
 
 

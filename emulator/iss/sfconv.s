@@ -31,7 +31,7 @@ __floatsisf:
         bmi.s   5f
 4:      subq.w  #1,d1                   | the last up to 7 places one by one
         add.l   d0,d0
-        bpl.s   4b
+        bpl.s   4b                      | @bound 7: here 2^24 <= D0 < 2^31
 5:      moveq   #0,d2
         move.b  d0,d2                   | the 8 bits below the significand
         lsr.l   #8,d0                   | 24-bit significand, bit 23 set
@@ -67,10 +67,10 @@ __fixsfsi:
         bset    #23,d0                  | significand 1.f * 2^23
         sub.w   #23,d1
         bmi.s   1f
-        lsl.l   d1,d0                   | e >= 23: exact (shift <= 7)
+        lsl.l   d1,d0                   | e >= 23: exact (shift <= 7)  @count 7
         bra.s   2f
 1:      neg.w   d1
-        lsr.l   d1,d0                   | e < 23: the fraction bits fall off
+        lsr.l   d1,d0                   | e < 23: the fraction bits fall off  @count 23
 2:      move.l  a0,d1
         bpl.s   3f
         neg.l   d0

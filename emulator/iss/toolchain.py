@@ -25,7 +25,7 @@ from pathlib import Path
 from typing import Iterable, Mapping, Sequence, Union
 
 __all__ = ["Image", "ToolchainError", "ToolchainMissing", "missing", "tools", "assemble", "objdump",
-           "extract_objects", "package_versions", "libgcc_path", "PREFIX"]
+           "extract_objects", "package_versions", "libgcc_path", "compiler", "PREFIX"]
 
 PREFIX = "m68k-linux-gnu-"
 _TOOLS = ("as", "ld", "objcopy", "nm", "objdump", "ar")
@@ -61,11 +61,21 @@ def libgcc_path() -> str | None:
     return hits[-1] if hits else None
 
 
-def missing(machine: bool = True, libgcc: bool = True) -> str | None:
+def compiler() -> str:
+    """Path of the cross C compiler (``m68k-linux-gnu-gcc``: the board support package's
+    images); :class:`ToolchainMissing` saying how to install it."""
+    p = shutil.which(PREFIX + "gcc")
+    if p is None:
+        raise ToolchainMissing(f"{PREFIX}gcc not found ({INSTALL_TOOLCHAIN})")
+    return p
+
+
+def missing(machine: bool = True, libgcc: bool = True, cc: bool = False) -> str | None:
     """Why the instruction-level 68000 cannot run here, or None if everything is installed.
 
     ``machine`` also requires the machine68k package, ``libgcc`` the m68k ``libgcc.a``
-    (the lb1sf68 reference).  The reason says how to install what is missing.
+    (the lb1sf68 reference), ``cc`` the cross C compiler.  The reason says how to install
+    what is missing.
     """
     reasons = []
     if machine:
@@ -77,6 +87,8 @@ def missing(machine: bool = True, libgcc: bool = True) -> str | None:
     absent = [PREFIX + t for t in _TOOLS if t not in have]
     if absent:
         reasons.append(f"{', '.join(absent)} not found ({INSTALL_TOOLCHAIN})")
+    if cc and shutil.which(PREFIX + "gcc") is None:
+        reasons.append(f"{PREFIX}gcc not found ({INSTALL_TOOLCHAIN})")
     if libgcc and libgcc_path() is None:
         reasons.append(f"libgcc.a of gcc-m68k-linux-gnu not found at {_LIBGCC_GLOB} "
                        f"({INSTALL_TOOLCHAIN})")

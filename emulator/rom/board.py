@@ -1,24 +1,33 @@
-"""The EPROM image on the instruction-level 68000, with the board's ports as models.
+"""An EPROM image on the instruction-level 68000, with the board's ports as models.
 
 machine68k (Musashi) runs the code; every instruction is priced by the project's timing
 model (emulator.iss.timing) in an instruction hook, which keeps the board's clock.  The
 I/O page (emulator/rom/memory_map.py) is a machine68k special range whose reads and
 writes call the port models: the encoder registers return the counts the closed loop
 latched at the tick; a store to a D/A register is recorded with the clock at the end of
-the storing instruction; the timer's status write clears its flag; a write to the LED
-port (the fault stubs) stops the run with :class:`~emulator.iss.target.CPUFault`.
+the storing instruction; the timer's status write clears its flag.  A fault stops the run
+with :class:`~emulator.iss.target.CPUFault` naming the vector and the PC: a write to the
+LED port (the fault stubs: the vector the stub shows, the PC the exception stacked), an
+access where no memory is (a bus error), a CPU write into the EPROM (its page's writes
+are trapped; a real EPROM ignores them, and the firmware would then be wrong unseen).
 
 machine68k has no interrupt input, so the board takes the timer interrupt itself, as
 the 68000 does between two instructions: at the first boundary of the background loop's
 ``BRA.S`` (10 clocks) at or after the tick (at once when a tick came while the handler
 ran: its flag is still set), it stacks PC and SR, raises the mask to the timer's level,
-loads vector 64 and charges Table 8-14's 44 clocks; the run ends when the handler's
-``RTE`` is back in ``rom_idle``.  ``clock`` counts from the timer's first tick (clock 0);
-start-up runs before it.
+loads vector 64 and charges Table 8-14's 44 clocks; the interrupt ends when the handler's
+``RTE`` is back in the background loop.  ``clock`` counts from the timer's first tick
+(clock 0); start-up runs before it.
+
+:class:`ImageBoard` runs any image: its background loop is the first branch to itself
+(``BRA.S *``, $60FE) start-up reaches (emulator/rom/bsp's ``bsp_idle``, the ROM's
+``rom_idle``).  :class:`RomBoard` runs emulator.rom.build's image and also attributes
+clocks to the step's operations (as verify-step does).
 """
 from __future__ import annotations
 
 import dataclasses
+from types import SimpleNamespace
 
 import numpy as np
 
@@ -27,20 +36,27 @@ from smc68k.emulator.iss.target import CPUFault, CPUState, SharedMachine
 
 from . import memory_map as M
 
-__all__ = ["RomBoard", "Interrupt"]
+__all__ = ["ImageBoard", "RomBoard", "Interrupt", "BRA_SELF"]
 
 _RAM_KIB = (M.RAM + M.RAM_BYTES) // 1024
 _SLICE = 4000            # Musashi cycles per execute call (the idle loop past RTE is spun)
 _FILL = 0xA5             # RAM at power-up: not zero, so start-up must initialise it
+BRA_SELF = 0x60FE        # BRA.S to itself: the background loop
+_BUS_ERROR = 2           # what a board without DTACK* there raises
+_NEXT_PC = (5, 6, 7)     # zero divide, CHK, TRAPV (and TRAP #n) stack the next PC
+# a word that is no 68000 instruction: the illegal-instruction exception's clocks
+_ILLEGAL = SimpleNamespace(cycles=timing.EXCEPTIONS["illegal instruction"].clocks, dynamic=None)
+_GROUP0 = (2, 3)         # bus and address errors stack 14 bytes, the PC at +10 (else +2)
 
 
 @dataclasses.dataclass
 class Interrupt:
     """One timer interrupt: ``taken`` the clock of exception processing's start,
     ``dac`` the D/A stores ``[(clock, channel, code)]``, ``step_start``/``step_end`` the
-    clocks at the step's first instruction and at its final RTS (the body between), ``op``
-    the clocks of each operation (as verify-step attributes them), ``end`` the clock back
-    in the background loop, ``cleared`` the clock of the timer flag's clear."""
+    clocks at the step's first instruction and at its final RTS (the body between; None
+    on an :class:`ImageBoard`, which knows no step), ``op`` the clocks of each operation
+    (as verify-step attributes them; empty without a step), ``end`` the clock back in the
+    background loop, ``cleared`` the clock of the timer flag's clear."""
     taken: int
     dac: list
     step_start: int
@@ -54,20 +70,34 @@ class Interrupt:
         return self.step_end - self.step_start
 
 
-class RomBoard:
-    """The board with ``rom`` (emulator.rom.RomImage) in its EPROM, after a reset."""
+class ImageBoard:
+    """The board with EPROM image ``data`` (its bytes from address 0), after a reset.
 
-    def __init__(self, rom):
-        self.rom = rom
-        sym = rom.image.symbols
-        self.idle, self.period = sym["rom_idle"], rom.period_clocks
-        step = rom.step
-        self.step_pc, self.step_end_pc = sym["step"], step.end
-        # region starts inside the step's code -> operation (runtime code keeps the caller's)
-        self._starts = {int(a): int(k) for a, k in zip(step.region_start, step.region_op)}
-        self._n_ops = step.program.n_ops
+    Parameters
+    ----------
+    data : bytes
+        The EPROM's contents from address 0 (vectors first).
+    period_clocks : int
+        The board's sample period in clocks (a different period programmed into the
+        timer is a fault).
+    idle : int, optional
+        The background loop's address (default: the first ``BRA.S *`` start-up reaches).
+
+    Raises
+    ------
+    CPUFault
+        Start-up faulted, never reached a background loop, or did not start the timer.
+    """
+
+    _starts: dict = {}               # no step: no operation to attribute clocks to
+    _n_ops = 0
+    step_pc = step_end_pc = -1
+
+    def __init__(self, data: bytes, period_clocks: int, idle: int | None = None):
+        self.data, self.idle, self.period = bytes(data), idle, int(period_clocks)
         self.encoders = [0, 0]
         self.clock = 0
+        self._pc = 0
         self._sh = SharedMachine.get(_RAM_KIB)
         self._sh.owner = self                  # other Boards reload themselves after this
         m = self._sh.machine
@@ -77,6 +107,10 @@ class RomBoard:
         self.mem.set_invalid_func(self._invalid)
         self.mem.set_special_range_read_funcs(M.IO_PAGE, 1, self._r8, self._r16, self._r32)
         self.mem.set_special_range_write_funcs(M.IO_PAGE, 1, self._w8, self._w16, self._w32)
+        # the CPU's writes to the EPROM's page trapped (the host's own writes bypass them)
+        self.mem.set_special_range_write_funcs(
+            M.EPROM, 1, *(self._eprom_write(f) for f in (self.mem.w8, self.mem.w16,
+                                                         self.mem.w32)))
         self._decoded: dict = {}
         self._state = CPUState(self.cpu, self.mem)
         self.fault = None
@@ -85,13 +119,34 @@ class RomBoard:
         self._bra = timing.decode(self.mem.r16, self.idle).cycles
 
     # --- the port models ------------------------------------------------------------------
-    def _io_fault(self, what):
+    def _io_fault(self, what, vector=_BUS_ERROR, pc=None):
+        """Stop at the end of this slice: the vector (None: no exception), the
+        instruction's PC and what happened."""
         if self.fault is None:
-            self.fault = f"{what} (pc {self.cpu.r_pc():#x})"
+            pc = self._pc if pc is None else pc
+            raised = f"vector {vector} ({M.exception_name(vector)}) " if vector else ""
+            self.fault = f"{raised}at pc {pc:#x}: {what}"
 
     def _invalid(self, mode, width, addr):
-        self._io_fault(f"bus error: {'read' if mode == 'R' else 'write'} at {addr:#x}, "
-                       f"no memory there")
+        self._io_fault(f"{'read' if mode == 'R' else 'write'} at {addr:#x}, no memory there")
+
+    def _eprom_write(self, write):
+        def trapped(addr, value):
+            if self._sh.owner is not self:        # another board's RAM from 0: write it
+                write(addr, value)
+            else:
+                self._io_fault(f"write of {value:#x} to {addr:#x}, in the EPROM")
+        return trapped
+
+    def _stub_fault(self, vector):
+        """A fault stub showed ``vector`` on the LED: the PC is the one its frame stacked
+        (after the instruction for the trap-like ones: TRAP, TRAPV, CHK, zero divide)."""
+        sp = self.cpu.r_reg(15) & 0xFFFFFFFF
+        pc = self.mem.r32(sp + (10 if vector in _GROUP0 else 2)) & 0xFFFFFF
+        what = "the board stopped (the fault stub wrote the LED)"
+        if vector in _NEXT_PC or 32 <= vector <= 47:
+            what = f"the stacked pc, after the instruction; {what}"
+        self._io_fault(what, vector, pc)
 
     def _r16(self, addr):
         if addr in M.ENC:
@@ -123,34 +178,42 @@ class RomBoard:
         elif addr == M.TCR:
             self.timer_started = self.clock if value & 1 else None
         elif addr == M.LED:
-            self._io_fault(f"the board stopped: unexpected exception, vector {value}")
+            self._stub_fault(value)
         else:
             self._io_fault(f"byte write of {value:#x} to {addr:#x}: no register there")
 
     def _w32(self, addr, value):
         if addr == M.TPR:
             if value != self.period:
-                self._io_fault(f"timer period {value} clocks, the board's is {self.period}")
+                self._io_fault(f"timer period {value} clocks, the board's is {self.period}",
+                               vector=None)
         else:
             self._io_fault(f"long write to {addr:#x}: no 32-bit register there")
 
     # --- running ----------------------------------------------------------------------------
     def _run_until_idle(self) -> None:
-        """Execute, pricing each instruction, until the PC is back at ``rom_idle``."""
+        """Execute, pricing each instruction, until the PC is back in the background loop
+        (without one yet: until the first ``BRA.S *``, which becomes it)."""
         decoded, state, read16 = self._decoded, self._state, self.mem.r16
         starts, op = self._starts, self._op
         idle, first, last = self.idle, self.step_pc, self.step_end_pc
+        seek = idle is None
         me = self
         cur = [-1]
         back = [False]
 
         def hook(pc):
-            if pc == idle:
+            if pc == idle or (seek and read16(pc) == BRA_SELF):
+                me.idle = pc
                 back[0] = True
                 return
+            me._pc = pc
             t = decoded.get(pc)
             if t is None:
-                t = decoded[pc] = timing.decode(read16, pc)
+                try:
+                    t = decoded[pc] = timing.decode(read16, pc)
+                except timing.UnknownInstruction:   # the CPU raises vector 4 (10, 11) on it
+                    t = decoded[pc] = _ILLEGAL
             c = t.cycles if t.dynamic is None else t.dynamic(state)
             k = starts.get(pc)
             if k is not None:
@@ -172,10 +235,14 @@ class RomBoard:
                     raise CPUFault(self.fault)
                 spun += 1
                 if spun * _SLICE > 50 * self.period:
-                    raise CPUFault(f"the handler did not return within 50 periods "
-                                   f"(pc {self.cpu.r_pc():#x})")
+                    where = "reach a background loop (BRA.S *)" if seek else "return"
+                    raise CPUFault(f"at pc {self.cpu.r_pc():#x}: the "
+                                   f"{'start-up' if seek else 'handler'} did not {where} "
+                                   f"within 50 periods")
         finally:
             self.cpu.set_instr_hook_callback(None)
+        if self.fault:              # a fault in the last instructions before the loop
+            raise CPUFault(self.fault)
 
     def _reset(self) -> int:
         """Power-up: EPROM loaded, RAM filled with a pattern, RESET; start-up runs to the
@@ -183,14 +250,15 @@ class RomBoard:
         mem = self.mem
         mem.w_block(M.RAM, bytes([_FILL]) * M.RAM_BYTES)
         mem.w_block(M.EPROM, bytes(M.EPROM_BYTES))
-        mem.w_block(M.EPROM, self.rom.image.data)
+        mem.w_block(M.EPROM, self.data)
         self._dac, self._pending, self._cleared = [], False, 0
         self._op = np.zeros(self._n_ops, np.int64)
         self.cpu.pulse_reset()
         self.clock = timing.EXCEPTIONS["RESET"].clocks
         self._run_until_idle()
         if self.timer_started is None:
-            raise CPUFault("start-up did not start the timer")
+            raise CPUFault(f"at pc {self.idle:#x}: start-up reached the background loop "
+                           f"without starting the timer")
         startup = self.clock
         # clock 0 = the timer's first tick, one period after it was started
         self.clock -= self.timer_started + self.period
@@ -219,7 +287,7 @@ class RomBoard:
         self._dac, self._op = [], np.zeros(self._n_ops, np.int64)
         self._step_start = self._step_end = None
         self._run_until_idle()
-        if self._step_start is None or self._step_end is None:
+        if self._n_ops and (self._step_start is None or self._step_end is None):
             raise CPUFault("the timer handler did not run the step")
         # a tick after the flag was cleared leaves it set: the next interrupt at once
         next_tick = (self._cleared // self.period + 1) * self.period
@@ -240,5 +308,18 @@ class RomBoard:
     def rom_intact(self) -> bool:
         """The EPROM's bytes unchanged (the 68000 cannot write an EPROM; a store there is
         a firmware bug the model would otherwise hide)."""
-        data = self.rom.image.data
-        return bytes(self.mem.r_block(M.EPROM, len(data))) == data
+        return bytes(self.mem.r_block(M.EPROM, len(self.data))) == self.data
+
+
+class RomBoard(ImageBoard):
+    """The board with ``rom`` (emulator.rom.RomImage) in its EPROM, after a reset: each
+    interrupt also gives the step's start, end and clocks per operation."""
+
+    def __init__(self, rom):
+        self.rom = rom
+        step = rom.step
+        self.step_pc, self.step_end_pc = rom.image.symbols["step"], step.end
+        # region starts inside the step's code -> operation (runtime code keeps the caller's)
+        self._starts = {int(a): int(k) for a, k in zip(step.region_start, step.region_op)}
+        self._n_ops = step.program.n_ops
+        super().__init__(rom.image.data, rom.period_clocks, idle=rom.image.symbols["rom_idle"])

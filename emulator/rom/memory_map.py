@@ -33,7 +33,8 @@ from __future__ import annotations
 from types import MappingProxyType
 
 __all__ = ["MAP", "EPROM", "EPROM_BYTES", "RAM", "RAM_BYTES", "IO_PAGE", "ENC", "DAC", "TCR",
-           "TSR", "TPR", "TCNT", "LED", "TIMER_LEVEL", "TIMER_VECTOR", "STACK_TOP"]
+           "TSR", "TPR", "TCNT", "LED", "TIMER_LEVEL", "TIMER_VECTOR", "STACK_TOP", "ENC_BITS",
+           "DAC_BITS", "EXCEPTIONS", "exception_name"]
 
 EPROM, EPROM_BYTES = 0x000000, 0x10000
 RAM, RAM_BYTES = 0x010000, 0x10000
@@ -44,9 +45,31 @@ DAC = (0xFFF010, 0xFFF012)
 TCR, TSR, TPR, TCNT = 0xFFF020, 0xFFF021, 0xFFF024, 0xFFF028
 LED = 0xFFF030
 TIMER_LEVEL, TIMER_VECTOR = 6, 64
+ENC_BITS, DAC_BITS = 16, 12     # the counter registers' and the D/A converters' widths
+# the MC68000's exception vectors below the interrupts (M68000 UM, Table 6-2)
+EXCEPTIONS = MappingProxyType({2: "bus error", 3: "address error", 4: "illegal instruction",
+                               5: "zero divide", 6: "CHK", 7: "TRAPV",
+                               8: "privilege violation", 9: "trace", 10: "line-A",
+                               11: "line-F", 15: "uninitialised interrupt",
+                               24: "spurious interrupt"})
+
+
+def exception_name(vector: int) -> str:
+    """What raised exception ``vector`` (TRAP #n, an autovector, the timer's, ...)."""
+    if vector in EXCEPTIONS:
+        return EXCEPTIONS[vector]
+    if 25 <= vector <= 31:
+        return f"level-{vector - 24} autovector"
+    if 32 <= vector <= 47:
+        return f"TRAP #{vector - 32}"
+    if vector == TIMER_VECTOR:
+        return "the timer's interrupt"
+    return "a reserved or user vector" if vector < 64 else "a user interrupt vector"
+
 
 MAP = MappingProxyType({"eprom": EPROM, "eprom_bytes": EPROM_BYTES, "ram": RAM,
                         "ram_bytes": RAM_BYTES, "stack_top": STACK_TOP, "enc1": ENC[0],
                         "enc2": ENC[1], "dac1": DAC[0], "dac2": DAC[1], "timer_tcr": TCR,
                         "timer_tsr": TSR, "timer_tpr": TPR, "timer_tcnt": TCNT, "led": LED,
-                        "timer_level": TIMER_LEVEL, "timer_vector": TIMER_VECTOR})
+                        "timer_level": TIMER_LEVEL, "timer_vector": TIMER_VECTOR,
+                        "enc_bits": ENC_BITS, "dac_bits": DAC_BITS})

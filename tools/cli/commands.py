@@ -17,7 +17,7 @@ from smc68k.hostsim.iss_loop import simulate_iss
 from smc68k.hostsim.simulate import simulate
 from smc68k.hostsim.trace import Trace
 from smc68k.hostsim.verdict import MAX_OVERRUNS, Thresholds, verdict
-from smc68k.tools.board import rom
+from smc68k.tools.board import bsp, image_run, rom, wcet
 from smc68k.tools.calibration import bus_counts, calibrate, ffp_bus, ieee32_bus
 from smc68k.tools.checks import verify_ffp, verify_step, wait_states
 from smc68k.tools.cli.options import (add_code_args, add_config_args, add_delay_args,
@@ -25,9 +25,9 @@ from smc68k.tools.cli.options import (add_code_args, add_config_args, add_delay_
                                       integer_range, refuse)
 from smc68k.tools.cli.options import summary as doc_summary
 from smc68k.tools.cli.paths import readable_file, writable_dir
-from smc68k.tools.cli.progress import progress_bar
+from smc68k.tools.cli.progress import progress_bar, progress_to
 from smc68k.tools.design import scale
-from smc68k.tools.reports import sensitivity
+from smc68k.tools.reports import html_report, sensitivity
 from smc68k.tools.reports.budget import budget_report, listing_report
 from smc68k.tools.reports.compare import compare_report
 from smc68k.tools.reports.report import FORMATS, Report, Table
@@ -165,6 +165,7 @@ def _run_args(p):
     e.add_argument("--dac-timing", choices=("store", "step-end"), default="store",
                    help="--engine iss: each D/A code at the clock of its store (default), or "
                         "both at the end of the step body (the emulator's law, to compare)")
+    image_run.add_image_args(p)
     v = p.add_argument_group("verdict (in --json; the exit status with --check)")
     v.add_argument("--check", action="store_true",
                    help="exit 1 when the verdict fails (divergence, tracking, saturation, "
@@ -188,10 +189,18 @@ def _run(args) -> int:
         writable_dir(args.out, "--out")
     warn("run", [cfg])
     delay = delay_from_args(args)
-    if args.engine != "iss" and args.dac_timing != "store":
+    if args.engine != "iss" and args.dac_timing != "store" and args.image is None:
         sys.stderr.write("smc68k run: error: --dac-timing: given with --engine iss only\n")
         return 2
-    if args.engine == "iss":
+    if args.image is None and (args.probe or args.desired != "paper"):
+        sys.stderr.write("smc68k run: error: --probe / --desired: given with --image only "
+                         "(a traced firmware names its own probes)\n")
+        return 2
+    if args.image is not None:
+        trace = image_run.simulate(args, cfg, delay)
+        if trace is None:
+            return 1
+    elif args.engine == "iss":
         trace = _simulate_iss(args, cfg, delay)
         if trace is None:
             return 2
@@ -200,6 +209,8 @@ def _run(args) -> int:
     summary = trace.summary()
     warn("run", [], overrun_warnings(cfg, summary))
     judged = verdict(summary, thresholds)
+    if args.image is not None:
+        judged = image_run.judged(judged, args)
     report = _summary_report(summary)
     if delay:
         report.data.update(delay)
@@ -207,7 +218,9 @@ def _run(args) -> int:
                                                       if "delay_of" in delay else
                                                       f"{delay['delay_s']:g} s")
                             + f" (the arithmetic is {cfg.scenario.arith}'s)")
-    if args.engine == "iss":        # the format's events are the executor's model, not seen here
+    if args.image is not None:
+        image_run.annotate(report, trace)
+    elif args.engine == "iss":      # the format's events are the executor's model, not seen here
         report.tables[:] = [t for t in report.tables if not t.title.startswith("exception")]
         report.notes += _iss_notes(trace, cfg)
         m = trace.meta["iss"]
@@ -238,12 +251,7 @@ def _run(args) -> int:
 
 def _simulate(cfg, show_progress: bool, **kw):
     """simulate(cfg) with a progress bar on a terminal (long runs)."""
-    with progress_bar(cfg.n_samples(), "simulate", enabled=show_progress) as advance:
-        done = [0]
-
-        def progress(n, total):
-            advance(n - done[0])
-            done[0] = n
+    with progress_to(cfg.n_samples(), "simulate", enabled=show_progress) as progress:
         return simulate(cfg, progress=progress, **kw)
 
 
@@ -254,12 +262,7 @@ def _simulate_iss(args, cfg, delay):
                          "--delay-of/--delay-s are the emulator's\n")
         return None
     try:
-        with progress_bar(cfg.n_samples(), "ISS", enabled=not args.json) as advance:
-            done = [0]
-
-            def progress(n, total):
-                advance(n - done[0])
-                done[0] = n
+        with progress_to(cfg.n_samples(), "ISS", enabled=not args.json) as progress:
             return simulate_iss(cfg, dac_timing=args.dac_timing, progress=progress)
     except ConfigError as exc:
         sys.stderr.write(f"smc68k run: error: {for_the_command_line(exc)}\n")
@@ -268,7 +271,10 @@ def _simulate_iss(args, cfg, delay):
 
 def _run_needs(args):
     """``--engine iss`` runs the EPROM image on the instruction-level 68000 (with libgcc for
-    a format whose runtime is GCC's); the emulator needs nothing of it."""
+    a format whose runtime is GCC's), ``--image`` the given image on it; the emulator needs
+    nothing of it."""
+    if args.image is not None:      # the board model only: the image is built already
+        return {"libgcc": False}
     if args.engine != "iss":
         return None
     return {"libgcc": "libgcc" in formats.get(args.arith).runtime_needs}
@@ -532,6 +538,17 @@ COMMANDS = {
     "rom": _module_command(
         rom, "write the complete firmware as burnt into the EPROM: S-records, ELF with "
              "symbols, the generated assembly"),
+    "bsp": _module_command(
+        bsp, "the board support package (board.h, crt0.S, board.ld); --build FILE --out DIR: "
+             "your C firmware compiled with it into an ELF and S-records for run --image"),
+    "wcet": _module_command(
+        wcet,
+        "a worst-case execution time proved from a linked image (ELF): CFG, loop bounds, "
+        "the worst path as an ILP; default the timer handler"),
+    "report": _module_command(
+        html_report, "one run as one self-contained HTML page: verdict, configuration, "
+                     "errors, D/A voltages, sliding variables, cycles against the period, "
+                     "the budget per block, exceptions"),
     "scale": _module_command(
         scale, "propose a fixed-point scaling from float64 range logs or proved ranges, bound "
                "its round-off, rank each value's share of the error, choose word lengths "

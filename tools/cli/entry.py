@@ -10,7 +10,7 @@ from smc68k.emulator.iss import toolchain
 from smc68k.tools.cli import commands
 from smc68k.tools.cli.options import OneLineParser, for_the_command_line, join_negative_values, summary
 
-__all__ = ["main", "version", "PIPE_CLOSED", "pipe_closed"]
+__all__ = ["main", "version", "parser", "PIPE_CLOSED", "pipe_closed"]
 
 
 def version() -> str:
@@ -22,26 +22,27 @@ def version() -> str:
         return "unknown (not installed: pip install -e .)"
 
 
-def _parser():
-    parser = OneLineParser(prog="smc68k", description=summary(__doc__))
-    parser.add_argument("--version", action="version", version=f"smc68k {version()}")
-    sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=OneLineParser)
+def parser():
+    """The ``smc68k`` parser with every subcommand's (the documentation's reference reads it)."""
+    top = OneLineParser(prog="smc68k", description=summary(__doc__))
+    top.add_argument("--version", action="version", version=f"smc68k {version()}")
+    sub = top.add_subparsers(dest="command", metavar="COMMAND", parser_class=OneLineParser)
     for name, command in commands.COMMANDS.items():
         command.add_args(sub.add_parser(name, help=command.help,
                                         description=command.description or command.help))
-    return parser
+    return top
 
 
 def main(argv=None) -> int:
     """Run one subcommand of ``smc68k`` (``argv`` without the program name; default the
     process's) and return its exit status."""
     argv = join_negative_values(sys.argv[1:] if argv is None else argv)
-    parser = _parser()
-    args = parser.parse_args(argv)
+    command_line = parser()
+    args = command_line.parse_args(argv)
     if args.command is None:
         # no command is a usage error (exit 2, like any other), but one that a person
         # mends with the list of commands: the whole help, on stderr
-        parser.print_help(sys.stderr)
+        command_line.print_help(sys.stderr)
         return 2
     command = commands.COMMANDS[args.command]
     try:

@@ -3,14 +3,16 @@
 ``with progress_bar(total, "verify-ffp", enabled=not json_output) as advance: advance(n)``.
 Nothing is drawn when ``enabled`` is false (``--json``, ``--format json``) or when stderr
 is not a terminal (a pipe, a file, CI, the tests), so the output of a command stays the
-same everywhere; ``advance`` is then a no-op costing one call.
+same everywhere; ``advance`` is then a no-op costing one call.  ``progress_to`` yields
+the callback the simulations take instead, ``progress(done, total)`` with the units done
+(a total that differs from the one first given resizes the bar: a job may learn it late).
 """
 from __future__ import annotations
 
 import sys
 from contextlib import contextmanager
 
-__all__ = ["progress_bar", "shown"]
+__all__ = ["progress_bar", "progress_to", "shown"]
 
 
 def shown(enabled: bool = True, stream=None) -> bool:
@@ -40,4 +42,23 @@ def progress_bar(total: int, description: str, enabled: bool = True):
                TimeElapsedColumn(), TimeRemainingColumn())
     with Progress(*columns, console=Console(file=sys.stderr), transient=True) as bar:
         task = bar.add_task(description, total=total)
-        yield lambda n=1: bar.advance(task, n)
+
+        def advance(n: int = 1) -> None:
+            bar.advance(task, n)
+        advance.resize = lambda units: bar.update(task, total=units)   # a total learnt late
+        yield advance
+
+
+@contextmanager
+def progress_to(total: int, description: str, enabled: bool = True):
+    """Yield ``progress(done, total)``, which moves the bar to ``done`` of ``total`` units
+    (the ``progress`` of :func:`hostsim.simulate.simulate` and the ISS runs)."""
+    with progress_bar(total, description, enabled) as advance:
+        done = [0]
+
+        def progress(n, units):
+            if units != total and hasattr(advance, "resize"):
+                advance.resize(units)
+            advance(n - done[0])
+            done[0] = n
+        yield progress

@@ -34,6 +34,7 @@ from smc68k.hostsim.scaling import propose_scaling, report
 from smc68k.hostsim.simulate import simulate
 from smc68k.tools.cli.options import integer_range
 from smc68k.tools.cli.paths import writable_file
+from smc68k.tools.cli.progress import progress_to
 from smc68k.tools.design import scale_tables
 
 __all__ = ["scaled_format", "add_args", "run", "MAX_TOLERANCE_RAD"]
@@ -168,8 +169,9 @@ def run(args) -> int:
             magnitude = np.where(proved, analysis.ranges.max_abs() + np.where(
                 proved, bound.real, 0.0), max_abs)
         try:
-            search = word_search(cfg, base, program, magnitude, args.tolerance, proved,
-                                 args.scenario)
+            with progress_to(len(program.real_init), "scale --optimize: values tried") as progress:
+                search = word_search(cfg, base, program, magnitude, args.tolerance, proved,
+                                     args.scenario, progress)
         except ValueError as exc:
             sys.stderr.write(f"smc68k scale: --optimize: {exc}; a larger --tolerance (the "
                              f"closed loop's max |e| moves by a few mrad under any change "
@@ -189,7 +191,9 @@ def run(args) -> int:
         delay = fixed.summary()["cycles"]["mean"] / cfg.board.clock_hz
         mapper, close = _mapper(args)
         try:
-            ranked = contributions(cfg, unit, scaling, program, delay, args.scenario, mapper)
+            with progress_to(len(program.real_init), "scale --contributions") as progress:
+                ranked = contributions(cfg, unit, scaling, program, delay, args.scenario,
+                                       mapper, progress)
         finally:
             close()
         doc["contributions_delay_s"] = delay

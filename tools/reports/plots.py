@@ -10,6 +10,7 @@ the D/A output is a zero-order hold: a staircase that steps at each write instan
 """
 from __future__ import annotations
 
+import io
 import json
 import os
 
@@ -19,7 +20,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-__all__ = ["KINDS", "PAPER", "DATA_FILE", "DEFAULT_PROFILE", "figure_data", "draw",
+__all__ = ["KINDS", "PAPER", "DATA_FILE", "DEFAULT_PROFILE", "figure_data", "draw", "svg", "svg_of",
            "paper_figure_data", "write_data", "load_data", "desired", "errors", "control",
            "sliding", "run_figures", "paper_figures"]
 
@@ -155,6 +156,23 @@ def draw(data: dict, path):
     finally:
         plt.close(fig)
     return path
+
+
+def svg(data: dict) -> str:
+    """:func:`figure_data`'s ``data`` drawn as SVG text (for a page that must carry its
+    figures inline)."""
+    return svg_of(_render(data))
+
+
+def svg_of(fig) -> str:
+    """The matplotlib figure ``fig`` as SVG text (the figure is closed)."""
+    out = io.StringIO()
+    try:
+        fig.savefig(out, format="svg")
+    finally:
+        plt.close(fig)
+    text = out.getvalue()
+    return text[text.index("<svg"):]            # the XML prolog does not belong in HTML
 
 
 def write_data(figures: dict, out_dir) -> str:

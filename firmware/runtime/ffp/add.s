@@ -79,7 +79,7 @@ ffp_add:
         bhi.s   .Lexit                  | 10/8 d > 25: b below half an ulp of a
         move.b  #0x80,%d0               | 8
         clr.b   %d1                     | 4
-        lsr.l   %d2,%d1                 | 8+2d
+        lsr.l   %d2,%d1                 | 8+2d  @count 25 (d <= 25 here)
         add.l   %d1,%d0                 | 8
         bcs.s   .Lcarry                 | 10/8
         move.b  %d3,%d0                 | 4
@@ -117,7 +117,7 @@ ffp_add:
         clr.b   %d1                     | 4
         neg.l   %d1                     | 6   -b (X = 1 unless b = 0)
         roxr.l  #1,%d1                  | 10  -b/2 as a signed long, exact
-        asr.l   %d2,%d1                 | 8+2(d-1)  floor(-b/2^d) = -ceil(b/2^d)
+        asr.l   %d2,%d1                 | 8+2(d-1)  floor(-b/2^d) = -ceil(b/2^d)  @count 24
         add.l   %d1,%d0                 | 8   r = floor(a - b/2^d), 2^30 < r < 2^32 - 2^8
         bpl.s   .Lfar1                  | 10/8
 .Lround:                                | r >= 2^31, guard bit 7; no carry is possible
@@ -154,7 +154,7 @@ ffp_add:
         subq.w  #1,%d2                  | 4
         bmi.s   .Lzero                  | 10/8 e = 0: underflow
 1:      add.l   %d0,%d0                 | 8
-        dbmi    %d2,1b                  | 12 normalised / 10 loop / 14 counter expired
+        dbmi    %d2,1b                  | 12 normalised / 10 loop / 14 counter expired; @bound 24: r >= 2^7
         tst.w   %d2                     | 4   D2 = e - k, or -1 when k > e
         bmi.s   .Lzero                  | 10/8
         and.b   #0x80,%d3               | 8

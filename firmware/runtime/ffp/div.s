@@ -60,7 +60,7 @@ ffp_div:
         bcc.s   3f                      | 10/8
 2:      subq.w  #1,%d0                  | 4
         add.l   %d1,%d2                 | 8
-        bcc.s   2b                      | 10/8
+        bcc.s   2b                      | 10/8  @bound 2: q^ - q <= 2 (Knuth, Theorem B)
 | ---- second digit
 3:      swap    %d1                     | 4   vh
         move.l  %d2,%d3                 | 4
@@ -76,7 +76,7 @@ ffp_div:
         bcc.s   .Lquot                  | 10/8
 4:      subq.w  #1,%d0                  | 4
         add.l   %d1,%d3                 | 8
-        bcc.s   4b                      | 10/8
+        bcc.s   4b                      | 10/8  @bound 2
 .Lquot:                                 | D0 = Q = floor(A * 2^32 / V)
         add.l   %d0,%d0                 | 8
         add.l   #0x80,%d0               | 16

@@ -29,7 +29,7 @@ ffp_from_int:
         bmi.s   5f                      | 10/8
 4:      subq.b  #1,%d1                  | 4
         add.l   %d0,%d0                 | 8
-        bpl.s   4b                      | 10/8
+        bpl.s   4b                      | 10/8  @bound 7: here 2^24 <= D0 < 2^31
 5:      add.l   #0x80,%d0               | 16
         bcc.s   6f                      | 10/8
         roxr.l  #1,%d0                  | 10  rounded up to 2^32: mantissa 0x800000

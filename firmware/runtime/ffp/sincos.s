@@ -120,13 +120,13 @@ ffp_sincos:
         bls.s   1f                      | 10/8
         moveq   #26,%d3                 | 4   table: t = Q * 2^-38
 1:      move.l  %d1,%d4                 | 4   shift Q left by s = D3; floor(t) mod 2^s -> D4
-        rol.l   %d3,%d4                 | 8+2s
-        lsl.l   %d3,%d1                 | 8+2s
+        rol.l   %d3,%d4                 | 8+2s  @count 26
+        lsl.l   %d3,%d1                 | 8+2s  @count 26
         move.l  %d2,%d5                 | 4
-        rol.l   %d3,%d5                 | 8+2s
-        lsl.l   %d3,%d2                 | 8+2s
+        rol.l   %d3,%d5                 | 8+2s  @count 26
+        lsl.l   %d3,%d2                 | 8+2s  @count 26
         moveq   #-1,%d0                 | 4
-        lsl.l   %d3,%d0                 | 8+2s
+        lsl.l   %d3,%d0                 | 8+2s  @count 26
         not.l   %d0                     | 6   2^s - 1
         and.l   %d0,%d5                 | 8
         or.l    %d5,%d1                 | 8
@@ -150,7 +150,7 @@ ffp_sincos:
         addq.w  #1,%d7                  | 4
         add.l   %d2,%d2                 | 8
         addx.l  %d1,%d1                 | 8
-        bpl.s   .Lnloop                 | 10/8
+        bpl.s   .Lnloop                 | 10/8  @bound 15: D1 >= 2^16 on entry
 .Lnormed:                               | Um = D1, |u| = Um * 2^(-32-n), n = D7
         and.b   #7,%d4                  | 8
         and.b   #0x80,%d6               | 8
@@ -171,7 +171,7 @@ ffp_sincos:
         subq.w  #2,%d7                  | 4   2n - 2
         cmp.w   #31,%d7                 | 8
         bhi.w   .Lz0                    | 10/12
-        lsr.l   %d7,%d3                 | 8+2(2n-2)
+        lsr.l   %d7,%d3                 | 8+2(2n-2)  @count 30 (2n - 2 <= 31, even)
 .Lzok:  move.l  %d3,%d5                 | 4   Z
         move.l  %d3,%d1                 | 4
         swap    %d1                     | 4   Z swapped: D1.w = zh

@@ -22,10 +22,10 @@ ffp_to_int:
         tst.b   %d0                     | 4
         bmi.s   .Lneg                   | 10/8
         clr.b   %d0                     | 4
-        lsr.l   %d1,%d0                 | 8+2s
+        lsr.l   %d1,%d0                 | 8+2s  @count 31
         rts                             | 16
 .Lneg:  clr.b   %d0                     | 4
-        lsr.l   %d1,%d0                 | 8+2s
+        lsr.l   %d1,%d0                 | 8+2s  @count 31
         neg.l   %d0                     | 6   (< 2^31: no overflow)
         rts                             | 16
 .Lzero: moveq   #0,%d0                  | 4

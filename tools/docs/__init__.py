@@ -1,0 +1,1 @@
+"""The documentation site's build: its MkDocs hooks and the pages they generate."""
