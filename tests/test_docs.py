@@ -42,6 +42,8 @@ def _config_for(docs: Path, where: Path) -> Path:
 
 @needs_mkdocs
 def test_the_site_builds_strictly(tmp_path):
+    # from a clean clone's state: the hooks lay out the package's link tree themselves
+    shutil.rmtree(ROOT / "build" / "docs-package", ignore_errors=True)
     done = _build(ROOT / "mkdocs.yml", tmp_path / "site")
     assert done.returncode == 0, done.stderr[-3000:]
     api = (tmp_path / "site" / "reference" / "api" / "index.html").read_text()

@@ -15,7 +15,7 @@ from pathlib import Path
 
 from mkdocs.structure.files import File
 
-__all__ = ["PARTS", "ROOT", "package_tree", "on_config", "on_files"]
+__all__ = ["PARTS", "ROOT", "TREE", "package_tree", "on_config", "on_files"]
 
 #: The top-level folders that are ``smc68k``'s subpackages (as setup.py maps them).
 PARTS = ("firmware", "emulator", "hostsim", "tools")
@@ -39,9 +39,18 @@ def package_tree(root: Path, where: Path) -> Path:
 ROOT = Path(__file__).resolve().parents[2]
 
 
+#: Where the link tree is laid out (mkdocs.yml's handler path).
+TREE = ROOT / "build" / "docs-package"
+
+
 def on_config(config, **kwargs):
-    package_tree(ROOT, ROOT / "build" / "docs-package")
+    package_tree(ROOT, TREE)
     return config
+
+
+# the handler keeps only search paths that exist when the plugins are configured, which
+# may be before this hook's on_config: lay the tree out as MkDocs loads the hooks
+package_tree(ROOT, TREE)
 
 
 def on_files(files, config, **kwargs):
