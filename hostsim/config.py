@@ -5,6 +5,7 @@ needs two of them (a payload the drives can hold, a trace that fits memory).
 """
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass, field
 
@@ -51,6 +52,7 @@ def _size(n_bytes: float) -> str:
     return f"{n_bytes:.0f} B"
 
 
+@functools.lru_cache(maxsize=1024)      # every Config asks, and most share arm, board, drive
 def holding_payload_kg(arm: ArmParams, board: BoardConfig, drive: DriveParams | None = None
                        ) -> float:
     """The largest tip payload whose gravity torque the drives can hold at full D/A voltage.

@@ -15,39 +15,12 @@ import pages
 from smc68k.emulator.iss import toolchain
 from smc68k.tools.cli.entry import main
 
-LINES = pages.text().splitlines()
-
-
-def _section(title: str) -> list:
-    start = LINES.index(title)
-    end = next((i for i in range(start + 1, len(LINES)) if LINES[i].startswith("#")),
-               len(LINES))
-    return LINES[start + 1:end]
-
 
 def _rows(title: str) -> list:
-    cells = [[c.strip() for c in re.split(r"(?<!\\)\|", line)[1:-1]]
-             for line in _section(title) if line.startswith("| ") and "---" not in line]
-    return cells[1:]                                   # the header row left out
+    return pages.table_rows(pages.section(title))
 
 
-def same(shown: str, value) -> bool:
-    """Whether ``value``, rounded to the significant digits of ``shown`` (``0.0295``,
-    ``65,963``, ``10.0``), is what ``shown`` says."""
-    text = shown.replace(",", "").strip()
-    x = float(text)
-    if x == 0:
-        return abs(value) < 0.5
-    digits = len(re.sub(r"^0+", "", text.replace(".", "").replace("-", "")).rstrip()) \
-        if "." in text else len(text.lstrip("-"))
-    return float(f"{value:.{digits}g}") == x
-
-
-def _pairs(shown: str, values) -> bool:
-    parts = [p.strip() for p in shown.split(",")]
-    if len(parts) == 2 * len(values):             # thousands separators: "65,963, 1,000"
-        parts = [",".join(parts[i:i + 2]) for i in range(0, len(parts), 2)]
-    return len(parts) == len(values) and all(same(p, v) for p, v in zip(parts, values))
+same, _pairs = pages.same, pages.pairs
 
 
 def _run(argv, capsys) -> dict:

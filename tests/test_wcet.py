@@ -393,3 +393,29 @@ def test_lb1sf68_bounds_hold_over_the_searched_worst_pairs_and_subnormals(lb1sf6
         most = max(board.call(r, stack=[a, b]).cycles for a, b in pairs)
         assert bounds[r] >= most, op
         assert most >= row["worst_case"]["cycles"] - row["wrapper"]["cycles"], op
+
+
+@pytest.mark.skipif(bool(toolchain.missing(machine=False)),
+                    reason=f"needs the m68k toolchain: {toolchain.missing(machine=False)}")
+@pytest.mark.parametrize("more", [[], ["--interrupt", "on", "--wait-states", "1"]],
+                         ids=["step", "handler at 1 wait state"])
+def test_budget_sets_the_image_bound_beside_the_model(more, capsys):
+    """``budget --wcet binary``: the bound proved from smc68k rom's image, at least the
+    run's observed maximum and within 1 % of the model's static worst case."""
+    from smc68k.tools.cli.entry import main as cli
+    capsys.readouterr()
+    rc = cli(["budget", "--wcet", "binary", "--format", "json"] + more)
+    d = json.loads(capsys.readouterr().out)
+    proved = d["wcet_binary"]
+    assert proved["clocks"] >= d["observed"]["max"]
+    assert abs(proved["clocks"] / d["wcet_cycles"] - 1) < 0.01
+    assert rc == (0 if proved["fits"] else 1)
+    assert proved["wait_states"] == (1 if more else 0)
+
+
+def test_budget_refuses_the_image_bound_of_a_saved_run(tmp_path, capsys):
+    from smc68k.tools.cli.entry import main as cli
+    assert cli(["run", "--duration", "0.2", "--out", str(tmp_path)]) in (0, 1)
+    capsys.readouterr()
+    assert cli(["budget", "--wcet", "binary", "--trace", str(tmp_path / "trace.npz")]) == 2
+    assert "--wcet" in capsys.readouterr().err

@@ -59,6 +59,7 @@ The optional hooks, each with a default, through which the tools reach a format
 from __future__ import annotations
 
 import dataclasses
+import functools
 import hashlib
 import importlib
 import inspect
@@ -448,16 +449,23 @@ class NumberFormat:
     def jit_key(self) -> str:
         """Names this format's specialised executor in numba's cache: its name and the hash of
         the source of its kernel's module (a changed kernel gets a fresh compilation)."""
-        h = hashlib.sha256(self.name.encode())
-        for fn in (self.real_op, self.value):
-            try:
-                h.update(inspect.getsource(inspect.getmodule(fn.py_func)).encode())
-            except (OSError, TypeError, AttributeError):
-                h.update(repr(fn).encode())
-        return f"{self.name}-{h.hexdigest()[:12]}"
+        return _jit_key(self.name, self.real_op, self.value)
 
     def __repr__(self):
         return f"<number format {self.name!r}: {self.description}>"
+
+
+@functools.lru_cache(maxsize=256)
+def _jit_key(name: str, real_op, value) -> str:
+    """:attr:`NumberFormat.jit_key` of a name and its kernels, read once per process (their
+    modules' source does not change under a running process; every run asks)."""
+    h = hashlib.sha256(name.encode())
+    for fn in (real_op, value):
+        try:
+            h.update(inspect.getsource(inspect.getmodule(fn.py_func)).encode())
+        except (OSError, TypeError, AttributeError):
+            h.update(repr(fn).encode())
+    return f"{name}-{h.hexdigest()[:12]}"
 
 
 class WordFormat(NumberFormat):

@@ -34,7 +34,7 @@ from smc68k.tools.cli.options import add_config_args, config_from_args
 from smc68k.tools.cli.paths import writable_dir
 from smc68k.tools.reports.report import FORMATS, Report, Table
 
-__all__ = ["add_args", "needs", "run", "compare"]
+__all__ = ["add_args", "needs", "run", "rom_for", "compare"]
 
 
 def add_args(p) -> None:
@@ -54,16 +54,22 @@ def needs(args) -> dict:
             "libgcc": "libgcc" in formats.get(args.arith).runtime_needs}
 
 
+def rom_for(cfg):
+    """``(RomImage, unit, config)``: the EPROM image of ``cfg`` (its firmware, format, code
+    profile and board), with the configuration as the run sees it."""
+    cfg = replace(cfg, firmware=cfg.controller(), model=ModelMismatch())   # as simulate
+    unit = formats.get(cfg.scenario.arith)
+    prog = ranged_program(cfg, unit, program_for(cfg.firmware, cfg.board, unit.capabilities))
+    prog = profiles.attach(prog, cfg.scenario.code_profile)
+    return build_rom(prog, unit, cfg.scenario.code_profile, cfg.board), unit, cfg
+
+
 def run(args) -> int:
     """``smc68k rom``: write the image's files and print the memory map (and the engines'
     comparison with ``--compare``)."""
     writable_dir(args.out, "--out")
     cfg = config_from_args(args)
-    cfg = replace(cfg, firmware=cfg.controller(), model=ModelMismatch())   # as simulate
-    unit = formats.get(cfg.scenario.arith)
-    prog = ranged_program(cfg, unit, program_for(cfg.firmware, cfg.board, unit.capabilities))
-    prog = profiles.attach(prog, cfg.scenario.code_profile)
-    rom = build_rom(prog, unit, cfg.scenario.code_profile, cfg.board)
+    rom, unit, cfg = rom_for(cfg)
     paths = write_rom(rom, args.out)
     sym = rom.image.symbols
     rows = [["EPROM", f"{M.EPROM:#08x}", len(rom.image.data), f"of {M.EPROM_BYTES} bytes"],

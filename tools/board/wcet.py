@@ -28,7 +28,12 @@ from smc68k.tools.cli.options import integer_range
 from smc68k.tools.cli.paths import readable_file
 from smc68k.tools.reports.report import FORMATS, Report, Table
 
-__all__ = ["add_args", "needs", "run", "report", "collect_facts"]
+__all__ = ["add_args", "needs", "run", "report", "collect_facts", "image_bound",
+           "INTERRUPT_ENTRY"]
+
+#: The timer interrupt's own entry, before the handler's first instruction (Table 8-14's
+#: 44(5/3): 44 clocks, 8 bus cycles).
+INTERRUPT_ENTRY = (44, 8)
 
 
 def add_args(p) -> None:
@@ -49,6 +54,37 @@ def add_args(p) -> None:
 def needs(args) -> dict:
     """The cross assembler (it lists the annotated sources); no ISS."""
     return {"machine": False, "libgcc": False}
+
+
+def image_bound(cfg) -> dict:
+    """The bound proved from the EPROM image of ``cfg`` (``smc68k rom``'s, its format, code
+    profile and board), as ``smc68k budget --wcet binary`` sets it beside the model's.
+
+    With the interrupt off the model prices the step alone, so the bound is the step's
+    (through its ``RTS``); with it on, the timer handler's with the interrupt's entry.
+    ``{"clocks", "entry", "wait_states"}``.
+    """
+    import tempfile
+    from dataclasses import replace
+
+    from smc68k.tools.board.rom import rom_for
+    ws = cfg.board.wait_states
+    # the image is the same code at any wait states (the board model builds it at 0); the
+    # analysis prices them
+    rom, _, cfg = rom_for(replace(cfg, board=replace(cfg.board, wait_states=0)))
+    with tempfile.TemporaryDirectory(prefix="smc68k-wcet-") as d:
+        elf = Path(d) / "firmware.elf"
+        elf.write_bytes(rom.elf)
+        binary = wcet.read_elf(elf)
+    placed, _ = wcet.resolve(collect_facts(), binary)
+    if cfg.board.interrupt:
+        result = wcet.analyse(binary, None, placed, ws)
+        clocks = result.clocks + INTERRUPT_ENTRY[0] + ws * INTERRUPT_ENTRY[1]
+        entry = "timer handler with the interrupt's entry"
+    else:
+        result = wcet.analyse(binary, binary.symbols["step"], placed, ws)
+        clocks, entry = result.clocks, "step, through its RTS"
+    return {"clocks": int(clocks), "entry": entry, "wait_states": int(ws)}
 
 
 def collect_facts(fact_files=(), sources=()) -> list:

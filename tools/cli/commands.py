@@ -340,6 +340,9 @@ def _budget_args(p):
 
 def _budget_command_args(p):
     _budget_args(p)
+    p.add_argument("--wcet", choices=("model", "binary"), default="model",
+                   help="binary: also the worst case proved from the linked EPROM image "
+                        "(smc68k wcet), beside the model's, and the verdict from it")
     p.add_argument("--sensitivity", action="store_true",
                    help="the table of worst case and mean per format, code profile, range "
                         "checks, wait states and overheads (tools/reports/sensitivity.py; about a "
@@ -395,14 +398,39 @@ def _sensitivity(args) -> int:
     return 0
 
 
+def _budget_needs(args):
+    """The cross toolchain to link the image with ``--wcet binary`` (libgcc for a format
+    whose runtime is GCC's); nothing else."""
+    if getattr(args, "wcet", "model") != "binary":
+        return None
+    return {"machine": False, "libgcc": "libgcc" in formats.get(args.arith).runtime_needs}
+
+
 def _budget(args) -> int:
     """Exit 0 when the static worst case fits the period, 1 when it does not."""
     if getattr(args, "sensitivity", False):
         return _sensitivity(args)
     cfg, trace = _saved_or_run("budget", args)
     report = budget_report(cfg, trace=trace)
+    fits = report.data["fits"]
+    if args.wcet == "binary":
+        if trace is not None:
+            raise ConfigError("--wcet", "model with --trace (the image is built from the "
+                                        "options)", args.wcet)
+        proved = wcet.image_bound(cfg)
+        budget = report.data["budget_cycles"]
+        fits = proved["clocks"] <= budget
+        report.data["wcet_binary"] = dict(proved, fits=fits)
+        report.tables[0].rows.insert(2, [f"static worst case, proved from the image "
+                                         f"({proved['entry']})", proved["clocks"],
+                                         proved["clocks"] / cfg.board.clock_hz * 1e6,
+                                         proved["clocks"] / budget])
+        report.notes.insert(0, f"{'FITS' if fits else 'DOES NOT FIT'} by the image's proved "
+                               f"bound: {proved['clocks']:,} of {budget:,} cycles (smc68k "
+                               f"wcet on smc68k rom's image; the model's: "
+                               f"{report.data['wcet_cycles']:,})")
     print(report.render(args.format))
-    return 0 if report.data["fits"] else 1
+    return 0 if fits else 1
 
 
 def _listing(args) -> int:
@@ -512,7 +540,8 @@ COMMANDS = {
                    _run_args, _run, _run_needs),
     "figures": Command("draw Figs. 4-9 (runs with and without the load)", _figures_args, _figures),
     "budget": Command("timing budget: does a step fit the sample period at the clock, and where the "
-               "cycles go (exit 1 if the worst case does not fit)", _budget_command_args, _budget),
+               "cycles go (exit 1 if the worst case does not fit)", _budget_command_args, _budget,
+               needs=_budget_needs),
     "listing": Command("the program with each operation's cycles, grouped by firmware line",
                 _listing_args, _listing),
     "compare": Command("every number format side by side: tracking, D/A codes, cycles, fit",
