@@ -356,4 +356,5 @@ def _meta(setup) -> dict:
             "substeps": setup.plant.substeps, "board": asdict(board),
             "speed_estimate": speed_estimate,
             "speed_filter_s": fw.speed_filter_s if speed_estimate == "filtered" else None,
-            "world": setup.world}
+            "world": setup.world,
+            "value_formats": unit.value_formats(setup.program)}

@@ -39,6 +39,22 @@ def test_the_page_says_what_the_summary_says(run_dir, capsys):
     assert "src=" not in text               # nothing loaded from elsewhere
 
 
+def test_a_fixed_run_shows_its_scaling(tmp_path, capsys):
+    assert main(["run", "--arith", "fixed", "--duration", "0.5", "--out", str(tmp_path)]) == 0
+    assert main(["report", str(tmp_path)]) == 0
+    text = (tmp_path / "report.html").read_text()
+    table = text[text.index("id='scaling'"):].split("</table>")[0]
+    from smc68k.hostsim.trace import Trace
+    values = [v for v in Trace.load(tmp_path / "trace.npz").meta["value_formats"]
+              if v["kind"] != "const"]
+    assert table.count("<tr>") == len(values) + 1 and len(values) > 50
+    assert "<td>theta1</td><td>16</td>" in table or "<td>theta1</td><td>32</td>" in table
+
+
+def test_a_float_run_has_no_scaling_table(run_dir):
+    assert "id='scaling'" not in (run_dir / "report.html").read_text()
+
+
 def test_a_folder_without_a_trace_is_refused(tmp_path, capsys):
     assert main(["report", str(tmp_path)]) == 2
     err = capsys.readouterr().err

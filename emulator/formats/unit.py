@@ -331,6 +331,12 @@ class NumberFormat:
         the formats ``smc68k scale`` works for."""
         return type(self).propose is not NumberFormat.propose
 
+    def value_formats(self, program):
+        """Each real slot's format as a run's report shows it (``[{"slot", "name", "kind",
+        "word_bits", "frac_bits", "rounding", "overflow"}]``), for a format with one per
+        value; None, the default, for a format with one for every value."""
+        return None
+
     def local_errors(self, program):
         """This format's own error per operation of ``program``, for the round-off bound
         against float64 (:class:`emulator.analysis.roundoff.LocalErrors`); None, the

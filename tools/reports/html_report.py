@@ -4,7 +4,8 @@ The page reads the run's saved trace (``smc68k run --out DIR`` writes ``DIR/trac
 and shows what the run's summary and budget say, in one place: the verdict and its
 checks, the configuration, the tracking errors, D/A voltages and sliding variables
 against time, each sample's cycles against the period with the static worst case, the
-budget per firmware block, and the exceptions (overflows per value).  Everything is
+budget per firmware block, the exceptions (overflows per value) and, for a format with a
+word per value (fixed point), its scaling table.  Everything is
 inline (figures as SVG, one style sheet, no script, no network), so the file opens the
 same anywhere, offline, and can be archived with the run.
 """
@@ -144,6 +145,14 @@ def page(trace: Trace, title: str = "") -> str:
                             sorted(by_value.items(), key=lambda kv: -kv[1])))
     else:
         parts.append("<p id='no-overflows'>no value overflowed</p>")
+    formats_of = trace.meta.get("value_formats")
+    if formats_of:
+        parts.append("<h2 id='scaling'>Scaling</h2>")
+        shown = [v for v in formats_of if v.get("kind") != "const"]
+        parts.append(_table(["value", "word bits", "fraction bits", "rounding", "overflow",
+                             "overflows"],
+                            [[v["name"], v["word_bits"], v["frac_bits"], v["rounding"],
+                              v["overflow"], by_value.get(v["name"], 0)] for v in shown]))
     parts.append("</body></html>")
     return "\n".join(parts)
 

@@ -311,6 +311,15 @@ class FixedFormat(NumberFormat):
         return propose(program, max_abs, self.word_bits, self.margin_bits,
                        self.rounding, self.overflow, proved=proved, words=words)
 
+    def value_formats(self, program):
+        """Each real slot's word, fraction length and modes in this run's scaling."""
+        sc = self.scaling_for(program)
+        rnd, ovf, _ = self.value_modes(sc)
+        return [{"slot": s, "name": program.slot_name("real", s), "kind": program.real_kind[s],
+                 "word_bits": int(sc.words[s]),
+                 "frac_bits": int(sc.frac[s]), "rounding": rnd[s], "overflow": ovf[s]}
+                for s in range(len(sc.frac))]
+
     def local_errors(self, program):
         """Each operation's own error and each constant's quantization error
         (:func:`.roundoff.local_errors`)."""
