@@ -85,7 +85,8 @@ def values_of(program, scaling, rounding) -> list:
         fmts = {s: (int(scaling.words[s]), int(scaling.frac[s]), rounding[s]) for s in slots}
         if all(program.real_is_const[s] for s in slots):
             x = np.asarray([program.real_init[s] for s in slots], float)
-            q = Quantized(fmts).encode_slots(Quantized(fmts).prepare(program), slots, x)
+            alone = Quantized(fmts)
+            q = alone.encode_slots(alone.prepare(program), slots, x)
             if np.array_equal(q, x):
                 continue
         out.append((tuple(slots), fmts))

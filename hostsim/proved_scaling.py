@@ -18,7 +18,7 @@ import numpy as np
 from smc68k.emulator.analysis.roundoff import RoundoffBound, roundoff_bound
 from smc68k.emulator.analysis.static_ranges import InputBounds, ProvedRanges, prove_ranges
 
-__all__ = ["StaticAnalysis", "static_analysis", "proved_scaling", "dac_bound", "ROUNDS"]
+__all__ = ["StaticAnalysis", "static_analysis", "format_magnitudes", "proved_scaling", "dac_bound", "ROUNDS"]
 
 #: Proposals from proved magnitude plus round-off before the scaling must have settled.
 ROUNDS = 8
@@ -49,6 +49,23 @@ def dac_bound(program, unit, bounds: InputBounds) -> RoundoffBound:
     return None if local is None else roundoff_bound(program, unit, local, bounds)
 
 
+def format_magnitudes(analysis: StaticAnalysis, bound, logged_max_abs):
+    """``(magnitudes, safe)``: each real value's largest magnitude in the format, and which
+    are bounds (no margin, no saturation check, for ``unit.propose``).
+
+    A proved value with a finite round-off bound (``bound``; None: not yet known) is at
+    most its proved magnitude plus that bound, and is safe; a proved value without one
+    keeps its proved magnitude and its check (it may still overflow); an unproved value
+    takes ``logged_max_abs``.
+    """
+    proved = analysis.ranges.proved()
+    base = np.where(proved, analysis.ranges.max_abs(), np.asarray(logged_max_abs, float))
+    if bound is None:
+        return base, proved
+    safe = proved & np.isfinite(bound.real)
+    return np.where(safe, base + bound.real, base), safe
+
+
 def proved_scaling(program, unit, analysis: StaticAnalysis, logged_max_abs):
     """``(scaling, bound)``: ``unit``'s proposal from the proved magnitudes plus their
     round-off bound, and that scaling's :class:`RoundoffBound`.
@@ -60,20 +77,14 @@ def proved_scaling(program, unit, analysis: StaticAnalysis, logged_max_abs):
     scaling is checked by the closed-loop run's overflow count, as any other).  Values
     without a proof take ``logged_max_abs`` with the unit's margin.
     """
-    proved = analysis.ranges.proved()
-    logged = np.asarray(logged_max_abs, float)
-    magnitude = np.where(proved, analysis.ranges.max_abs(), logged)
-    safe = proved
+    magnitude, safe = format_magnitudes(analysis, None, logged_max_abs)
     scaling = unit.propose(program, magnitude, proved=safe)
     bound = None
     for _ in range(ROUNDS):
         bound = dac_bound(program, unit.with_scaling(scaling), analysis.bounds)
         if bound is None:
             break
-        # a proved value whose round-off has no bound may still overflow: it keeps its check
-        safe = proved & np.isfinite(bound.real)
-        proved_abs = np.where(proved, analysis.ranges.max_abs(), logged)
-        grown = np.where(safe, proved_abs + np.where(safe, bound.real, 0.0), proved_abs)
+        grown, safe = format_magnitudes(analysis, bound, logged_max_abs)
         again = unit.propose(program, grown, proved=safe)
         if again == scaling:
             break

@@ -202,7 +202,8 @@ class _Propagation:
         eb = (self.er[b] if O.SPECS[op].operands[1] == O.REAL else self.ei[b]) + L.operand_b[k]
         if O.is_runtime(op):
             out = L.out[k]
-        if op == O.DIV:                   # its result's range bounds |a / b| (Eq. 36's by β̂)
+        sw = iv.switching(a, b) if op == O.DIV else None
+        if op == O.DIV and sw is None:    # its result's range bounds |a / b|
             saved = [x[d].copy() for x in iv.r]
             iv.step(k)
             quotient = tuple(x.copy() for x in iv.real(d))
@@ -212,11 +213,11 @@ class _Propagation:
         elif op == O.MUL:
             ma, mb = _mag(R(a)), _mag(R(b))
             self._set_r(d, ma * eb + mb * ea + ea * eb + out + EPS64 * ma * mb)
-        elif op == O.DIV and iv.switching(a, b) is not None:
-            e, e_d = self._switching(k, iv.switching(a, b))
+        elif sw is not None:
+            e, e_d = self._switching(k, sw)
             why = ("" if np.isfinite(e).all() else
                    f"{here}: the divisor |φ| + δ is within its round-off ({np.max(e_d):.3g}) "
-                   f"of 0, δ = {iv.switching(a, b).delta:g}")
+                   f"of 0, δ = {sw.delta:g}")
             self._set_r(d, e, why)
         elif op == O.DIV:
             blo, bhi = R(b)

@@ -23,13 +23,12 @@ import math
 import sys
 from dataclasses import replace
 
-import numpy as np
-
 from smc68k.emulator import formats
 from smc68k.emulator.errors import ConfigError, within
 from smc68k.hostsim.config import Config
 from smc68k.hostsim.input_bounds import MARGIN, TRAVEL_RAD, input_bounds
-from smc68k.hostsim.proved_scaling import dac_bound, proved_scaling, static_analysis
+from smc68k.hostsim.proved_scaling import (dac_bound, format_magnitudes, proved_scaling,
+                                            static_analysis)
 from smc68k.hostsim.scaling import propose_scaling, report
 from smc68k.hostsim.simulate import simulate
 from smc68k.tools.cli.options import integer_range
@@ -165,9 +164,7 @@ def run(args) -> int:
         from smc68k.hostsim.wordlengths import search as word_search
         magnitude, proved = max_abs, False
         if args.static:
-            proved = analysis.ranges.proved() & np.isfinite(bound.real)
-            magnitude = np.where(proved, analysis.ranges.max_abs() + np.where(
-                proved, bound.real, 0.0), max_abs)
+            magnitude, proved = format_magnitudes(analysis, bound, max_abs)
         try:
             with progress_to(len(program.real_init), "scale --optimize: values tried") as progress:
                 search = word_search(cfg, base, program, magnitude, args.tolerance, proved,
