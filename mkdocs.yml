@@ -40,6 +40,7 @@ nav:
       - The budget: explanation/budget.md
       - The formats: explanation/formats.md
       - Fixed-point design: explanation/fixed-point-design.md
+      - Pascal, compiled: explanation/pascal.md
       - Defaults and choices: explanation/choices.md
       - Architecture: ARCHITECTURE.md
   - Results: results.md

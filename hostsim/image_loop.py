@@ -30,8 +30,10 @@ from smc68k.hostsim.iss_loop import close_loop
 from smc68k.hostsim.simulate import plant_setup
 from smc68k.hostsim.trace import Trace
 
-__all__ = ["Probe", "PROBE_TYPES", "parse_probe", "simulate_image"]
+__all__ = ["Probe", "PROBE_TYPES", "HANDLER", "parse_probe", "simulate_image"]
 
+#: the procedure the board support package's timer interrupt calls (emulator/rom/bsp)
+HANDLER = "timer_handler"
 # type -> (bytes, struct code): how a probed variable sits in the 68000's big-endian memory
 PROBE_TYPES = {"int8": (1, ">b"), "uint8": (1, ">B"), "int16": (2, ">h"), "uint16": (2, ">H"),
                "int32": (4, ">i"), "uint32": (4, ">I"), "float32": (4, ">f")}
@@ -106,8 +108,26 @@ def _check_board(board) -> None:
             raise ConfigError(field, f"{want} for an image on the board model", value)
 
 
+def _board_for(image, period_clocks: int, procedures):
+    """The board for ``image``: clocks per procedure when ``procedures`` names some."""
+    from smc68k.emulator.rom.board import ImageBoard, ProcedureBoard
+
+    if not procedures:
+        return ImageBoard(image.data, period_clocks)
+    entries = []
+    for symbol in (HANDLER, *procedures.values()):
+        if symbol not in image.symbols:
+            raise ConfigError("procedures", "symbols the image defines (an ELF file's)", symbol)
+        entries.append(image.symbols[symbol])
+    # an alias (Pascal's "public name") has no size of its own: the symbol it aliases has
+    size = max((image.sizes.get(k, 0) for k, a in image.symbols.items() if a == entries[0]),
+               default=0)
+    handler = (entries[0], size)
+    return ProcedureBoard(image.data, period_clocks, handler, entries[1:])
+
+
 def simulate_image(image, config: Config | None = None, *, probes=(), desired: bool = True,
-                   progress=None, name: str = "image") -> Trace:
+                   progress=None, name: str = "image", procedures=None) -> Trace:
     """Run ``image`` in the closed loop on the board model; returns the Trace.
 
     Parameters
@@ -125,6 +145,10 @@ def simulate_image(image, config: Config | None = None, *, probes=(), desired: b
         ``progress(samples_done, samples_total)`` after each sample.
     name : str
         The image's name in the trace's metadata (``meta["firmware"]``).
+    procedures : dict, optional
+        ``{name: symbol}`` of procedures that :data:`HANDLER` calls: each sample's clocks
+        in each, callees included, go to ``meta["image"]["procedures"][name]`` (a list per
+        sample), the handler's own (its calls, entry and exit) to ``["handler"]``.
 
     Returns
     -------
@@ -143,20 +167,21 @@ def simulate_image(image, config: Config | None = None, *, probes=(), desired: b
     ConfigError
         A board the image cannot run on (ports, wait states).
     """
-    from smc68k.emulator.rom.board import ImageBoard
-
     cfg = config if config is not None else Config()
     board = cfg.board
     _check_board(board)
     plant = plant_setup(cfg)
     t0 = time.perf_counter()
-    iss = ImageBoard(image.data, board.budget_cycles)
+    iss = _board_for(image, board.budget_cycles, procedures)
     out = loop.new_outputs(plant.n_samples, 0, 0, np.int64, len(plant.x0))
     values = np.full((plant.n_samples, len(probes)), np.nan)
+    spent = np.zeros((plant.n_samples, len(procedures or ()) + 1), np.int64)
 
     def record(n, tick, r):
         for i, p in enumerate(probes):
             values[n, i] = p.read(iss.mem)
+        if procedures:
+            spent[n] = r.op
 
     done = close_loop(iss, plant, board, out, record, "store", progress)
     n = done.n
@@ -183,6 +208,9 @@ def simulate_image(image, config: Config | None = None, *, probes=(), desired: b
                       "wall_s": time.perf_counter() - t0, "fault": done.fault,
                       "probes": {p.name: [p.kind, p.scale, p.address] for p in probes}},
             "iss": {"dac_timing": "store", **{k: v.tolist() for k, v in done.log.items()}}}
+    if procedures:
+        meta["image"]["procedures"] = {k: spent[:n, i].tolist()
+                                       for i, k in enumerate([*procedures, "handler"])}
     return Trace(t=t, ticks=out.ticks[:n], q=q, qdot=out.x[:n, 2:4], qd=qd, error=q - qd,
                  counts=out.counts[:n], codes=codes, volts=board.volts(codes),
                  cycles=out.cycles[:n], probes={p.name: values[:n, i]

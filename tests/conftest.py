@@ -33,7 +33,8 @@ from smc68k.emulator.iss.toolchain import ToolchainMissing
 ON_CI = os.environ.get("CI", "").strip().lower() in ("1", "true", "yes", "on")
 # words every skip reason for a missing tool carries (toolchain.missing()'s messages name
 # the tool and how to install it; the tests' own reasons name what they need)
-_TOOL_WORDS = ("m68k", "machine68k", "libgcc", "lb1sf68", "toolchain", "chromium", "mkdocs")
+_TOOL_WORDS = ("m68k", "machine68k", "libgcc", "lb1sf68", "toolchain", "chromium", "mkdocs",
+               "free pascal")
 
 
 def _for_a_tool(reason: str) -> bool:

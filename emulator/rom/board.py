@@ -36,7 +36,7 @@ from smc68k.emulator.iss.target import CPUFault, CPUState, SharedMachine
 
 from . import memory_map as M
 
-__all__ = ["ImageBoard", "RomBoard", "Interrupt", "BRA_SELF"]
+__all__ = ["ImageBoard", "RomBoard", "ProcedureBoard", "Interrupt", "BRA_SELF"]
 
 _RAM_KIB = (M.RAM + M.RAM_BYTES) // 1024
 _SLICE = 4000            # Musashi cycles per execute call (the idle loop past RTE is spun)
@@ -323,3 +323,42 @@ class RomBoard(ImageBoard):
         self._starts = {int(a): int(k) for a, k in zip(step.region_start, step.region_op)}
         self._n_ops = step.program.n_ops
         super().__init__(rom.image.data, rom.period_clocks, idle=rom.image.symbols["rom_idle"])
+
+
+class ProcedureBoard(ImageBoard):
+    """The board with an image whose timer handler calls procedures: each interrupt also
+    gives the clocks of each procedure, its callees included (``Interrupt.op[i]`` for
+    ``procedures[i]``, the handler's own code from its entry to its final return last).
+
+    Parameters
+    ----------
+    data : bytes
+        The EPROM's contents from address 0.
+    period_clocks : int
+        The board's sample period in clocks.
+    handler : tuple
+        ``(address, bytes)`` of the procedure the timer's vector reaches the step through
+        (e.g. the BSP's ``timer_handler``); it must end in its one ``RTS``.
+    procedures : sequence of int
+        The entry addresses of the procedures the handler calls.
+
+    Raises
+    ------
+    ValueError
+        The handler's last word is not ``RTS``.
+    """
+
+    def __init__(self, data: bytes, period_clocks: int, handler: tuple, procedures):
+        start, size = (int(v) for v in handler)
+        end = start + size - 2
+        if int.from_bytes(bytes(data[end:end + 2]), "big") != 0x4E75:
+            raise ValueError(f"the handler at {start:#x} ({size} bytes) does not end in RTS")
+        own = len(procedures)
+        # the handler's code is its own (the calls and what comes back to it); each
+        # procedure's clocks run from its entry until the handler's code runs again
+        self._starts = {pc: own for pc in range(start, start + size, 2)}
+        self._starts.update({int(a): i for i, a in enumerate(procedures)})
+        self._n_ops = own + 1
+        self.step_pc, self.step_end_pc = start, end
+        super().__init__(data, period_clocks)
+

@@ -66,12 +66,29 @@ def _control_target(read16, addr: int, op: int) -> int | None:
     return None
 
 
+def _pops_and_returns(read16, addr: int, op: int) -> bool:
+    """``JMP (An)`` right after ``MOVEA.L (A7),An`` and ``LEA d16(A7),A7`` (or ``ADDQ.L
+    #n,A7``): a return that also pops the caller's arguments, as code for the 68000 (which
+    has no ``RTD``) writes a callee-pops convention (Free Pascal's default)."""
+    n = op & 7
+    try:
+        if read16(addr - 4) == 0x4FEF:              # LEA d16(A7),A7
+            load = read16(addr - 6)
+        elif read16(addr - 2) & 0xF1FF == 0x508F:   # ADDQ.L #n,A7
+            load = read16(addr - 4)
+        else:
+            return False
+    except ValueError:                              # before the image's first word
+        return False
+    return load == 0x2057 | (n << 9)                # MOVEA.L (A7),An
+
+
 def decode(read16, addr: int) -> Insn:
     """The instruction at ``addr`` (``read16(a)`` gives the image's words)."""
     timed = timing.decode(read16, addr)
     op = read16(addr)
     top = op >> 12
-    if op in _RETURNS:
+    if op in _RETURNS or (op & 0xFFF8 == 0x4ED0 and _pops_and_returns(read16, addr, op)):
         return Insn(addr, op, timed, RETURN)
     if op == _STOP and read16(addr + 2) & _MASK_ALL == _MASK_ALL:
         return Insn(addr, op, timed, HALT)    # no interrupt below level 7 resumes it

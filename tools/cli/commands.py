@@ -17,7 +17,7 @@ from smc68k.hostsim.iss_loop import simulate_iss
 from smc68k.hostsim.simulate import simulate
 from smc68k.hostsim.trace import Trace
 from smc68k.hostsim.verdict import MAX_OVERRUNS, Thresholds, verdict
-from smc68k.tools.board import bsp, image_run, rom, wcet
+from smc68k.tools.board import bsp, image_run, pascal, rom, wcet
 from smc68k.tools.calibration import bus_counts, calibrate, ffp_bus, ieee32_bus
 from smc68k.tools.checks import verify_ffp, verify_step, wait_states
 from smc68k.tools.cli.options import (add_code_args, add_config_args, add_delay_args,
@@ -570,6 +570,10 @@ COMMANDS = {
     "bsp": _module_command(
         bsp, "the board support package (board.h, crt0.S, board.ld); --build FILE --out DIR: "
              "your C firmware compiled with it into an ELF and S-records for run --image"),
+    "pascal": _module_command(
+        pascal, "the paper's law in Pascal, compiled by Free Pascal for the 68000: --setup "
+                "the compiler, --build OUT the image, --compare it with the traced law and "
+                "the --code pascal profile"),
     "wcet": _module_command(
         wcet,
         "a worst-case execution time proved from a linked image (ELF): CFG, loop bounds, "
