@@ -67,3 +67,15 @@ def test_the_readme_sentence(compared):
     text = " ".join(pages.README.read_text(encoding="utf-8").split())
     assert (f"Its step measures {fpc_max:,} clocks at most against `--code pascal`'s "
             f"{profile_max:,} on the same readings") in text
+
+
+def test_the_figures_in_the_prose(compared):
+    """The handler's own clocks, the errors block's clocks per call and the shares of the
+    period left, as the page's sentences give them."""
+    text = " ".join(pages.text().split())
+    blocks = {b["block"]: b for b in compared["blocks"]}
+    own = blocks["step (calls, entry, exit)"]["fpc_mean"]
+    assert f"the handler's own code is {round(own)} clocks" in text
+    assert f"within {round(blocks['errors']['per_call'])} clocks a call" in text
+    left = [round(100 * (1 - f["of_budget"])) for f in compared["fit"]]
+    assert f"with {left[0]} % (FPC) and {left[2]} % (the profile" in text

@@ -47,8 +47,12 @@ def test_the_compiler_builds_and_compiles_a_unit(compiler, tmp_path):
 def test_callee_pops_return_is_a_return():
     """FPC's return on the 68000 (no RTD): MOVEA.L (A7),A1; LEA 12(A7),A7; JMP (A1)."""
     words = [0x2257, 0x4FEF, 0x000C, 0x4ED1, 0x4ED1]
-    read16 = lambda a: words[(a - 0x100) // 2] if 0x100 <= a < 0x100 + 2 * len(words) \
-        else (_ for _ in ()).throw(ValueError(a))
+
+    def read16(a):
+        if not 0x100 <= a < 0x100 + 2 * len(words):
+            raise ValueError(f"{a:#x} is outside the image")
+        return words[(a - 0x100) // 2]
+
     assert I.decode(read16, 0x106).kind == I.RETURN
     assert I.decode(read16, 0x108).kind == I.INDIRECT_JUMP    # a JMP (A1) with no pop before
     words[0] = 0x2057                                        # MOVEA.L (A7),A0: another register
@@ -112,3 +116,17 @@ def test_cli_builds_and_refuses(tmp_path, compiler):
                                                                "--agree")):
         p = run(*bad)
         assert p.returncode == 2 and word in p.stderr and "Traceback" not in p.stderr
+
+
+@needs_fpc
+def test_single_image_equals_lb1sf68s_law_on_what_it_read(compiler, tmp_path):
+    """FPC's own soft single gives the traced ieee32 law's codes, given the tick the
+    overrunning step read (a step takes several periods, so it is not the interrupt's)."""
+    from smc68k.hostsim.simulate import configure
+    from smc68k.tools.board import pascal_check
+    built = build.build(tmp_path, "single", compiler=compiler)
+    r = pascal_check.check_run(built.image.elf, "single", configure(duration_s=1.0))
+    a = r["agreement"]
+    assert a["samples"] >= 2 and a["share"] == 1.0, a["differences"]
+    assert r["handler"].min() > 1_000_000            # docs/explanation/pascal.md: "more
+    assert not r["verdict"]["ok"]                    # than a million clocks"

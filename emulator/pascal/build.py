@@ -31,7 +31,7 @@ from smc68k.emulator.rom import bsp
 
 from . import fpc, params
 
-__all__ = ["REALS", "FORMAT_OF", "SOURCE_DIR", "BLOCKS", "PascalImage", "build"]
+__all__ = ["REALS", "FORMAT_OF", "SOURCE_DIR", "BLOCKS", "TICK_READ", "PascalImage", "build"]
 
 SOURCE_DIR = Path(__file__).resolve().parents[2] / "firmware" / "pascal"
 REALS = ("ffp", "single")
@@ -42,6 +42,9 @@ BLOCKS = {"sensors": "SENSORS_$$_READ_SENSORS", "trajectory": "TRAJECTORY_$$_DES
           "errors": "ERRORS_$$_TRACKING_ERRORS", "regressor": "REGRESSOR_$$_COMPUTE_REGRESSOR",
           "switching": "SWITCHING_$$_SWITCHING_FUNCTIONS", "law": "LAW_$$_CONTROL_LAW",
           "output": "OUTPUT_$$_WRITE_OUTPUTS"}
+#: the global holding the timer's count as the step read it (trajectory.pas): the tick
+#: input the traced law is given, which is the interrupt's unless the step overran
+TICK_READ = "U_$TRAJECTORY_$$_SAMPLE"
 _GLUE = Path(__file__).resolve().parent / "glue.s"
 _MAIN = "smc.pas"
 

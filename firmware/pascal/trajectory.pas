@@ -9,6 +9,7 @@ uses reals, params;
 var
   qd1, qd1_dot, qd1_ddot: real;    { joint 1's desired angle, speed, acceleration }
   qd2, qd2_dot, qd2_ddot: real;
+  sample: longint;                 { the timer's count as this step read it }
 
 procedure desired;
 
@@ -30,7 +31,8 @@ var
   t, tc, tau: real;
   seg: integer;
 begin
-  t := itor(tick) * period;
+  sample := tick;
+  t := itor(sample) * period;
   if t < t_end then tc := t else tc := t_end;     { held at the set-down after the end }
   if tc < knot[1] then seg := 0
   else if tc < knot[2] then seg := 1

@@ -139,12 +139,12 @@ def compare_report(real, image_bytes, runs: dict, bounds: dict, worst: dict,
     blocks = pascal_check.block_rows(first, bounds, worst["blocks"])
     fpc_max = max(int(r["handler"].max()) for r in runs.values())
     prof_max = max(int(r["profile_total"].max()) for r in runs.values())
-    fits = [["FPC's code, measured (interrupt to RTE, max)", fpc_max, fpc_max <= budget],
-            ["FPC's code, static bound (smc68k wcet)", bounds["total"], bounds["total"] <= budget],
-            ["--code pascal, on the same readings (max)", prof_max, prof_max <= budget],
-            ["--code pascal, static worst case (smc68k budget)", worst["total"],
-             worst["total"] <= budget]]
-    fits = [[what, c, c / budget, "fits" if f else "DOES NOT FIT"] for what, c, f in fits]
+    fits = [["FPC's code, measured (interrupt to RTE, max)", fpc_max],
+            ["FPC's code, static bound (smc68k wcet)", bounds["total"]],
+            ["--code pascal, on the same readings (max)", prof_max],
+            ["--code pascal, static worst case (smc68k budget)", worst["total"]]]
+    fits = [[what, c, c / budget, "fits" if c <= budget else "DOES NOT FIT"] if c is not None
+            else [what, "", "", "no bound"] for what, c in fits]
     differences = [d for r in runs.values() for d in r["agreement"]["differences"]]
     data = {"real": real, "traced_format": build.FORMAT_OF[real], "image_bytes": image_bytes,
             "budget_cycles": budget, "ok": bool(ok), "agree": agree,
@@ -176,11 +176,15 @@ def compare_report(real, image_bytes, runs: dict, bounds: dict, worst: dict,
         "reconstructs",
         "FPC mean / max: measured on the board model in the closed loop, each block's "
         "procedure with its callees; FPC bound: smc68k wcet of that procedure; profile: the "
-        "traced law priced as --code pascal (its procedure frames inside the blocks) on the "
-        "same port readings; step: FPC's timer_handler itself (its calls, LINK, UNLK, RTS)",
+        "traced law priced as --code pascal (its procedure frames inside the blocks, the "
+        "board overheads apart) on the same port readings (the encoders at the tick, the "
+        "timer's count as the image's step read it); step: FPC's timer_handler itself (its "
+        "calls, LINK, UNLK, RTS)",
         "the regressor's sin/cos (SINCOS) calls are counted in the regressor here, where the "
         "firmware calls them; the profile prices their frame in the procedure before them",
     ]
+    if bounds["reason"]:
+        notes.append(f"smc68k wcet proves no bound of this image: {bounds['reason']}")
     if differences:
         notes.append(f"{len(differences)} differing samples listed in --format json "
                      f"(first: sample {differences[0]['sample']}, image {differences[0]['image']}"

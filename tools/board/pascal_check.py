@@ -2,7 +2,8 @@
 
 One closed-loop run of the compiled image (:func:`hostsim.image_loop.simulate_image`, its
 clocks per block procedure measured on the board model) gives per sample the port readings
-the firmware saw and the D/A codes it wrote.  The traced law in the REAL's format
+the firmware saw (the encoders latched at the tick; the timer's count as the step read it,
+a global of the image) and the D/A codes it wrote.  The traced law in the REAL's format
 (:data:`emulator.pascal.build.FORMAT_OF`), priced as the ``--code pascal`` profile, runs on
 those same readings (:func:`tools.checks.verify_step.run_executor`): its codes against the
 image's, sample by sample, and its clocks per block against FPC's.  With the FFP REAL both
@@ -19,10 +20,11 @@ import numpy as np
 
 from smc68k.emulator import ops as O
 from smc68k.emulator import wcet
-from smc68k.emulator.pascal.build import BLOCKS, FORMAT_OF
+from smc68k.emulator.firmware_api import INPUTS
+from smc68k.emulator.pascal.build import BLOCKS, FORMAT_OF, TICK_READ
 from smc68k.emulator.program import C_BLOCK, C_OP
 from smc68k.emulator.rom.image_file import load_elf
-from smc68k.hostsim.image_loop import simulate_image
+from smc68k.hostsim.image_loop import parse_probe, simulate_image
 from smc68k.hostsim.simulate import simulate
 from smc68k.hostsim.verdict import verdict
 from smc68k.tools.board.wcet import INTERRUPT_ENTRY, collect_facts
@@ -70,12 +72,17 @@ def code_agreement(image_trace, program, exe) -> dict:
 
 def static_bounds(elf) -> dict:
     """``smc68k wcet`` of the image: ``total`` (vector 64 through RTE, the interrupt's entry
-    added) and each block procedure's bound (its callees included)."""
+    added) and each block procedure's bound (its callees included); with no bound (an
+    unbounded loop, an indirect call no fact names) ``total`` is None, ``blocks`` empty and
+    ``reason`` the analysis's one line."""
     binary = wcet.read_elf(elf)
     placed, _ = wcet.resolve(collect_facts(), binary)
-    result = wcet.analyse(binary, None, placed)
+    try:
+        result = wcet.analyse(binary, None, placed)
+    except wcet.WcetError as exc:
+        return {"total": None, "blocks": {}, "reason": str(exc)}
     per = {name: result.functions[binary.symbols[sym]].clocks for name, sym in BLOCKS.items()}
-    return {"total": result.clocks + INTERRUPT_ENTRY[0], "blocks": per}
+    return {"total": result.clocks + INTERRUPT_ENTRY[0], "blocks": per, "reason": None}
 
 
 def check_run(elf, real: str, cfg) -> dict:
@@ -92,10 +99,13 @@ def check_run(elf, real: str, cfg) -> dict:
         image's clocks per sample from the interrupt to RTE.
     """
     image = load_elf(elf)
-    trace = simulate_image(image, cfg, procedures=BLOCKS, name=str(elf))
+    tick_read = parse_probe(f"{TICK_READ}:int32:1", image)
+    trace = simulate_image(image, cfg, probes=[tick_read], procedures=BLOCKS, name=str(elf))
     traced = simulate(traced_config(cfg, real))
     program = traced.program
-    exe = run_executor(program, FORMAT_OF[real], inputs_from_trace(program, trace))
+    inputs = inputs_from_trace(program, trace)
+    inputs[:, INPUTS.index("tick")] = trace.probes[tick_read.name].astype(np.int64)
+    exe = run_executor(program, FORMAT_OF[real], inputs)
     spent = trace.meta["image"]["procedures"]
     blocks, calls = {}, {}
     owner = block_of_op(program)
