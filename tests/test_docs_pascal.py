@@ -79,3 +79,12 @@ def test_the_figures_in_the_prose(compared):
     assert f"within {round(blocks['errors']['per_call'])} clocks a call" in text
     left = [round(100 * (1 - f["of_budget"])) for f in compared["fit"]]
     assert f"with {left[0]} % (FPC) and {left[2]} % (the profile" in text
+
+
+def test_the_shapes_table(compared):
+    rows = pages.table_rows(pages.section("## The clocks per statement shape"))
+    assert [r[0].strip("`") for r in rows] == [s["statement"] for s in compared["shapes"]]
+    for (statement, calls, profile, fpc, difference), s in zip(rows, compared["shapes"]):
+        assert calls == s["profile_statements"], statement
+        assert (_int(profile), _int(fpc), int(difference)) == (s["profile"], s["fpc"],
+                                                               s["difference"]), statement

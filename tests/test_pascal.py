@@ -1,4 +1,4 @@
-"""The paper's law in Pascal, compiled by Free Pascal for the 68000 (emulator/pascal).
+"""The paper's law in Pascal, compiled by Free Pascal for the 68000 (firmware/pascal, emulator/pascal).
 
 The compiler is built from Debian's packages (``smc68k pascal --setup``; CI installs them);
 without them these tests skip with the packages to install.
@@ -13,7 +13,8 @@ import pytest
 
 from smc68k.emulator.errors import ConfigError
 from smc68k.emulator.iss import toolchain
-from smc68k.emulator.pascal import build, fpc, params
+from smc68k.emulator.pascal import fpc
+from smc68k.firmware.pascal import build, params
 from smc68k.emulator.wcet import instructions as I
 from smc68k.firmware.config import FirmwareConfig
 
@@ -130,3 +131,13 @@ def test_single_image_equals_lb1sf68s_law_on_what_it_read(compiler, tmp_path):
     assert a["samples"] >= 2 and a["share"] == 1.0, a["differences"]
     assert r["handler"].min() > 1_000_000            # docs/explanation/pascal.md: "more
     assert not r["verdict"]["ok"]                    # than a million clocks"
+
+
+def test_a_missing_package_is_named(monkeypatch):
+    """Without Debian's Free Pascal packages, setup stops with the ones to install."""
+    monkeypatch.setattr(fpc.shutil, "which", lambda name: None)
+    monkeypatch.setenv("SMC68K_FPC_DIR", "/nonexistent/smc68k-fpc")
+    why = fpc.missing()
+    assert "fp-compiler-3.2.2" in why and fpc.INSTALL in why
+    with pytest.raises(fpc.FpcMissing, match="apt-get install"):
+        fpc.setup()

@@ -62,6 +62,11 @@ runs them.
       operands at ``d16(A5)`` (a one-pass compiler evaluates ``r := a op b`` into
       D0 the same way; an assumption).
 
+    Held against a real compiler, Free Pascal 3.2.2's code for the same law
+    (firmware/pascal, ``smc68k pascal --compare``, docs/explanation/pascal.md): a few
+    clocks more per call statement, more where FPC calls operators out of line or
+    indexes arrays; the profile keeps the one-pass compiler's shape.
+
 >>> p = get("pascal", range_checks=False)      # doctest: +SKIP
 >>> p.key, p.sequence(ops.RLOAD)               # doctest: +SKIP
 """

@@ -22,7 +22,7 @@ from pathlib import Path
 
 from smc68k.emulator.iss import toolchain
 
-__all__ = ["VERSION", "PACKAGES", "INSTALL", "FpcMissing", "FpcError", "Compiler", "cache_dir",
+__all__ = ["GLUE", "VERSION", "PACKAGES", "INSTALL", "FpcMissing", "FpcError", "Compiler", "cache_dir",
            "missing", "found", "setup", "UNIT_FLAGS"]
 
 VERSION = "3.2.2"
@@ -31,6 +31,8 @@ INSTALL = "apt-get install " + " ".join(PACKAGES)
 _SOURCE = Path(f"/usr/share/fpcsrc/{VERSION}")
 _MESSAGES = Path(f"/usr/lib/x86_64-linux-gnu/fpc/{VERSION}/msg")
 _STAMP = "smc68k-built"
+#: what Free Pascal's program start-up would define, for units linked with the BSP
+GLUE = Path(__file__).resolve().parent / "glue.s"
 # -Tlinux: the one m68k target whose RTL is complete enough for the system unit; the code
 # is position-dependent 68000 code either way.  -CfSOFT: no FPU (the RTL's soft float).
 UNIT_FLAGS = ("-Tlinux", "-Cp68000", "-CfSOFT", f"-XP{toolchain.PREFIX}")

@@ -327,8 +327,14 @@ class RomBoard(ImageBoard):
 
 class ProcedureBoard(ImageBoard):
     """The board with an image whose timer handler calls procedures: each interrupt also
-    gives the clocks of each procedure, its callees included (``Interrupt.op[i]`` for
-    ``procedures[i]``, the handler's own code from its entry to its final return last).
+    gives the clocks spent in each procedure and in each span of code (``Interrupt.op``:
+    ``procedures`` first, then ``spans``, the handler's own code from its entry to its
+    final return last).
+
+    A procedure's clocks run from its entry until code the board attributes elsewhere
+    runs (the handler's, a span's, another procedure's entry): what it calls outside the
+    spans counts as its own.  A span's clocks are those of the instructions inside it,
+    wherever they are called from (the runtime's routines, say).
 
     Parameters
     ----------
@@ -341,6 +347,8 @@ class ProcedureBoard(ImageBoard):
         (e.g. the BSP's ``timer_handler``); it must end in its one ``RTS``.
     procedures : sequence of int
         The entry addresses of the procedures the handler calls.
+    spans : sequence of tuple
+        ``(address, bytes)`` ranges of code counted apart.
 
     Raises
     ------
@@ -348,17 +356,19 @@ class ProcedureBoard(ImageBoard):
         The handler's last word is not ``RTS``.
     """
 
-    def __init__(self, data: bytes, period_clocks: int, handler: tuple, procedures):
+    def __init__(self, data: bytes, period_clocks: int, handler: tuple, procedures=(),
+                 spans=()):
         start, size = (int(v) for v in handler)
         end = start + size - 2
         if int.from_bytes(bytes(data[end:end + 2]), "big") != 0x4E75:
             raise ValueError(f"the handler at {start:#x} ({size} bytes) does not end in RTS")
-        own = len(procedures)
-        # the handler's code is its own (the calls and what comes back to it); each
-        # procedure's clocks run from its entry until the handler's code runs again
+        n_proc, n_span = len(procedures), len(spans)
+        own = n_proc + n_span
+        # the handler's code is its own (the calls and what comes back to it)
         self._starts = {pc: own for pc in range(start, start + size, 2)}
+        for i, (a, n) in enumerate(spans):
+            self._starts.update({pc: n_proc + i for pc in range(int(a), int(a) + int(n), 2)})
         self._starts.update({int(a): i for i, a in enumerate(procedures)})
         self._n_ops = own + 1
         self.step_pc, self.step_end_pc = start, end
         super().__init__(data, period_clocks)
-

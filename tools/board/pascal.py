@@ -22,7 +22,8 @@ from pathlib import Path
 
 from smc68k.emulator.errors import ConfigError
 from smc68k.emulator.iss.toolchain import ToolchainError
-from smc68k.emulator.pascal import build, fpc
+from smc68k.emulator.pascal import fpc
+from smc68k.firmware.pascal import build, shapes
 from smc68k.hostsim.config import Config
 from smc68k.hostsim.simulate import configure
 from smc68k.tools.cli.paths import writable_dir
@@ -113,15 +114,23 @@ def _compare(args, compiler) -> int:
             cfg = configure(payload_kg=kg)
             runs[kg] = pascal_check.check_run(elf, args.real, cfg)
         worst = pascal_check.profile_worst_cases(Config(), args.real)
-        report = compare_report(args.real, built.image.bytes, runs, bounds, worst, args.agree)
+        shape_rows = None
+        if args.real == shapes.REAL:     # the profile's statements call its entries
+            shaped = build.build(out / "shapes", shapes.REAL, compiler=compiler,
+                                 main=shapes.shapes_unit(), name="shapes")
+            shape_rows = pascal_check.statement_shapes(shaped.image.elf,
+                                                       shapes.profile_statement_clocks())
+        report = compare_report(args.real, built.image.bytes, runs, bounds, worst, args.agree,
+                                shape_rows)
     print(report.render(args.format))
     return 0 if report.data["ok"] else 1
 
 
 def compare_report(real, image_bytes, runs: dict, bounds: dict, worst: dict,
-                   agree: float) -> Report:
+                   agree: float, shape_rows=None) -> Report:
     """The comparison of ``smc68k pascal --compare`` as a Report (``runs``: payload ->
-    :func:`tools.board.pascal_check.check_run`)."""
+    :func:`tools.board.pascal_check.check_run`; ``shape_rows``:
+    :func:`tools.board.pascal_check.statement_shapes`'s, or None)."""
     from smc68k.tools.board import pascal_check
 
     budget = Config().board.budget_cycles
@@ -170,6 +179,14 @@ def compare_report(real, image_bytes, runs: dict, bounds: dict, worst: dict,
                                           "per call"], blocks),
         Table(f"does a step fit the {budget:,}-clock period?", ["", "cycles", "of period",
                                                                ""], fits)]
+    if shape_rows:
+        rows = [[st, calls, prof, fpc, fpc - prof] for st, calls, prof, fpc in shape_rows]
+        data["shapes"] = [dict(zip(("statement", "profile_statements", "profile", "fpc",
+                                    "difference"), r)) for r in rows]
+        tables.insert(2, Table("clocks per statement shape, the routines apart (FPC: its "
+                               "procedure's code less its frame, and the Pascal entries)",
+                               ["statement", "the profile's statements", "profile", "FPC",
+                                "FPC - profile"], rows))
     notes = [
         "compiler: Free Pascal 3.2.2 (ppc68k -O2 -Cp68000 -CfSOFT), a modern compiler with "
         "its own choices, not the one-pass compiler of the early 1980s that --code pascal "

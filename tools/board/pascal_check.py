@@ -4,7 +4,7 @@ One closed-loop run of the compiled image (:func:`hostsim.image_loop.simulate_im
 clocks per block procedure measured on the board model) gives per sample the port readings
 the firmware saw (the encoders latched at the tick; the timer's count as the step read it,
 a global of the image) and the D/A codes it wrote.  The traced law in the REAL's format
-(:data:`emulator.pascal.build.FORMAT_OF`), priced as the ``--code pascal`` profile, runs on
+(:data:`firmware.pascal.build.FORMAT_OF`), priced as the ``--code pascal`` profile, runs on
 those same readings (:func:`tools.checks.verify_step.run_executor`): its codes against the
 image's, sample by sample, and its clocks per block against FPC's.  With the FFP REAL both
 programs call the same runtime entries on the same operands, so a block's difference is the
@@ -21,7 +21,8 @@ import numpy as np
 from smc68k.emulator import ops as O
 from smc68k.emulator import wcet
 from smc68k.emulator.firmware_api import INPUTS
-from smc68k.emulator.pascal.build import BLOCKS, FORMAT_OF, TICK_READ
+from smc68k.firmware.pascal import shapes
+from smc68k.firmware.pascal.build import BLOCKS, FORMAT_OF, TICK_READ
 from smc68k.emulator.program import C_BLOCK, C_OP
 from smc68k.emulator.rom.image_file import load_elf
 from smc68k.hostsim.image_loop import parse_probe, simulate_image
@@ -31,7 +32,7 @@ from smc68k.tools.board.wcet import INTERRUPT_ENTRY, collect_facts
 from smc68k.tools.checks.verify_step import inputs_from_trace, run_executor
 from smc68k.tools.reports.budget import budget_report, profile
 
-__all__ = ["block_of_op", "traced_config", "code_agreement", "static_bounds", "check_run", "block_rows",
+__all__ = ["statement_shapes", "block_of_op", "traced_config", "code_agreement", "static_bounds", "check_run", "block_rows",
            "profile_worst_cases"]
 
 
@@ -149,3 +150,61 @@ def profile_worst_cases(cfg, real: str) -> dict:
     per = {name: int(op_wcet[owner == b].sum()) for b, name in enumerate(program.blocks)
            if name in BLOCKS}
     return {"blocks": per, "total": data["wcet_cycles"], "fits": data["fits"]}
+
+
+def _span(image, first: str, last: str) -> tuple:
+    """``(address, bytes)`` from symbol ``first`` to the end of symbol ``last`` (its size, or
+    the next symbol's address where the assembly gave it none)."""
+    start, tail = image.symbols[first], image.symbols[last]
+    size = image.sizes.get(last, 0)
+    if not size:
+        size = min(a for a in image.symbols.values() if a > tail) - tail
+    return start, tail + size - start
+
+
+def _frame_clocks(image, start: int, size: int) -> int:
+    """The clocks of a procedure's frame: its ``LINK`` (if it has one), ``UNLK`` and final
+    ``RTS`` (emulator.iss.timing, fixed clocks), which are no statement's."""
+    from smc68k.emulator.iss import timing
+
+    data = image.data
+
+    def read16(a):
+        return int.from_bytes(bytes(data[a:a + 2]), "big")
+
+    end = start + size - 2
+    parts = [end] + ([start] if read16(start) == 0x4E56 else []) + \
+        ([end - 2] if read16(end - 2) == 0x4E5E else [])
+    return sum(timing.decode(read16, a).cycles for a in parts)
+
+
+def statement_shapes(elf, wrappers: dict) -> list:
+    """FPC's clocks per statement shape (:data:`firmware.pascal.shapes.SHAPES`) in the shapes
+    image ``elf`` against the profile's statements (``wrappers``: call statement -> its
+    clocks with the Pascal entry, the routine apart; ``ffp_calls.pascal.json``'s).
+
+    Each shape runs once, at its tick, on the board model; its clocks are its procedure's
+    code and the Pascal entries it calls, less the procedure's frame (:func:`_frame_clocks`;
+    the routines themselves, the same in both, are left out).  Rows: ``(statement, profile
+    statements, profile clocks, FPC clocks)``.
+    """
+    from smc68k.emulator.rom.board import ProcedureBoard
+    from smc68k.hostsim.config import Config
+
+    image = load_elf(elf)
+    names = [shapes.procedure_name(k) for k in range(1, len(shapes.SHAPES) + 1)]
+    spans = [_span(image, n, n) for n in names]
+    entries = sorted((a, n) for n, a in image.symbols.items() if n.startswith("pas_ffp_"))
+    routines = sorted((a, n) for n, a in image.symbols.items() if n.startswith("ffp_"))
+    spans.append((routines[0][0], entries[0][0] - routines[0][0]))
+    spans.append(_span(image, entries[0][1], entries[-1][1]))
+    handler = image.symbols["timer_handler"]
+    size = max(image.sizes.get(n, 0) for n, a in image.symbols.items() if a == handler)
+    period = Config().board.budget_cycles
+    board = ProcedureBoard(image.data, period, (handler, size), spans=spans)
+    rows = []
+    for k, ((statement, calls), span) in enumerate(zip(shapes.SHAPES, spans), start=1):
+        op = board.interrupt(k * period).op
+        fpc = int(op[k - 1]) + int(op[len(names) + 1]) - _frame_clocks(image, *span)
+        rows.append((statement, " + ".join(calls), sum(wrappers[c] for c in calls), fpc))
+    return rows

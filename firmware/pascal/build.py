@@ -27,13 +27,14 @@ from pathlib import Path
 from smc68k.emulator import codegen, formats
 from smc68k.emulator.costs import profiles
 from smc68k.emulator.errors import ConfigError
+from smc68k.emulator.pascal import fpc
 from smc68k.emulator.rom import bsp
 
-from . import fpc, params
+from . import params
 
 __all__ = ["REALS", "FORMAT_OF", "SOURCE_DIR", "BLOCKS", "TICK_READ", "PascalImage", "build"]
 
-SOURCE_DIR = Path(__file__).resolve().parents[2] / "firmware" / "pascal"
+SOURCE_DIR = Path(__file__).resolve().parent
 REALS = ("ffp", "single")
 #: the traced law's number format each REAL computes as
 FORMAT_OF = {"ffp": "ffp", "single": "ieee32"}
@@ -45,7 +46,7 @@ BLOCKS = {"sensors": "SENSORS_$$_READ_SENSORS", "trajectory": "TRAJECTORY_$$_DES
 #: the global holding the timer's count as the step read it (trajectory.pas): the tick
 #: input the traced law is given, which is the interrupt's unless the step overran
 TICK_READ = "U_$TRAJECTORY_$$_SAMPLE"
-_GLUE = Path(__file__).resolve().parent / "glue.s"
+_GLUE = fpc.GLUE
 _MAIN = "smc.pas"
 
 
@@ -59,9 +60,9 @@ class PascalImage:
     units: Path
 
 
-def _compile(compiler: fpc.Compiler, real: str, units: Path) -> None:
+def _compile(compiler: fpc.Compiler, real: str, units: Path, main: Path) -> None:
     cmd = compiler.command("-O2", "-a", f"-FU{units}", f"-Fu{units}", f"-Fu{SOURCE_DIR}",
-                           f"-Fu{SOURCE_DIR / real}", str(SOURCE_DIR / _MAIN))
+                           f"-Fu{SOURCE_DIR / real}", str(main))
     proc = subprocess.run(cmd, capture_output=True, text=True)
     if proc.returncode != 0:
         lines = [ln for ln in (proc.stdout + proc.stderr).splitlines()
@@ -71,7 +72,7 @@ def _compile(compiler: fpc.Compiler, real: str, units: Path) -> None:
 
 
 def build(out_dir, real: str = "ffp", firmware=None, board=None, compiler=None,
-          name: str | None = None) -> PascalImage:
+          name: str | None = None, main=None) -> PascalImage:
     """Compile firmware/pascal with REAL ``real`` and link it with the BSP into ``out_dir``.
 
     Parameters
@@ -86,10 +87,14 @@ def build(out_dir, real: str = "ffp", firmware=None, board=None, compiler=None,
         configuration is implemented (:func:`.params.check_supported`).
     board : emulator.peripherals.BoardConfig, optional
         The board (default: the paper's); its D/A and encoder scales enter the constants.
-    compiler : .fpc.Compiler, optional
-        Default: the one :func:`.fpc.setup` built (it is built if missing).
+    compiler : emulator.pascal.fpc.Compiler, optional
+        Default: the one :func:`emulator.pascal.fpc.setup` built (it is built if missing).
     name : str, optional
         The files' stem (default ``smc-REAL``).
+    main : tuple, optional
+        ``(unit name, Pascal source)`` of another unit with the ``timer_handler`` to build
+        instead of firmware/pascal/smc.pas (e.g. :func:`.shapes.shapes_unit`'s); it may use
+        the firmware's units.
 
     Returns
     -------
@@ -99,7 +104,7 @@ def build(out_dir, real: str = "ffp", firmware=None, board=None, compiler=None,
     ------
     ConfigError
         ``real`` unknown, or a firmware field the Pascal units do not implement.
-    .fpc.FpcMissing, .fpc.FpcError
+    emulator.pascal.fpc.FpcMissing, emulator.pascal.fpc.FpcError
         No compiler can be built here, or ppc68k refused the units.
     emulator.iss.toolchain.ToolchainError
         The link failed.
@@ -121,7 +126,11 @@ def build(out_dir, real: str = "ffp", firmware=None, board=None, compiler=None,
     (units / "params.pas").write_text(params.params_unit(fw, bd, unit))
     if real == "single":
         (units / "trigconst.pas").write_text(params.trigconst_unit(unit))
-    _compile(compiler, real, units)
+    main_path = SOURCE_DIR / _MAIN
+    if main is not None:
+        main_path = units / f"{main[0]}.pas"
+        main_path.write_text(main[1])
+    _compile(compiler, real, units, main_path)
     objects = sorted(units.glob("*.o"))
     runtime = []
     if real == "ffp":
