@@ -65,6 +65,13 @@ class Machine:
     acc: Accumulators
     kernel: object
 
+    def copy(self) -> "Machine":
+        """A machine for another run: slots and accumulators of its own, as they are now;
+        the program, table, code and costs shared (a run only reads them)."""
+        acc = type(self.acc)(*(a.copy() for a in self.acc))
+        return Machine(self.unit, self.program, self.table, self.code, self.rw.copy(),
+                       self.iv.copy(), self.inline_cost, acc, self.kernel)
+
     def step(self) -> int:
         return int(self.kernel.execute(self.table, self.code, self.rw, self.iv,
                                        self.inline_cost, self.acc))

@@ -206,35 +206,53 @@ def derivatives_electric(p, dist, t, x, v, dx):
 
 
 @njit(cache=True)
-def _rk4_electric(p, dist, x, v, t0, t1, n):
-    """:func:`rk4_advance` for the six-entry state of the drive electrics; the currents are
-    held within the current limit after every step (RK4's stages may overshoot its corner).
+def _stage(p, dist, t, q1, q2, qd1, qd2, i1, i2, v, electric):
+    """q'' and the currents' rates i' at one RK4 stage: the drive torque of Eqs. 43-44 for
+    the volts v held, or with the drive electrics ``Kt N i`` (i' = 0 without them)."""
+    if electric:
+        a1, a2 = _accelerations(p, dist, t, q1, q2, qd1, qd2, p[D_KT] * i1, p[D_KT + 1] * i2)
+        return a1, a2, _current_rate(p, 0, i1, v[0], qd1), _current_rate(p, 1, i2, v[1], qd2)
+    a1, a2 = _voltage_accelerations(p, dist, t, q1, q2, qd1, qd2, v)
+    return a1, a2, 0.0, 0.0
 
-    Its own loop, not a shared one: with the state's length a run-time loop bound, the
-    four-entry plant's loop ran measurably slower (7 % on a 400-s float64 run).
-    """
+
+@njit(cache=True, inline="always")
+def _rk4(p, dist, x, v, t0, t1, n, electric):
+    """:func:`rk4_advance` on scalars (no work arrays: the loop calls it up to three times
+    a sample).  Inlined with ``electric`` a constant, so each model's copy carries nothing
+    of the other's: with the electrics the state carries the two armature currents, held
+    within the current limit after every step (RK4's stages may overshoot its corner).
+    Each stage's q' is the previous stage's speeds, as :func:`derivatives` writes it."""
     h = (t1 - t0) / n
-    k1 = np.empty(N_STATE_ELECTRIC)
-    k2 = np.empty(N_STATE_ELECTRIC)
-    k3 = np.empty(N_STATE_ELECTRIC)
-    k4 = np.empty(N_STATE_ELECTRIC)
-    xs = np.empty(N_STATE_ELECTRIC)
+    x0, x1, x2, x3 = x[0], x[1], x[2], x[3]
+    i1, i2 = (x[4], x[5]) if electric else (0.0, 0.0)
     for k in range(n):
         t = t0 + k * h
-        derivatives_electric(p, dist, t, x, v, k1)
-        for j in range(N_STATE_ELECTRIC):
-            xs[j] = x[j] + 0.5 * h * k1[j]
-        derivatives_electric(p, dist, t + 0.5 * h, xs, v, k2)
-        for j in range(N_STATE_ELECTRIC):
-            xs[j] = x[j] + 0.5 * h * k2[j]
-        derivatives_electric(p, dist, t + 0.5 * h, xs, v, k3)
-        for j in range(N_STATE_ELECTRIC):
-            xs[j] = x[j] + h * k3[j]
-        derivatives_electric(p, dist, t + h, xs, v, k4)
-        for j in range(N_STATE_ELECTRIC):
-            x[j] += (h / 6.0) * (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j])
-        for j in range(4, N_STATE_ELECTRIC):
-            x[j] = min(max(x[j], -p[D_IMAX]), p[D_IMAX])
+        a1, a2, r1, r2 = _stage(p, dist, t, x0, x1, x2, x3, i1, i2, v, electric)
+        s0, s1 = x0 + 0.5 * h * x2, x1 + 0.5 * h * x3
+        s2, s3 = x2 + 0.5 * h * a1, x3 + 0.5 * h * a2
+        j1, j2 = i1 + 0.5 * h * r1, i2 + 0.5 * h * r2
+        b1, b2, m1, m2 = _stage(p, dist, t + 0.5 * h, s0, s1, s2, s3, j1, j2, v, electric)
+        u0, u1 = x0 + 0.5 * h * s2, x1 + 0.5 * h * s3
+        u2, u3 = x2 + 0.5 * h * b1, x3 + 0.5 * h * b2
+        l1, l2 = i1 + 0.5 * h * m1, i2 + 0.5 * h * m2
+        c1, c2, n1, n2 = _stage(p, dist, t + 0.5 * h, u0, u1, u2, u3, l1, l2, v, electric)
+        w0, w1 = x0 + h * u2, x1 + h * u3
+        w2, w3 = x2 + h * c1, x3 + h * c2
+        o1, o2 = i1 + h * n1, i2 + h * n2
+        d1, d2, e1, e2 = _stage(p, dist, t + h, w0, w1, w2, w3, o1, o2, v, electric)
+        x0 += (h / 6.0) * (x2 + 2.0 * s2 + 2.0 * u2 + w2)
+        x1 += (h / 6.0) * (x3 + 2.0 * s3 + 2.0 * u3 + w3)
+        x2 += (h / 6.0) * (a1 + 2.0 * b1 + 2.0 * c1 + d1)
+        x3 += (h / 6.0) * (a2 + 2.0 * b2 + 2.0 * c2 + d2)
+        if electric:
+            i1 += (h / 6.0) * (r1 + 2.0 * m1 + 2.0 * n1 + e1)
+            i2 += (h / 6.0) * (r2 + 2.0 * m2 + 2.0 * n2 + e2)
+            i1 = min(max(i1, -p[D_IMAX]), p[D_IMAX])
+            i2 = min(max(i2, -p[D_IMAX]), p[D_IMAX])
+    x[0], x[1], x[2], x[3] = x0, x1, x2, x3
+    if electric:
+        x[4], x[5] = i1, i2
 
 
 @njit(cache=True)
@@ -243,32 +261,13 @@ def rk4_advance(p, dist, x, v, t0, t1, n):
 
     Step k starts at ``t0 + k h`` (computed, not accumulated, so a run's times do not drift).
     The state's length selects the model, once per call: four entries, Eqs. 43-44
-    (:func:`derivatives`); six, the drive electrics (:func:`_rk4_electric`).
+    (:func:`derivatives`); six, the drive electrics (:func:`derivatives_electric`).  One
+    integrator serves both, without allocation.
     """
     if x.shape[0] == N_STATE_ELECTRIC:
-        _rk4_electric(p, dist, x, v, t0, t1, n)
-        return
-    # scalar state: no work arrays per call (the loop calls this once or twice a sample);
-    # each stage's q' is the previous stage's speeds, as derivatives() writes it
-    h = (t1 - t0) / n
-    x0, x1, x2, x3 = x[0], x[1], x[2], x[3]
-    for k in range(n):
-        t = t0 + k * h
-        a1, a2 = _voltage_accelerations(p, dist, t, x0, x1, x2, x3, v)
-        s0, s1 = x0 + 0.5 * h * x2, x1 + 0.5 * h * x3
-        s2, s3 = x2 + 0.5 * h * a1, x3 + 0.5 * h * a2
-        b1, b2 = _voltage_accelerations(p, dist, t + 0.5 * h, s0, s1, s2, s3, v)
-        u0, u1 = x0 + 0.5 * h * s2, x1 + 0.5 * h * s3
-        u2, u3 = x2 + 0.5 * h * b1, x3 + 0.5 * h * b2
-        c1, c2 = _voltage_accelerations(p, dist, t + 0.5 * h, u0, u1, u2, u3, v)
-        w0, w1 = x0 + h * u2, x1 + h * u3
-        w2, w3 = x2 + h * c1, x3 + h * c2
-        d1, d2 = _voltage_accelerations(p, dist, t + h, w0, w1, w2, w3, v)
-        x0 += (h / 6.0) * (x2 + 2.0 * s2 + 2.0 * u2 + w2)
-        x1 += (h / 6.0) * (x3 + 2.0 * s3 + 2.0 * u3 + w3)
-        x2 += (h / 6.0) * (a1 + 2.0 * b1 + 2.0 * c1 + d1)
-        x3 += (h / 6.0) * (a2 + 2.0 * b2 + 2.0 * c2 + d2)
-    x[0], x[1], x[2], x[3] = x0, x1, x2, x3
+        _rk4(p, dist, x, v, t0, t1, n, True)
+    else:
+        _rk4(p, dist, x, v, t0, t1, n, False)
 
 
 # --- public API ---------------------------------------------------------------------------

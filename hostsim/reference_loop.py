@@ -109,75 +109,90 @@ def power_up(mem, count1, count2, tick):
 
 
 @njit(cache=True)
+def _joint_reading(c, mem, j, count, scale):
+    """Joint ``j``'s angle and speed from its port reading (and the law's RAM updated)."""
+    step = (count - mem[PREV1 + j]) & 0xFFFF                # wrap-safe 16-bit difference
+    if step >= 0x8000:
+        step -= 0x10000
+    mem[PREV1 + j] = count
+    total = ((mem[POS1 + j] + step + 0x80000000) & 0xFFFFFFFF) - 0x80000000
+    mem[POS1 + j] = total
+    return float(total) * c[RAD_PER_COUNT] + c[HOME1 + j], float(step) * scale
+
+
+@njit(cache=True)
+def _joint_errors(c, k, dk, ddk, j, seg, tau, theta, omega):
+    """Joint ``j``'s tracking error e, the reference speed and acceleration (Eq. 5) and
+    the sliding variable s (Eq. 8)."""
+    lam = c[LAMBDA]
+    qd = _horner(k[j, seg], tau)
+    qd_dot = _horner(dk[j, seg], tau)
+    qd_ddot = _horner(ddk[j, seg], tau)
+    e = theta - qd
+    e_dot = omega - qd_dot
+    return qd_dot - lam * e, qd_ddot - lam * e_dot, e_dot + lam * e
+
+
+@njit(cache=True)
+def _switching(c, i, v):
+    """Eq. 36 (or 16) on component ``i`` of φ = Φᵀ s."""
+    b = c[BETA1 + i]
+    if c[SIGN_LAW] != 0.0:
+        return 0.0 if v == 0.0 else (-b if v < 0.0 else b)
+    return b * v / (abs(v) + c[DELTA1 + i])
+
+
+@njit(cache=True)
+def _code(c, j, u, omega, codes, rounded):
+    """The drive voltage of Eqs. 43-44 for joint ``j`` and its 12-bit D/A code."""
+    volts = c[H3_1 + j] * u + c[H2_1 + j] * omega
+    rounded[j] = volts * c[CODES_PER_VOLT] + c[DAC_OFFSET]
+    codes[j] = min(max(_to_int(rounded[j]), 0), np.int64(c[DAC_MAX]))
+
+
+@njit(cache=True)
 def law_step(c, k, dk, ddk, mem, count1, count2, tick, codes, rounded):
     """One sample of the law: port readings and tick in, D/A codes out (``codes``), and the
-    value each code was truncated from (``rounded``: ``v · codes/V + mid + ½``)."""
+    value each code was truncated from (``rounded``: ``v · codes/V + mid + ½``).  Scalars
+    throughout: nothing is allocated per sample."""
     scale = c[SPEED_SCALE]
     if c[FROM_TICKS] != 0.0:
         elapsed = min(max(tick - mem[LAST_TICK], 1), 2**31 - 1)
         mem[LAST_TICK] = tick
         scale = scale / float(elapsed)
-    theta = np.empty(2)
-    omega = np.empty(2)
-    for j, count in enumerate((count1, count2)):
-        step = (count - mem[PREV1 + j]) & 0xFFFF            # wrap-safe 16-bit difference
-        if step >= 0x8000:
-            step -= 0x10000
-        mem[PREV1 + j] = count
-        total = ((mem[POS1 + j] + step + 0x80000000) & 0xFFFFFFFF) - 0x80000000
-        mem[POS1 + j] = total
-        theta[j] = float(total) * c[RAD_PER_COUNT] + c[HOME1 + j]
-        omega[j] = float(step) * scale
+    theta1, omega1 = _joint_reading(c, mem, 0, count1, scale)
+    theta2, omega2 = _joint_reading(c, mem, 1, count2, scale)
     # the 4-3-4 trajectory, time held at its end
     t = float(tick) * c[PERIOD]
     tc = t if t < c[T_END] else c[T_END]
     seg = 0 if tc < c[T1] else (1 if tc < c[T12] else 2)
     tau = tc - (0.0 if seg == 0 else (c[T1] if seg == 1 else c[T12]))
-    lam = c[LAMBDA]
-    e = np.empty(2)
-    s = np.empty(2)
-    qr_dot = np.empty(2)
-    qr_ddot = np.empty(2)
-    for j in range(2):
-        qd = _horner(k[j, seg], tau)
-        qd_dot = _horner(dk[j, seg], tau)
-        qd_ddot = _horner(ddk[j, seg], tau)
-        e[j] = theta[j] - qd
-        e_dot = omega[j] - qd_dot
-        qr_dot[j] = qd_dot - lam * e[j]                     # Eq. 5
-        qr_ddot[j] = qd_ddot - lam * e_dot
-        s[j] = e_dot + lam * e[j]                           # Eq. 8
+    qr_dot1, qr_ddot1, s1 = _joint_errors(c, k, dk, ddk, 0, seg, tau, theta1, omega1)
+    qr_dot2, qr_ddot2, s2 = _joint_errors(c, k, dk, ddk, 1, seg, tau, theta2, omega2)
     # the regressor: the paper's Eq. 45 with its corrections (firmware.regressor lists them)
     if c[FACTORED] != 0.0:
-        s1, c1 = math.sin(theta[0]), math.cos(theta[0])
-        s2, c2 = math.sin(theta[1]), math.cos(theta[1])
-        c12 = c1 * c2 - s1 * s2
+        sn1, cs1 = math.sin(theta1), math.cos(theta1)
+        sn2, cs2 = math.sin(theta2), math.cos(theta2)
+        c12 = cs1 * cs2 - sn1 * sn2
     else:
-        c1, s2, c2 = math.cos(theta[0]), math.sin(theta[1]), math.cos(theta[1])
-        c12 = math.cos(theta[0] + theta[1])
+        cs1, sn2, cs2 = math.cos(theta1), math.sin(theta2), math.cos(theta2)
+        c12 = math.cos(theta1 + theta2)
     ee = c[E]
     e_c12 = ee * c12
-    phi11 = qr_ddot[0] + ee * c1
-    phi12 = qr_ddot[0] + qr_ddot[1]
-    phi13 = ((qr_ddot[0] + qr_ddot[0] + qr_ddot[1]) * c2
-             - (omega[1] * qr_dot[0] + (omega[0] + omega[1]) * qr_dot[1]) * s2 + e_c12)
-    phi23 = omega[0] * qr_dot[0] * s2 + qr_ddot[0] * c2 + e_c12
+    phi11 = qr_ddot1 + ee * cs1
+    phi12 = qr_ddot1 + qr_ddot2
+    phi13 = ((qr_ddot1 + qr_ddot1 + qr_ddot2) * cs2
+             - (omega2 * qr_dot1 + (omega1 + omega2) * qr_dot2) * sn2 + e_c12)
+    phi23 = omega1 * qr_dot1 * sn2 + qr_ddot1 * cs2 + e_c12
     # Eq. 36 (or 16) on φ = Φᵀ s
-    varphi = (phi11 * s[0], phi12 * (s[0] + s[1]), phi13 * s[0] + phi23 * s[1])
-    psi = np.empty(3)
-    for i in range(3):
-        b, v = c[BETA1 + i], varphi[i]
-        if c[SIGN_LAW] != 0.0:
-            psi[i] = 0.0 if v == 0.0 else (-b if v < 0.0 else b)
-        else:
-            psi[i] = b * v / (abs(v) + c[DELTA1 + i])
+    psi1 = _switching(c, 0, phi11 * s1)
+    psi2 = _switching(c, 1, phi12 * (s1 + s2))
+    psi3 = _switching(c, 2, phi13 * s1 + phi23 * s2)
     # Eq. 10, the drive voltage (Eqs. 43-44) and the D/A code
-    u1 = -(phi11 * psi[0] + phi12 * psi[1] + phi13 * psi[2]) - c[SIGMA_D] * s[0]
-    u2 = -(phi12 * psi[1] + phi23 * psi[2]) - c[SIGMA_D] * s[1]
-    for j, u in enumerate((u1, u2)):
-        volts = c[H3_1 + j] * u + c[H2_1 + j] * omega[j]
-        rounded[j] = volts * c[CODES_PER_VOLT] + c[DAC_OFFSET]
-        codes[j] = min(max(_to_int(rounded[j]), 0), np.int64(c[DAC_MAX]))
+    u1 = -(phi11 * psi1 + phi12 * psi2 + phi13 * psi3) - c[SIGMA_D] * s1
+    u2 = -(phi12 * psi2 + phi23 * psi3) - c[SIGMA_D] * s2
+    _code(c, 0, u1, omega1, codes, rounded)
+    _code(c, 1, u2, omega2, codes, rounded)
 
 
 @njit(cache=True)

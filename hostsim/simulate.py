@@ -9,6 +9,7 @@ hand-written loop (:mod:`hostsim.reference_loop`) takes it too.
 """
 from __future__ import annotations
 
+from collections import OrderedDict
 from dataclasses import dataclass, fields, replace
 from functools import lru_cache
 from types import ModuleType
@@ -31,10 +32,22 @@ from smc68k.hostsim.trace import Run, Trace
 
 __all__ = ["simulate", "prepare", "run_emulator", "configure", "Setup", "PlantSetup",
            "plant_setup", "rk4_substeps", "load_firmware", "program_for", "range_logs",
-           "ranged_program", "CHUNK_SAMPLES", "MAX_DELAY_PERIODS"]
+           "ranged_program", "CHUNK_SAMPLES", "MAX_DELAY_PERIODS", "SETUPS_KEPT"]
 
 CHUNK_SAMPLES = 2000    # samples per call of the loop kernel (progress is reported between)
 MAX_DELAY_PERIODS = 100  # the largest --delay-s, in sample periods
+# set-ups kept per process, the most recently used: a sweep's worker sets each
+# configuration up once, and a sweep over many keeps only the last ones
+SETUPS_KEPT = 32
+_SETUPS: OrderedDict = OrderedDict()
+_STEP_OVERHEADS: OrderedDict = OrderedDict()
+
+
+@lru_cache(maxsize=1)
+def _default_config() -> Config:
+    """The paper's experiment, built once (a frozen Config: validating it is half a
+    short run's set-up)."""
+    return Config()
 
 
 @lru_cache(maxsize=32)
@@ -96,7 +109,7 @@ def load_firmware(cfg: Config, unit, log_ranges: bool = False) -> Machine:
 def configure(config: Config | None = None, *, firmware=None, **scenario) -> Config:
     """``config`` (default: the paper's experiment) with ``firmware`` and the
     :class:`Scenario` fields in ``scenario`` replaced; an unknown field is refused."""
-    cfg = config if config is not None else Config()
+    cfg = config if config is not None else _default_config()
     unknown = set(scenario) - {f.name for f in fields(Scenario)}
     if unknown:
         raise ConfigError(", ".join(sorted(unknown)),
@@ -203,6 +216,14 @@ class Setup:
         The fixed computation delay (s).
     log_ranges : bool
         The run logs every slot's range.
+    timer : emulator.executor.Machine or None
+        The ``delay_of`` format's machine, whose cycles delay the D/A write.
+    op_wcet : ndarray
+        The program's static worst case per operation in ``unit`` at the board's wait
+        states (:func:`emulator.overheads.op_wcet`; read only: a trace copies it).
+    value_formats : list or None
+        Each real slot's format in ``unit`` (:meth:`NumberFormat.value_formats`; read
+        only: a trace copies it).
     """
     config: Config
     world: dict
@@ -218,6 +239,9 @@ class Setup:
     delay_of: str | None
     delay_s: float | None
     log_ranges: bool
+    timer: Machine | None
+    op_wcet: np.ndarray
+    value_formats: list | None
 
     @property
     def program(self):
@@ -245,20 +269,72 @@ def _check_delay(cfg: Config, delay_of, delay_s) -> None:
 
 
 def _timing(cfg: Config, own: loop.MachineRec, own_ports: loop.Ports, timer: Machine | None,
-            delay_s) -> loop.Timing:
-    """Whose cycles delay the D/A write: the ``timer`` machine's (on its own ports), the
+            timer_ports: loop.Ports | None, delay_s) -> loop.Timing:
+    """Whose cycles delay the D/A write: the ``timer`` machine's (on ``timer_ports``), the
     fixed ``delay_s`` (whole clocks), or the run's own."""
     if timer is not None:
-        return loop.Timing(loop.DELAY_OF, np.int64(0), loop.machine_rec(timer),
-                           loop.ports_for(timer))
+        return loop.Timing(loop.DELAY_OF, np.int64(0), loop.machine_rec(timer), timer_ports)
     mode = loop.OWN if delay_s is None else loop.DELAY_FIXED
     return loop.Timing(mode, np.int64(round((delay_s or 0.0) * cfg.board.clock_hz)), own,
                        own_ports)
 
 
+def _set_up(cfg: Config, world: dict, log_ranges: bool, delay_of, delay_s) -> Setup:
+    """The set-up of ``cfg`` (the controller's model applied) built from nothing."""
+    unit = formats.get(cfg.scenario.arith)
+    timer = load_firmware(cfg, formats.get(delay_of)) if delay_of is not None else None
+    timer_ports = loop.ports_for(timer) if timer is not None else None
+    m = load_firmware(cfg, unit, log_ranges)
+    prog = m.program
+    cfg.check_trace_memory(len(prog.probes))
+    real_probes = tuple(n for n, (kind, _) in prog.probes.items() if kind == "real")
+    int_probes = tuple(n for n, (kind, _) in prog.probes.items() if kind != "real")
+    ports = loop.ports_for(m, real_probes, int_probes)
+    plant = plant_setup(cfg)
+    return Setup(
+        config=cfg, world=world, unit=unit, machine=m, real_probes=real_probes,
+        int_probes=int_probes, ports=ports, plant=plant,
+        board=loop.loop_board(cfg.board, plant.home, plant.substeps, prog),
+        kernel=loop.loop_for(unit, log_ranges, timer.unit if timer is not None else None),
+        timing=_timing(cfg, loop.machine_rec(m), ports, timer, timer_ports, delay_s),
+        delay_of=timer.unit.name if timer is not None else None,
+        delay_s=None if delay_s is None else float(delay_s), log_ranges=log_ranges, timer=timer,
+        # priced before a run's range log is attached: a fixed-point unit without a scaling
+        # would propose one from those ranges (in its words), not the one it ran with
+        op_wcet=overheads.op_wcet(unit, prog, cfg.board.wait_states),
+        value_formats=unit.value_formats(prog))
+
+
+def _for_run(kept: Setup, world: dict) -> Setup:
+    """``kept`` with machines of their own (:meth:`Machine.copy`): a run changes its
+    machines' slots and accumulators, and nothing else of its set-up."""
+    m = kept.machine.copy()
+    timer = kept.timer.copy() if kept.timer is not None else None
+    timing = _timing(kept.config, loop.machine_rec(m), kept.ports, timer, kept.timing.ports,
+                     kept.delay_s)
+    return replace(kept, world=world, machine=m, timer=timer, timing=timing)
+
+
+def _key(cfg: Config, log_ranges: bool, delay_of, delay_s):
+    """What a set-up depends on, or None for a configuration that cannot be a key (an
+    unhashable field).  The repr tells apart what ``==`` does not (0.0 and -0.0, 2 and
+    2.0); the units, by identity, a format registered again under the same name."""
+    try:
+        hash(cfg)
+    except TypeError:
+        return None
+    units = (formats.get(cfg.scenario.arith), formats.get(delay_of) if delay_of else None)
+    return (repr(cfg), bool(log_ranges), delay_of, repr(delay_s), *(id(u) for u in units)), units
+
+
 def prepare(config: Config | None = None, *, log_ranges: bool = False, delay_of=None,
             delay_s=None) -> Setup:
     """Set up a run of ``config``: every engine's run starts from it.
+
+    What does not change between runs of one configuration (the traced program, the
+    machine and its tables, the kernels, the port and board records, the plant's world)
+    is built once per process and kept (the :data:`SETUPS_KEPT` most recently used); each
+    call gets machines of its own, so a run starts from power-up however many ran before.
 
     Parameters
     ----------
@@ -277,28 +353,41 @@ def prepare(config: Config | None = None, *, log_ranges: bool = False, delay_of=
     -------
     Setup
     """
-    cfg = config if config is not None else Config()
-    world = cfg.world()
+    original = config if config is not None else _default_config()
+    cfg, world = original, original.world()
     if cfg.model != ModelMismatch():          # the controller's model apart from the plant
         cfg = replace(cfg, firmware=cfg.controller(), model=ModelMismatch())
     _check_delay(cfg, delay_of, delay_s)
-    unit = formats.get(cfg.scenario.arith)
-    timer = load_firmware(cfg, formats.get(delay_of)) if delay_of is not None else None
-    m = load_firmware(cfg, unit, log_ranges)
-    prog = m.program
-    cfg.check_trace_memory(len(prog.probes))
-    real_probes = tuple(n for n, (kind, _) in prog.probes.items() if kind == "real")
-    int_probes = tuple(n for n, (kind, _) in prog.probes.items() if kind != "real")
-    ports = loop.ports_for(m, real_probes, int_probes)
-    plant = plant_setup(cfg)
-    return Setup(
-        config=cfg, world=world, unit=unit, machine=m, real_probes=real_probes,
-        int_probes=int_probes, ports=ports, plant=plant,
-        board=loop.loop_board(cfg.board, plant.home, plant.substeps, prog),
-        kernel=loop.loop_for(unit, log_ranges, timer.unit if timer is not None else None),
-        timing=_timing(cfg, loop.machine_rec(m), ports, timer, delay_s),
-        delay_of=timer.unit.name if timer is not None else None,
-        delay_s=None if delay_s is None else float(delay_s), log_ranges=log_ranges)
+    key = _key(original, log_ranges, delay_of, delay_s)
+    if key is None:
+        return _set_up(cfg, world, log_ranges, delay_of, delay_s)
+    key, units = key
+    # the units kept with the set-up, so that the ids in its key stay theirs
+    _, kept = _kept(_SETUPS, key, lambda: (units, _set_up(cfg, world, log_ranges, delay_of,
+                                                           delay_s)))
+    return _for_run(kept, world)
+
+
+def _kept(cache: OrderedDict, key, make):
+    """``cache[key]``, made by ``make()`` when missing; the :data:`SETUPS_KEPT` most
+    recently used are kept."""
+    hit = cache.get(key)
+    if hit is None:
+        hit = cache[key] = make()
+        while len(cache) > SETUPS_KEPT:
+            cache.popitem(last=False)
+    cache.move_to_end(key)
+    return hit
+
+
+def _step_overhead(board, n: int, program) -> dict:
+    """``emulator.overheads.step_overhead`` and the board's description, as a run's meta
+    records them, computed once per board, samples and program (a copy each call)."""
+    # the program kept with the entry, so that the id in its key stays its own
+    _, meta = _kept(_STEP_OVERHEADS, (repr(board), n, id(program)),
+                    lambda: (program, {**overheads.step_overhead(board, n, program),
+                                       "assumed": overheads.describe(board)}))
+    return dict(meta)
 
 
 def run_emulator(setup: Setup, progress=None) -> Run:
@@ -336,8 +425,7 @@ def run_emulator(setup: Setup, progress=None) -> Run:
     return Run(out, n, int(c[loop.TICK]), int(c[loop.OVERRUNS]), state.x.copy(),
                status == loop.DIVERGED, setup.machine.acc,
                meta={"delay_of": setup.delay_of, "delay_s": setup.delay_s,
-                     "overheads": {**overheads.step_overhead(board, n, setup.program),
-                                   "assumed": overheads.describe(board)}})
+                     "overheads": _step_overhead(board, n, setup.program)})
 
 
 def simulate(config: Config | None = None, *, firmware=None, log_ranges: bool = False,

@@ -7,7 +7,7 @@ from dataclasses import asdict, dataclass, field
 
 import numpy as np
 
-from smc68k.emulator import formats, overheads
+from smc68k.emulator import formats
 from smc68k.emulator.firmware_api import TRACKING_PROBES
 from smc68k.emulator.formats.unit import FLAGS
 from smc68k.emulator.program import C_DST, C_OP, Program
@@ -181,8 +181,9 @@ class Trace:
         Parameters
         ----------
         setup : hostsim.simulate.Setup
-            What the run was set up from: its configuration, number format, program
-            and the machine whose table decodes the probed words.
+            What the run was set up from: its configuration, number format, program,
+            the machine whose table decodes the probed words, and the program's static
+            worst case per operation.
         run : Run
             What the engine left.
 
@@ -190,16 +191,13 @@ class Trace:
         -------
         Trace
         """
-        cfg, unit, prog, n = setup.config, setup.unit, setup.program, run.n
+        cfg, prog, n = setup.config, setup.program, run.n
         board, out, acc = cfg.board, run.out, run.acc
         probes = _probes(setup, run)
         q = out.x[:n, :2]
         qd = np.stack([probes[p] for p in TRACKING_PROBES], axis=1) if all(
             p in probes for p in TRACKING_PROBES) else np.full((n, 2), np.nan)
         codes = out.codes[:n]
-        # priced before the run's range log is attached: a fixed-point unit without a scaling
-        # would propose one from those ranges (in its words), not the one it ran with
-        wcet = overheads.op_wcet(unit, prog, board.wait_states)
         if setup.log_ranges:
             prog = prog.with_ranges(acc.real_lo, acc.real_hi, acc.int_lo, acc.int_hi)
         return cls(
@@ -207,7 +205,7 @@ class Trace:
             current=out.x[:n, 4:] if out.x.shape[1] == N_STATE_ELECTRIC else None,
             counts=out.counts[:n], codes=codes, volts=board.volts(codes), cycles=out.cycles[:n],
             probes=probes, program=prog, op_cycles=OpCycles(acc.op_sum, acc.op_min, acc.op_max, n),
-            op_wcet=wcet, op_flags=acc.op_flags, final_state=run.final_state,
+            op_wcet=setup.op_wcet.copy(), op_flags=acc.op_flags, final_state=run.final_state,
             overruns=run.overruns, status=_status(setup, run), meta={**_meta(setup), **run.meta})
 
     # -- file ------------------------------------------------------------------
@@ -332,9 +330,14 @@ def _status(setup, run: Run) -> str:
 def _probes(setup, run: Run) -> dict:
     """Every probe of the run per name, decoded from its number format (integers as floats)."""
     out, n, prog = run.out, run.n, setup.program
-    probes = {name: np.asarray(setup.unit.decode_slots(setup.machine.table, prog.probes[name][1],
-                                                       out.real_probes[:n, i]), dtype=float)
-              for i, name in enumerate(setup.real_probes)}
+    names = setup.real_probes
+    # one decode for every probe (a format's decode costs more per call than per word),
+    # probe by probe in memory so that each probe's row is contiguous
+    slots = np.repeat(np.array([prog.probes[name][1] for name in names], np.int64), n)
+    words = np.ascontiguousarray(out.real_probes[:n].T).reshape(-1)
+    decoded = np.asarray(setup.unit.decode_slots(setup.machine.table, slots, words),
+                         dtype=float).reshape(len(names), n)
+    probes = {name: decoded[i] for i, name in enumerate(names)}
     probes.update({name: out.int_probes[:n, i].astype(float)
                    for i, name in enumerate(setup.int_probes)})
     return probes
@@ -357,4 +360,5 @@ def _meta(setup) -> dict:
             "speed_estimate": speed_estimate,
             "speed_filter_s": fw.speed_filter_s if speed_estimate == "filtered" else None,
             "world": setup.world,
-            "value_formats": unit.value_formats(setup.program)}
+            "value_formats": None if setup.value_formats is None else
+            [dict(f) for f in setup.value_formats]}

@@ -3,7 +3,10 @@
 Each format's cost per sample is also printed as a ratio to the hand-written loop of
 :mod:`hostsim.reference_loop` (the same law and plant in plain numba float64): the
 speed limit of the executor, and the firmware step alone (:mod:`tools.bench.bench_steps`, no plant)
-as a ratio to the hand-written law on the same port readings.
+as a ratio to the hand-written law on the same port readings.  Then what a study's short
+runs cost: the paper's 4-s experiment and a 1-sample run per format, warm, in the same
+process, against the hand-written loop's 4-s run (a run's set-up is kept per process:
+:func:`hostsim.simulate.prepare`).
 
 Figures, not tests: the machine is shared and noisy, so compare the ratios
 printed by one run rather than bare times across runs.
@@ -17,29 +20,41 @@ import time
 from smc68k.emulator import formats
 from smc68k.tools.cli.options import integer_range
 
-__all__ = ["MAX_REPEATS", "realtime_factor", "best_times", "warm_cli_seconds", "add_args", "main"]
+__all__ = ["MAX_REPEATS", "SHORT_RUN_S", "realtime_factor", "best_times", "warm_cli_seconds",
+           "add_args", "main"]
 
 # best of N: past a hundred or so the best time no longer improves on a shared machine
 MAX_REPEATS = 1000
+#: The short runs timed beside the long one: the paper's experiment, and one sample.
+SHORT_RUN_S = 4.0
+
+
+def _config(duration_s: float, arith: str | None = None):
+    """The paper's experiment lasting ``duration_s`` (in ``arith``, default the default)."""
+    from smc68k.hostsim.simulate import configure
+    return configure(duration_s=duration_s, **({"arith": arith} if arith else {}))
 
 
 def _simulate_job(arith: str, duration_s: float):
-    """A callable running the closed loop of ``arith`` once and returning its samples."""
+    """A callable running the closed loop of ``arith`` once and returning its samples (the
+    configuration built once, as a study builds it before it runs it)."""
     from smc68k.hostsim.simulate import simulate
-    simulate(duration_s=0.1, arith=arith)                       # compile / load the cache
-    return lambda: simulate(duration_s=duration_s, arith=arith).steps
+    cfg = _config(duration_s, arith)
+    simulate(cfg)                                # compile / load the cache, set the run up
+    return lambda: simulate(cfg).steps
+
+
+def _one_sample_s(period_s: float) -> float:
+    """A duration that takes one sample."""
+    return period_s / 2
 
 
 def _reference_jobs(duration_s: float):
     """Callables running the hand-written loop, and its law alone on that loop's port
     readings (so the difference is the plant, the ports and the loop), returning samples;
     and those readings (counts, ticks)."""
-    from dataclasses import replace
-
-    from smc68k.hostsim.config import Config
     from smc68k.hostsim.reference_loop import reference_codes, reference_run
-    cfg = Config()
-    cfg = replace(cfg, scenario=replace(cfg.scenario, duration_s=duration_s))
+    cfg = _config(duration_s)
     run = reference_run(cfg)                                    # compile / load the cache
     reference_codes(cfg.firmware, cfg.board, run.counts, run.ticks)
     return (lambda: len(reference_run(cfg).t),
@@ -104,11 +119,18 @@ def main(args) -> int:
     jobs = {name: _simulate_job(name, args.duration) for name in names}
     jobs["hand-written"], jobs["hand-written law"], readings = _reference_jobs(args.duration)
     jobs.update({f"step {name}": step_job(name, *readings) for name in names})
+    one = _one_sample_s(_config(SHORT_RUN_S).board.period_s)
+    jobs["short hand-written"] = _reference_jobs(SHORT_RUN_S)[0]
+    for name in names:
+        jobs[f"short {name}"] = _simulate_job(name, SHORT_RUN_S)
+        jobs[f"one {name}"] = _simulate_job(name, one)
     times = best_times(jobs, args.repeats)
     ref_wall, ref_steps = times.pop("hand-written")
     law_wall, _ = times.pop("hand-written law")
     ref_per, law_per = ref_wall / ref_steps * 1e6, law_wall / ref_steps * 1e6
     step_per = {name: times.pop(f"step {name}")[0] / ref_steps * 1e6 for name in names}
+    short_ref, short_steps = times.pop("short hand-written")
+    short = {name: (times.pop(f"short {name}"), times.pop(f"one {name}")) for name in names}
     base = times.get(formats.REFERENCE)
     print(f"closed loop, {args.duration:g} s simulated, best of {args.repeats} interleaved "
           f"(one process, one core)")
@@ -126,6 +148,15 @@ def main(args) -> int:
               f"{step_per[name] / law_per:24.1f}")
     print("step: the firmware step alone (tools.bench.bench_steps) on the hand-written loop's port "
           "readings, against the hand-written law on the same readings")
+    print(f"short runs, warm, in this process (the configuration built once, then simulate): "
+          f"the hand-written loop's {SHORT_RUN_S:g}-s run {short_ref * 1e3:.3f} ms "
+          f"({short_steps} samples)")
+    print(f"{'arith':8s} {f'{SHORT_RUN_S:g}-s run ms':>11s} {'/ hand-written':>15s} "
+          f"{'1-sample run ms':>16s} {'/ hand-written':>15s}")
+    for name, ((wall4, _), (wall1, _)) in short.items():
+        print(f"{name:8s} {wall4 * 1e3:11.3f} {wall4 / short_ref:15.2f} {wall1 * 1e3:16.3f} "
+              f"{wall1 / short_ref:15.2f}")
+    print(f"/ hand-written: against the hand-written loop's {SHORT_RUN_S:g}-s run")
     if not args.no_cli:
         print(f"warm `smc68k run` (second run, fresh process): {warm_cli_seconds():.2f} s")
     return 0
