@@ -116,8 +116,9 @@ if "NUMBA_CACHE_DIR" not in os.environ:
         sys.modules["numba"].config.CACHE_DIR = os.environ["NUMBA_CACHE_DIR"]
 
 #: What the command line says when the first kernel compiles (the cache missed).
-COMPILE_NOTICE = ("smc68k: compiling the kernels, once per installation (about 20 s; "
-                  "numba's cache: {cache}) ...")
+COMPILE_NOTICE = ("smc68k: compiling the kernels, once per installation (about 20 s, and "
+                  "3 to 4 minutes more for ieee32's compiled lb1sf68; numba's cache: {cache}) "
+                  "...")
 
 
 def compile_notice(stream=None):

@@ -8,14 +8,16 @@ operands left to right and call the routine's Pascal entry in
 emulator/costs/pascal/ieee32_entries.s; their clocks, the routine apart, are in
 ``lb1sf68.pascal.json``, and replace the gcc statement's in :func:`load_table`.)
 
-The routine's part is exact: the routine's own code is run on the operands by
-:mod:`.replay` (the linked lb1sf68 image decoded once, each instruction timed by
-the manual's tables), so every path, loop count and bus cycle is the one the
-68000 takes.  NEG and ABS are inline (``add.l #$80000000`` / ``bclr #31``): a
-constant.  SINCOS has no lb1sf68 routine: it is unsupported here (-1).  The
-statements' clocks, the measured statistics and the worst case found by
-``smc68k calibrate``'s search are in ``lb1sf68.json`` beside this file (with its
-provenance).
+The routine's part is exact: the routine's own code is run on the operands (the
+linked lb1sf68 image decoded once, each instruction timed by the manual's tables),
+so every path, loop count and bus cycle is the one the 68000 takes.  It runs as
+straight code generated from the decoded image (:mod:`.compiled`); the interpreter
+of the same rows (:mod:`.replay`, :func:`replay_routine`) is its oracle and takes
+over any run the compiled code does not follow.  NEG and ABS are inline
+(``add.l #$80000000`` / ``bclr #31``): a constant.  SINCOS has no lb1sf68 routine:
+it is unsupported here (-1).  The statements' clocks, the measured statistics and
+the worst case found by ``smc68k calibrate``'s search are in ``lb1sf68.json``
+beside this file (with its provenance).
 
 The executor uses the jitted pair
 
@@ -26,8 +28,8 @@ The executor uses the jitted pair
 
 with ``table = load_table()`` passed as an argument (not a global, so numba's
 cache never holds a stale table): one int64 array holding the statements'
-clocks, the routines' entry points and the decoded image (:func:`load_table`
-builds it from the cross toolchain's libgcc, once per process).
+clocks, the routines' entry points and the decoded image with its fingerprint
+(:func:`load_table` builds it from the cross toolchain's libgcc, once per process).
 :func:`py_cycles` is the checked Python form.
 """
 from __future__ import annotations
@@ -43,12 +45,14 @@ import re
 
 from smc68k.emulator import ops
 from smc68k.emulator.costs import tables
-from smc68k.emulator.errors import ConfigError, ToolMissing
+from smc68k.emulator.errors import ConfigError
 
-from . import lb1sf68_rows, replay
+from . import compiled, lb1sf68_rows, program, replay
+from .program import ROUTINES
 
 __all__ = ["TABLE_PATH", "BUS_PATH", "with_wait_states", "SFCALLS", "PASCAL_CALLS", "ROUTINES",
            "table_path", "call_statements", "load_table", "load_json", "cycles", "routine", "routines",
+           "compiled_routine", "replay_routine", "FINGERPRINT",
            "wcet", "meta", "py_cycles", "py_wcet", "SUPPORTED", "WRAPPER", "WCET", "MIN"]
 
 TABLE_PATH = Path(__file__).resolve().parent / "lb1sf68.json"
@@ -63,11 +67,11 @@ _N_META = 4
 # header slots of the packed table
 (_H_BASE, _H_WRITABLE, _H_WAIT, _H_NROWS, _H_ROWS, _H_NPC, _H_PC, _H_NDYN, _H_DYN, _H_NDATA,
  _H_DATA, _H_META, _H_ENTRY) = range(13)
+#: The header slot of the decoded image's fingerprint (:attr:`.program.Program.fingerprint`).
+FINGERPRINT = 13
 _HEADER = 16
 _MAX_STEPS = 100_000        # far above any routine's longest path (about 1,500 instructions)
 
-ROUTINES = {ops.ADD: "__addsf3", ops.SUB: "__subsf3", ops.MUL: "__mulsf3", ops.DIV: "__divsf3",
-            ops.CMP: "__cmpsf2", ops.I2F: "__floatsisf", ops.F2I: "__fixsfsi"}
 _ROUTINES = {op: r[2:] for op, r in ROUTINES.items()}
 # The pascal profile's statements (emulator/costs/profiles.py has the provenance): REAL
 # arguments pushed left to right, the routine's Pascal entry, the caller's clean-up; NEG
@@ -95,25 +99,6 @@ def load_json(path: str | None = None, profile=None) -> dict:
     return tables.load(Path(path) if path else table_path(profile), "ieee32 (lb1sf68) cost")
 
 
-@functools.lru_cache(maxsize=1)
-def _program() -> tuple:
-    """The linked lb1sf68 image decoded for :mod:`.replay` (needs the cross toolchain)."""
-    from smc68k.emulator.iss import lb1sf68, toolchain
-    reason = toolchain.missing(machine=False)
-    if reason:
-        raise ToolMissing("arith", "a format whose runtime is installed here (ieee32 runs "
-                          f"libgcc's lb1sf68 for its clocks: {reason})", "ieee32")
-    img = lb1sf68.image()
-    rows, dyn, pcs = lb1sf68_rows.build(img)
-    pcidx = -np.ones((img.writable - img.base) // 2 + 1, np.int64)
-    pcidx[(pcs - img.base) >> 1] = np.arange(len(pcs))
-    data = np.frombuffer(img.data[img.writable - img.base:], np.uint8).astype(np.int64)
-    entries = np.full(ops.N_OPCODES, -1, np.int64)
-    for op, name in ROUTINES.items():
-        entries[op] = img.address(name)
-    return img.base, img.writable, rows, pcidx, dyn, data, entries
-
-
 def load_table(path: str | None = None, profile=None) -> np.ndarray:
     """The packed int64 table: the statements' clocks of code ``profile`` (none: gcc),
     each opcode's worst case and least measured total, its routine's entry, and the
@@ -123,7 +108,8 @@ def load_table(path: str | None = None, profile=None) -> np.ndarray:
     cross binutils or libgcc are missing: the routines' clocks are their code's.
     """
     doc = load_json(str(path) if path else None)
-    base, writable, rows, pcidx, dyn, data, entries = _program()
+    prog = program.decoded()
+    rows, pcidx, dyn, data, entries = prog.rows, prog.pcidx, prog.dyn, prog.data, prog.entries
     parts = [rows.ravel(), pcidx, dyn.ravel(), data]
     meta = np.zeros((ops.N_OPCODES, _N_META), np.int64)
     for name, entry in doc["ops"].items():
@@ -137,7 +123,8 @@ def load_table(path: str | None = None, profile=None) -> np.ndarray:
             delta = entry["wrapper"]["cycles"] - meta[op, WRAPPER]
             meta[op, WRAPPER:] += delta                 # the totals' bounds move with it
     header = np.zeros(_HEADER, np.int64)
-    header[_H_BASE], header[_H_WRITABLE] = base, writable
+    header[_H_BASE], header[_H_WRITABLE] = prog.base, prog.writable
+    header[FINGERPRINT] = prog.fingerprint
     off = _HEADER
     for (n_slot, o_slot), part, count in zip(
             ((_H_NROWS, _H_ROWS), (_H_NPC, _H_PC), (_H_NDYN, _H_DYN), (_H_NDATA, _H_DATA)),
@@ -174,10 +161,17 @@ def with_wait_states(table: np.ndarray, wait_states: int, profile=None) -> np.nd
     return out
 
 
+@njit(cache=True, inline="always")
+def _nargs(opcode):
+    return 1 if (opcode == ops.I2F or opcode == ops.F2I) else 2
+
+
 @njit(cache=True)
-def routine(table, opcode, a, b):
+def replay_routine(table, opcode, a, b, max_steps):
     """(D0, clocks, bus reads, bus writes) of ``opcode``'s lb1sf68 routine on ``a``, ``b``
-    (clocks -1 if it has none), the table's wait states included in the clocks."""
+    as :func:`.replay.run` interprets it, at most ``max_steps`` instructions (clocks -1 if
+    it has none or runs longer), the table's wait states included in the clocks: the
+    oracle of :func:`compiled_routine`."""
     entry = table[table[_H_ENTRY] + opcode]
     if entry < 0:
         return np.int64(0), np.int64(-1), np.int64(0), np.int64(0)
@@ -185,11 +179,51 @@ def routine(table, opcode, a, b):
     rows = table[o:o + nr * lb1sf68_rows.NF].reshape((nr, lb1sf68_rows.NF))
     pcidx = table[table[_H_PC]:table[_H_PC] + table[_H_NPC]]
     nd, o = table[_H_NDYN], table[_H_DYN]
-    dyn = table[o:o + nd * (1 + 3 * lb1sf68_rows.DYN_KEYS)].reshape((nd, 1 + 3 * lb1sf68_rows.DYN_KEYS))
+    width = 1 + 3 * lb1sf68_rows.DYN_KEYS
+    dyn = table[o:o + nd * width].reshape((nd, width))
     data = table[table[_H_DATA]:table[_H_DATA] + table[_H_NDATA]]
-    nargs = 1 if (opcode == ops.I2F or opcode == ops.F2I) else 2
     return replay.run(rows, pcidx, dyn, table[_H_BASE], data, table[_H_WRITABLE], entry,
-                      a, b, nargs, table[_H_WAIT], _MAX_STEPS)
+                      a, b, _nargs(opcode), table[_H_WAIT], max_steps)
+
+
+@njit(cache=True)
+def _compiled_run(fingerprint, opcode, memory, data_lo, a, b, nargs, wait_states, max_steps):
+    # the generated code's one caller, always with these types (int64, uint8 ``memory``):
+    # numba compiles that code once, for this function, and caches it with it
+    return compiled.run(fingerprint, opcode, memory, data_lo, a, b, nargs, wait_states,
+                        max_steps)
+
+
+@njit(cache=True)
+def compiled_routine(table, opcode, a, b, max_steps):
+    """:func:`replay_routine`'s numbers from the routine's compiled code (:mod:`.compiled`),
+    or clocks :data:`.compiled.ESCAPE` for a run that code does not follow (a table of
+    another image, an unknown return or jump address)."""
+    if table[table[_H_ENTRY] + opcode] < 0:
+        return np.int64(0), np.int64(-1), np.int64(0), np.int64(0)
+    n, o = table[_H_NDATA], table[_H_DATA]
+    memory = np.zeros(replay.STACK_BYTES + n, np.uint8)    # one allocation: stack, then data
+    for k in range(n):
+        memory[replay.STACK_BYTES + k] = table[o + k]
+    return _compiled_run(np.int64(table[FINGERPRINT]), np.int64(opcode), memory,
+                         np.int64(table[_H_WRITABLE]), np.int64(a), np.int64(b),
+                         np.int64(_nargs(opcode)), np.int64(table[_H_WAIT]),
+                         np.int64(max_steps))
+
+
+@njit(cache=True)
+def routine(table, opcode, a, b):
+    """(D0, clocks, bus reads, bus writes) of ``opcode``'s lb1sf68 routine on ``a``, ``b``
+    (clocks -1 if it has none), the table's wait states included in the clocks.
+
+    The routine's compiled code runs (:func:`compiled_routine`); a run it does not follow
+    is replayed (:func:`replay_routine`): the same numbers.
+    """
+    op, x, y, steps = np.int64(opcode), np.int64(a), np.int64(b), np.int64(_MAX_STEPS)
+    out = compiled_routine(table, op, x, y, steps)
+    if out[1] == compiled.ESCAPE:
+        return replay_routine(table, op, x, y, steps)
+    return out
 
 
 @njit(cache=True)

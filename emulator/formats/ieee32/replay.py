@@ -29,7 +29,12 @@ from .lb1sf68_rows import (COND_TABLE, D_BIT, D_COUNTER, D_FLAGS, F_COND, F_CYC,
                            K_SWAP, K_TST, K_UNLK, M_A, M_ABS, M_D, M_DISP, M_IMM, M_IND,
                            M_LIST, M_POST, M_PRE)
 
-__all__ = ["run", "STACK_BYTES", "STACK_LO", "RETURN"]
+__all__ = ["run", "STACK_BYTES", "STACK_LO", "RETURN",
+           # the operations on values, shared with the compiled routines (.compiled)
+           "mask", "sext", "read_mem", "write_mem", "ccr", "holds", "flags_nz", "shift",
+           "through_an", "effective_address", "load", "store", "register_key", "decrement",
+           "register_form", "with_low", "register_op", "value_op", "unary_op", "address_op",
+           "swap_ext", "push_call"]
 
 STACK_BYTES = 256           # the deepest call here (__cmpsf2 -> __cmpsf2_internal) uses ~100
 STACK_LO = 0x00FF0000       # the scratch stack's lowest address (A7 starts at its top)
@@ -44,7 +49,8 @@ _CONDS = COND_TABLE
 
 
 @njit(cache=True, inline="always")
-def _mask(size):
+def mask(size):
+    """The mask of an operand of ``size`` bytes."""
     return (1 << (8 * size)) - 1
 
 
@@ -54,13 +60,14 @@ def _msb(size):
 
 
 @njit(cache=True)
-def _sext(v, size):
-    v &= _mask(size)
+def sext(v, size):
+    """``v``'s low ``size`` bytes as a signed number."""
+    v &= mask(size)
     return v - (1 << (8 * size)) if v & _msb(size) else v
 
 
 @njit(cache=True)
-def _rd(mem, lo, addr, size):
+def read_mem(mem, lo, addr, size):
     """Big-endian read of ``size`` bytes at ``addr`` from the scratch memory ``mem``."""
     o = addr - lo
     if o < 0 or o + size > mem.shape[0]:
@@ -72,7 +79,7 @@ def _rd(mem, lo, addr, size):
 
 
 @njit(cache=True)
-def _wr(mem, lo, addr, size, v):
+def write_mem(mem, lo, addr, size, v):
     o = addr - lo
     if o < 0 or o + size > mem.shape[0]:
         return False
@@ -82,25 +89,27 @@ def _wr(mem, lo, addr, size, v):
 
 
 @njit(cache=True, inline="always")
-def _ccr(x, n, z, v, cy):
+def ccr(x, n, z, v, cy):
     """The condition codes as one number, XNZVC in bits 4..0."""
     return (x << 4) | (n << 3) | (z << 2) | (v << 1) | cy
 
 
 @njit(cache=True, inline="always")
-def _cond(c, x, n, z, v, cy):
-    return _CONDS[c, _ccr(x, n, z, v, cy)]
+def holds(c, x, n, z, v, cy):
+    """Whether condition ``c`` (:data:`.lb1sf68_rows.CONDS` order) holds."""
+    return _CONDS[c, ccr(x, n, z, v, cy)]
 
 
 @njit(cache=True, inline="always")
-def _flags_nz(res, size):
+def flags_nz(res, size):
+    """N and Z of the masked result ``res``."""
     return (1 if res & _msb(size) else 0), (1 if res == 0 else 0)
 
 
 @njit(cache=True, inline="always")
 def _arith(kind, dst, src, x, z, size):
     """ADD/SUB/CMP/ADDX/SUBX of ``src`` to ``dst`` (both masked): (result, x, n, z, v, c)."""
-    msk = _mask(size)
+    msk = mask(size)
     extra = x if (kind == K_ADDX or kind == K_SUBX) else 0
     if kind == K_ADD or kind == K_ADDX:
         full = dst + src + extra
@@ -124,9 +133,9 @@ def _arith(kind, dst, src, x, z, size):
 
 
 @njit(cache=True, inline="always")
-def _shift(kind, r_, count, x, size):
+def shift(kind, r_, count, x, size):
     """A shift or rotate of ``r_`` by ``count``: (result, x, c)."""
-    msk = _mask(size)
+    msk = mask(size)
     top = _msb(size)
     bits = 8 * size
     cy = 0
@@ -163,13 +172,13 @@ def _shift(kind, r_, count, x, size):
 
 
 @njit(cache=True, inline="always")
-def _through_an(mode):
+def through_an(mode):
     """Whether an operand mode addresses memory through An: (An), (An)+, -(An), d16(An)."""
     return mode == M_IND or mode == M_POST or mode == M_PRE or mode == M_DISP
 
 
 @njit(cache=True, inline="always")
-def _effective_address(mode, an, reg, disp, size, movem):
+def effective_address(mode, an, reg, disp, size, movem):
     """(address, An after) of a memory operand through An ``reg`` holding ``an``: (An)+
     and -(An) step An by the size (by 2 for a byte on A7); MOVEM steps it itself."""
     step = 2 if (size == 1 and reg == 7) else size
@@ -182,18 +191,21 @@ def _effective_address(mode, an, reg, disp, size, movem):
 
 
 @njit(cache=True, inline="always")
-def _load(stack, stack_lo, ram, data_lo, addr, size):
-    return _rd(stack, stack_lo, addr, size) if addr >= stack_lo else _rd(ram, data_lo, addr, size)
+def load(stack, stack_lo, ram, data_lo, addr, size):
+    """Read ``size`` bytes at ``addr`` from the stack or the data (-1 outside both)."""
+    return (read_mem(stack, stack_lo, addr, size) if addr >= stack_lo
+            else read_mem(ram, data_lo, addr, size))
 
 
 @njit(cache=True, inline="always")
-def _store(stack, stack_lo, ram, data_lo, addr, size, v):
-    return (_wr(stack, stack_lo, addr, size, v) if addr >= stack_lo
-            else _wr(ram, data_lo, addr, size, v))
+def store(stack, stack_lo, ram, data_lo, addr, size, v):
+    """Write ``size`` bytes at ``addr`` to the stack or the data (False outside both)."""
+    return (write_mem(stack, stack_lo, addr, size, v) if addr >= stack_lo
+            else write_mem(ram, data_lo, addr, size, v))
 
 
 @njit(cache=True, inline="always")
-def _register_key(what, value):
+def register_key(what, value):
     """The column of a timing tabulated by the value of the row's data register (``what``:
     :data:`.lb1sf68_rows.D_COUNTER`, ``D_BIT`` or ``D_COUNT``)."""
     if what == D_COUNTER:
@@ -204,17 +216,17 @@ def _register_key(what, value):
 
 
 @njit(cache=True, inline="always")
-def _decrement(holds, counter):
+def decrement(ends, counter):
     """DBcc on the counter Dn: (whether it branches back, Dn after it).  The condition
-    holding ends the loop; else the low word counts down and the loop ends at -1."""
-    if holds:
+    holding (``ends``) ends the loop; else the low word counts down and the loop ends at -1."""
+    if ends:
         return False, counter
     cnt = (counter - 1) & 0xFFFF
     return cnt != 0xFFFF, (counter & ~0xFFFF) | cnt
 
 
 @njit(cache=True, inline="always")
-def _register_form(kind, sm, dm):
+def register_form(kind, sm, dm):
     """Whether an operation is one of the Dn/#imm-to-Dn forms most of the routines are
     made of (MOVE, ADD, SUB, AND, OR, EOR, CMP, ADDX, SUBX)."""
     return (dm == M_D and (sm == M_D or sm == M_IMM) and kind <= K_SUBX and kind != K_MOVEA
@@ -222,34 +234,34 @@ def _register_form(kind, sm, dm):
 
 
 @njit(cache=True, inline="always")
-def _with_low(r, msk, res):
+def with_low(r, msk, res):
     """Register value ``r`` with its low ``msk`` bits replaced by ``res``."""
     return (r & ~msk & 0xFFFFFFFF) | res
 
 
 @njit(cache=True, inline="always")
-def _register_op(kind, size, src, dst, x, n, z, v, cy):
-    """A :func:`_register_form` operation on the masked values: (result, whether it is
+def register_op(kind, size, src, dst, x, n, z, v, cy):
+    """A :func:`register_form` operation on the masked values: (result, whether it is
     written, x, n, z, v, c)."""
     if kind == K_MOVE:
-        n, z = _flags_nz(src, size)
+        n, z = flags_nz(src, size)
         return src, True, x, n, z, 0, 0
     if kind == K_AND or kind == K_OR or kind == K_EOR:
         res = (dst & src) if kind == K_AND else (dst | src) if kind == K_OR else dst ^ src
-        n, z = _flags_nz(res, size)
+        n, z = flags_nz(res, size)
         return res, True, x, n, z, 0, 0
     res, x, n, z, v, cy = _arith(kind, dst, src, x, z, size)
     return res, kind != K_CMP, x, n, z, v, cy
 
 
 @njit(cache=True, inline="always")
-def _value_op(kind, dm, sv, size, msk, src, dst, x, n, z, v, cy):
+def value_op(kind, dm, sv, size, msk, src, dst, x, n, z, v, cy):
     """MOVE, MOVEQ, ADD/SUB/CMP/ADDX/SUBX, AND/OR/EOR and the bit operations in their
     general form: (result, whether it is written, size, mask, x, n, z, v, c) (MOVEQ
     writes the whole register)."""
     if kind == K_MOVEQ:
         res = sv & 0xFFFFFFFF
-        n, z = _flags_nz(res, 4)
+        n, z = flags_nz(res, 4)
         return res, True, 4, 0xFFFFFFFF, x, n, z, 0, 0
     if kind >= K_BTST and kind <= K_BCHG:
         bit = src & (31 if dm == M_D else 7)
@@ -262,12 +274,12 @@ def _value_op(kind, dm, sv, size, msk, src, dst, x, n, z, v, cy):
         elif kind == K_BCHG:
             res = dst ^ (1 << bit)
         return res, kind != K_BTST, size, msk, x, n, z, v, cy
-    res, write, x, n, z, v, cy = _register_op(kind, size, src, dst, x, n, z, v, cy)
+    res, write, x, n, z, v, cy = register_op(kind, size, src, dst, x, n, z, v, cy)
     return res, write, size, msk, x, n, z, v, cy
 
 
 @njit(cache=True, inline="always")
-def _unary_op(kind, size, msk, src, x, z):
+def unary_op(kind, size, msk, src, x, z):
     """NEG, NEGX, NOT, CLR, TST of the operand's value ``src``: (result, whether it is
     written, x, n, z, v, c)."""
     v = cy = 0
@@ -297,12 +309,12 @@ def _unary_op(kind, size, msk, src, x, z):
 
 
 @njit(cache=True, inline="always")
-def _address_op(kind, size, an, src, src_addr, x, n, z, v, cy):
+def address_op(kind, size, an, src, src_addr, x, n, z, v, cy):
     """MOVEA, LEA, ADDA, SUBA, CMPA on address register value ``an``: (An after, n, z, v,
     c); the word sources sign-extended, only CMPA sets the condition codes."""
     if kind == K_LEA:
         return src_addr & 0xFFFFFFFF, n, z, v, cy
-    s_ = _sext(src, size) & 0xFFFFFFFF
+    s_ = sext(src, size) & 0xFFFFFFFF
     if kind == K_MOVEA:
         return s_, n, z, v, cy
     if kind == K_ADDA:
@@ -314,19 +326,19 @@ def _address_op(kind, size, an, src, src_addr, x, n, z, v, cy):
 
 
 @njit(cache=True, inline="always")
-def _swap_ext(kind, size, r):
+def swap_ext(kind, size, r):
     """SWAP, or EXT.W / EXT.L, of data register value ``r``: (Dn after, n, z)."""
     if kind == K_SWAP:
         r = r & 0xFFFFFFFF
         r = ((r << 16) | (r >> 16)) & 0xFFFFFFFF
-        n, z = _flags_nz(r, 4)
+        n, z = flags_nz(r, 4)
         return r, n, z
     if size == 2:
-        w = _sext(r, 1) & 0xFFFF
-        n, z = _flags_nz(w, 2)
+        w = sext(r, 1) & 0xFFFF
+        n, z = flags_nz(w, 2)
         return (r & ~0xFFFF) | w, n, z
-    r = _sext(r, 2) & 0xFFFFFFFF
-    n, z = _flags_nz(r, 4)
+    r = sext(r, 2) & 0xFFFFFFFF
+    n, z = flags_nz(r, 4)
     return r, n, z
 
 
@@ -343,29 +355,29 @@ def _movem(rows, i, d, a, stack):
     (words sign-extended); False if it leaves the stack."""
     size, sr_, dr = rows[i, F_SIZE], rows[i, F_SR], rows[i, F_DR]
     if rows[i, F_SM] == M_LIST:
-        mask = rows[i, F_SV]
+        regs = rows[i, F_SV]
         cnt = 0
         for k in range(16):
-            if mask >> k & 1:
+            if regs >> k & 1:
                 cnt += 1
         a[dr] -= cnt * size
         p = a[dr]
         for k in range(16):
-            if mask >> k & 1:
+            if regs >> k & 1:
                 val = d[k] if k < 8 else a[k - 8]
-                if not _wr(stack, STACK_LO, p, size, val & _mask(size)):
+                if not write_mem(stack, STACK_LO, p, size, val & mask(size)):
                     return False
                 p += size
         return True
-    mask = rows[i, F_DV]
+    regs = rows[i, F_DV]
     p = a[sr_]
     for k in range(16):
-        if mask >> k & 1:
-            val = _rd(stack, STACK_LO, p, size)
+        if regs >> k & 1:
+            val = read_mem(stack, STACK_LO, p, size)
             if val < 0:
                 return False
             if size == 2:
-                val = _sext(val, 2) & 0xFFFFFFFF
+                val = sext(val, 2) & 0xFFFFFFFF
             if k < 8:
                 d[k] = val
             else:
@@ -376,17 +388,17 @@ def _movem(rows, i, d, a, stack):
 
 
 @njit(cache=True)
-def _push_call(stack, arg0, arg1, nargs):
+def push_call(stack, arg0, arg1, nargs):
     """The C caller's pushes onto the empty ``stack``: the arguments right to left, then
     the return address :data:`RETURN`; returns A7."""
     sp = STACK_LO + STACK_BYTES
     if nargs == 2:
         sp -= 4
-        _wr(stack, STACK_LO, sp, 4, arg1 & 0xFFFFFFFF)
+        write_mem(stack, STACK_LO, sp, 4, arg1 & 0xFFFFFFFF)
     sp -= 4
-    _wr(stack, STACK_LO, sp, 4, arg0 & 0xFFFFFFFF)
+    write_mem(stack, STACK_LO, sp, 4, arg0 & 0xFFFFFFFF)
     sp -= 4
-    _wr(stack, STACK_LO, sp, 4, RETURN)
+    write_mem(stack, STACK_LO, sp, 4, RETURN)
     return sp
 
 
@@ -404,8 +416,8 @@ def run(rows, pcidx, dyn, base, data, data_lo, entry, arg0, arg1, nargs, wait_st
     ``TRAP`` or runs past ``max_steps`` instructions.
 
     The loop reads and writes the registers, the rows and the memory itself; every
-    operation's semantics is a helper on values (``_register_op``, ``_value_op``,
-    ``_unary_op``, ``_address_op`` ...), compiled into the loop: a helper that took the
+    operation's semantics is a helper on values (``register_op``, ``value_op``,
+    ``unary_op``, ``address_op`` ...), compiled into the loop: a helper that took the
     arrays would pay NumPy reference counting on every instruction (three times slower).
     """
     d = np.zeros(8, np.int64)
@@ -414,7 +426,7 @@ def run(rows, pcidx, dyn, base, data, data_lo, entry, arg0, arg1, nargs, wait_st
     ram = np.empty(data.shape[0], np.uint8)
     for k in range(data.shape[0]):
         ram[k] = data[k]
-    a[7] = _push_call(stack, arg0, arg1, nargs)
+    a[7] = push_call(stack, arg0, arg1, nargs)
     x = n = z = v = cy = 0
     clocks = reads = writes = 0
     fail = (np.int64(0), np.int64(-1), np.int64(0), np.int64(0))
@@ -429,8 +441,8 @@ def run(rows, pcidx, dyn, base, data, data_lo, entry, arg0, arg1, nargs, wait_st
             c, r, w = rows[i, F_CYC], rows[i, F_RD], rows[i, F_WR]
         else:
             what = dyn[dy, 0]
-            key = (_ccr(x, n, z, v, cy) if what == D_FLAGS      # Bcc: by the condition codes
-                   else _register_key(what, d[rows[i, F_SR]]))
+            key = (ccr(x, n, z, v, cy) if what == D_FLAGS      # Bcc: by the condition codes
+                   else register_key(what, d[rows[i, F_SR]]))
             c, r, w = dyn[dy, 1 + 3 * key], dyn[dy, 2 + 3 * key], dyn[dy, 3 + 3 * key]
         clocks += c + wait_states * (r + w)
         reads += r
@@ -438,30 +450,30 @@ def run(rows, pcidx, dyn, base, data, data_lo, entry, arg0, arg1, nargs, wait_st
 
         sm, sr_, dm, dr = rows[i, F_SM], rows[i, F_SR], rows[i, F_DM], rows[i, F_DR]
         if kind == K_BCC:
-            i = rows[i, F_TGTI] if _cond(rows[i, F_COND], x, n, z, v, cy) else rows[i, F_NEXTI]
+            i = rows[i, F_TGTI] if holds(rows[i, F_COND], x, n, z, v, cy) else rows[i, F_NEXTI]
         elif kind == K_DBCC:
-            back, d[sr_] = _decrement(_cond(rows[i, F_COND], x, n, z, v, cy), d[sr_])
+            back, d[sr_] = decrement(holds(rows[i, F_COND], x, n, z, v, cy), d[sr_])
             i = rows[i, F_TGTI] if back else rows[i, F_NEXTI]
-        elif _register_form(kind, sm, dm):
+        elif register_form(kind, sm, dm):
             size = rows[i, F_SIZE]
-            msk = _mask(size)
+            msk = mask(size)
             src = (d[sr_] if sm == M_D else rows[i, F_SV]) & msk
-            res, write, x, n, z, v, cy = _register_op(kind, size, src, d[dr] & msk, x, n, z, v, cy)
+            res, write, x, n, z, v, cy = register_op(kind, size, src, d[dr] & msk, x, n, z, v, cy)
             if write:
-                d[dr] = _with_low(d[dr], msk, res)
+                d[dr] = with_low(d[dr], msk, res)
             i = rows[i, F_NEXTI]
         elif kind >= K_LSL and kind <= K_ROXR and dm == M_D:
             size = rows[i, F_SIZE]
-            msk = _mask(size)
+            msk = mask(size)
             count = (d[sr_] & 63) if sm == M_D else rows[i, F_SV]
-            res, x, cy = _shift(kind, d[dr] & msk, count, x, size)
-            n, z = _flags_nz(res, size)
+            res, x, cy = shift(kind, d[dr] & msk, count, x, size)
+            n, z = flags_nz(res, size)
             v = 0                       # LSx, ROx, ROXx, ASR (the build refuses ASL)
-            d[dr] = _with_low(d[dr], msk, res)
+            d[dr] = with_low(d[dr], msk, res)
             i = rows[i, F_NEXTI]
         else:                           # the general form: memory, An, the stack, transfers
             size, sv, dv = rows[i, F_SIZE], rows[i, F_SV], rows[i, F_DV]
-            msk = _mask(size)
+            msk = mask(size)
             movem = kind == K_MOVEM
             # the source: a register's or immediate's value, or a memory operand's address
             src = src_addr = 0
@@ -473,16 +485,16 @@ def run(rows, pcidx, dyn, base, data, data_lo, entry, arg0, arg1, nargs, wait_st
                 src = sv & msk
             elif sm == M_ABS:
                 src_addr = sv
-            elif _through_an(sm):
-                src_addr, a[sr_] = _effective_address(sm, a[sr_], sr_, sv, size, movem)
+            elif through_an(sm):
+                src_addr, a[sr_] = effective_address(sm, a[sr_], sr_, sv, size, movem)
             if rows[i, F_SMEM]:
-                src = _load(stack, STACK_LO, ram, data_lo, src_addr, size)
+                src = load(stack, STACK_LO, ram, data_lo, src_addr, size)
                 if src < 0:
                     return fail
             # the destination: a memory destination's address, a read-modify-write's old value
             dst = dst_addr = 0
-            if _through_an(dm):
-                dst_addr, a[dr] = _effective_address(dm, a[dr], dr, dv, size, movem)
+            if through_an(dm):
+                dst_addr, a[dr] = effective_address(dm, a[dr], dr, dv, size, movem)
             elif dm == M_ABS:
                 dst_addr = dv
             if dm == M_D:
@@ -490,7 +502,7 @@ def run(rows, pcidx, dyn, base, data, data_lo, entry, arg0, arg1, nargs, wait_st
             elif dm == M_A:
                 dst = a[dr]
             elif rows[i, F_DMEM]:
-                dst = _load(stack, STACK_LO, ram, data_lo, dst_addr, size)
+                dst = load(stack, STACK_LO, ram, data_lo, dst_addr, size)
                 if dst < 0:
                     return fail
 
@@ -499,17 +511,17 @@ def run(rows, pcidx, dyn, base, data, data_lo, entry, arg0, arg1, nargs, wait_st
             write = False               # write ``res`` (size bytes) to the destination
             if (kind == K_MOVE or kind == K_MOVEQ or (kind >= K_ADD and kind <= K_SUBX)
                     or (kind >= K_BTST and kind <= K_BCHG)):
-                res, write, size, msk, x, n, z, v, cy = _value_op(kind, dm, sv, size, msk, src,
+                res, write, size, msk, x, n, z, v, cy = value_op(kind, dm, sv, size, msk, src,
                                                                   dst, x, n, z, v, cy)
             elif kind >= K_NEG and kind <= K_TST:
                 # one operand: it is the source field; make it the destination
                 dm, dr, dst_addr = sm, sr_, src_addr
-                res, write, x, n, z, v, cy = _unary_op(kind, size, msk, src, x, z)
+                res, write, x, n, z, v, cy = unary_op(kind, size, msk, src, x, z)
             elif kind == K_MOVEA or kind == K_LEA or kind == K_ADDA or kind == K_SUBA \
                     or kind == K_CMPA:
-                a[dr], n, z, v, cy = _address_op(kind, size, a[dr], src, src_addr, x, n, z, v, cy)
+                a[dr], n, z, v, cy = address_op(kind, size, a[dr], src, src_addr, x, n, z, v, cy)
             elif kind == K_SWAP or kind == K_EXT:
-                d[sr_], n, z = _swap_ext(kind, size, d[sr_])
+                d[sr_], n, z = swap_ext(kind, size, d[sr_])
                 v = cy = 0
             elif kind == K_EXG:
                 p = d[sr_] if sm == M_D else a[sr_]
@@ -525,28 +537,28 @@ def run(rows, pcidx, dyn, base, data, data_lo, entry, arg0, arg1, nargs, wait_st
             elif kind == K_JMP or kind == K_JSR:
                 if kind == K_JSR:
                     a[7] -= 4
-                    if not _wr(stack, STACK_LO, a[7], 4, rows[i, F_NEXT]):
+                    if not write_mem(stack, STACK_LO, a[7], 4, rows[i, F_NEXT]):
                         return fail
                 nxt = _row_at(pcidx, base, src_addr if sm != M_ABS else sv)
             elif kind == K_RTS:
-                ret = _rd(stack, STACK_LO, a[7], 4)
+                ret = read_mem(stack, STACK_LO, a[7], 4)
                 a[7] += 4
                 if ret == RETURN:
                     return np.int64(d[0]), np.int64(clocks), np.int64(reads), np.int64(writes)
                 nxt = _row_at(pcidx, base, ret)
             elif kind == K_PEA:
                 a[7] -= 4
-                if not _wr(stack, STACK_LO, a[7], 4, src_addr):
+                if not write_mem(stack, STACK_LO, a[7], 4, src_addr):
                     return fail
             elif kind == K_LINK:
                 a[7] -= 4
-                if not _wr(stack, STACK_LO, a[7], 4, a[sr_]):
+                if not write_mem(stack, STACK_LO, a[7], 4, a[sr_]):
                     return fail
                 a[sr_] = a[7]
                 a[7] = (a[7] + dv) & 0xFFFFFFFF
             elif kind == K_UNLK:
                 a[7] = a[sr_]
-                a[sr_] = _rd(stack, STACK_LO, a[7], 4)
+                a[sr_] = read_mem(stack, STACK_LO, a[7], 4)
                 a[7] += 4
             elif kind == K_MOVEM:
                 if not _movem(rows, i, d, a, stack):
@@ -556,10 +568,10 @@ def run(rows, pcidx, dyn, base, data, data_lo, entry, arg0, arg1, nargs, wait_st
             if write:
                 res &= msk
                 if dm == M_D:
-                    d[dr] = _with_low(d[dr], msk, res)
+                    d[dr] = with_low(d[dr], msk, res)
                 elif dm == M_A:
                     a[dr] = res
-                elif not _store(stack, STACK_LO, ram, data_lo, dst_addr, size, res):
+                elif not store(stack, STACK_LO, ram, data_lo, dst_addr, size, res):
                     return fail
             i = nxt
     return fail
