@@ -1,4 +1,5 @@
 """The report commands: listing, compare, figures; and the numba conventions of the kernels."""
+import ast
 import json
 import os
 import re
@@ -51,15 +52,31 @@ def test_figures_writes_the_papers_six(tmp_path, capsys):
     assert all((tmp_path / n).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" for n in names[:-1])
 
 
+def _jit_calls(tree):
+    """Every ``njit``/``vectorize`` decorator or call in ``tree`` (code, not text: the
+    templates of generated source are compiled inside their cached caller)."""
+    for node in ast.walk(tree):
+        if isinstance(node, ast.Call):
+            f = node.func
+            numpy_s = isinstance(f, ast.Attribute) and getattr(f.value, "id", "") in ("np", "numpy")
+            if not numpy_s and (getattr(f, "id", None) or getattr(f, "attr", None)) in (
+                    "njit", "vectorize"):
+                yield node
+        elif isinstance(node, (ast.FunctionDef, ast.ClassDef)):
+            for d in node.decorator_list:
+                if (getattr(d, "id", None) or getattr(d, "attr", None)) in ("njit", "vectorize"):
+                    yield d                              # bare @njit: no options at all
+
+
 def test_every_kernel_is_cached_and_none_uses_fastmath():
     """One convention for the JIT: on-disk cache, no fastmath (bit-exactness)."""
     bad = []
     for path in ROOT.glob("*/**/*.py"):
         if path.parts[len(ROOT.parts)] not in ("emulator", "hostsim", "firmware", "tools"):
             continue
-        for n, line in enumerate(path.read_text().splitlines(), 1):
-            s = line.strip()
-            if s.startswith("@njit") or s.startswith("@vectorize") or "= njit(" in s:
-                if "cache=True" not in s or "fastmath" in s:
-                    bad.append(f"{path.relative_to(ROOT)}:{n}: {s}")
+        for node in _jit_calls(ast.parse(path.read_text())):
+            keywords = {k.arg: k.value for k in getattr(node, "keywords", ())}
+            cached = isinstance(keywords.get("cache"), ast.Constant) and keywords["cache"].value
+            if not cached or "fastmath" in keywords:
+                bad.append(f"{path.relative_to(ROOT)}:{node.lineno}")
     assert not bad, "\n".join(bad)
