@@ -361,4 +361,4 @@ def _meta(setup) -> dict:
             "speed_filter_s": fw.speed_filter_s if speed_estimate == "filtered" else None,
             "world": setup.world,
             "value_formats": None if setup.value_formats is None else
-            [dict(f) for f in setup.value_formats]}
+            [f.copy() for f in setup.value_formats]}

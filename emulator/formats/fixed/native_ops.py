@@ -21,7 +21,7 @@ from . import native as N
 from .m68k import lsl_long, sext, shift_long
 from .specialize import EVEN, NEAREST, ZERO
 
-__all__ = ["native_op", "tail", "sin_read"]
+__all__ = ["native_op", "mul16_op", "sum_op", "tail", "sin_read", "IS_SUM"]
 
 M16 = 0xFFFF
 M32 = 0xFFFFFFFF
@@ -34,6 +34,8 @@ CHECK_AFTER, CHECK_BEFORE = N.CHECK_AFTER, N.CHECK_BEFORE
 B_V, B_NEG, B_SAT, B_HI, B_ABSNEG = (1 << N.C_V, 1 << N.C_NEG, 1 << N.C_SAT, 1 << N.C_HI,
                                      1 << N.C_ABSNEG)
 SIN_K = N.SIN_K
+#: The kinds :func:`sum_op` computes, as a bit mask (``IS_SUM >> kind & 1``).
+IS_SUM = (1 << K_SUMW) | (1 << K_SUML) | (1 << K_SUM)
 
 
 @njit(cache=True, inline="always")
@@ -290,6 +292,29 @@ def _sincos(table, a, wa, ka, s, s2, wo, wc, rnd, sine_col, ub):
     return sin, cos, c1 | c2, o1 or o2, ch1 + ch2
 
 
+@njit(cache=True, inline="always")
+def mul16_op(table, k, base, x, y):
+    """:func:`native_op` of a 16 x 16 product (kind ``mul16``): ``(word, condition bits,
+    overflowed, MULS.W changes)``."""
+    word, cond, over = tail(x * y, table[k, base + N.P_S], table[k, base + N.P_WO],
+                            table[k, base + N.P_RND], table[k, base + N.P_CHECK])
+    if table[k, base + N.P_CONST]:     # a constant source's bits are in the paths
+        return word, cond, over, 0
+    return word, cond, over, changes16(y)
+
+
+@njit(cache=True, inline="always")
+def sum_op(table, k, base, kind, x, y):
+    """:func:`native_op` of a sum or difference (kinds ``sum-word``, ``sum-long``, ``sum``):
+    ``(word, condition bits, overflowed)``."""
+    if table[k, base + N.P_SWAP]:         # a + b as b + a: the constant as the source
+        x, y = y, x
+    return _sum(kind, table[k, base + N.P_OP], x, y, table[k, base + N.P_WO],
+                table[k, base + N.P_KA], table[k, base + N.P_KB], table[k, base + N.P_S],
+                table[k, base + N.P_RND], table[k, base + N.P_SAT], table[k, base + N.P_V],
+                table[k, base + N.P_CHECK])
+
+
 @njit(cache=True)
 def native_op(table, k, base, x, y, n, sine_col, ub):
     """One operation's native statement on its operand words.
@@ -298,6 +323,8 @@ def native_op(table, k, base, x, y, n, sine_col, ub):
     overflowed, divided by zero)``: the real result (the sine for SINCOS), the integer
     result (CMP, F2I), the cosine, the path, the ``MULU.W`` sources' ones, the
     ``MULS.W`` sources' bit changes, the ``DIVU.W`` clocks, the events.
+    Its two commonest kinds are :func:`mul16_op` and :func:`sum_op` too, for a caller
+    to inline (the unit's executor does).
     """
     kind = table[k, base + N.P_KIND]
     op = table[k, base + N.P_OP]
@@ -309,11 +336,7 @@ def native_op(table, k, base, x, y, n, sine_col, ub):
     word, integer, second, cond, ones, changes, clocks = 0, 0, 0, 0, 0, 0, 0
     over, zero = False, False
     if kind == K_SUMW or kind == K_SUML or kind == K_SUM:
-        if table[k, base + N.P_SWAP]:         # a + b as b + a: the constant as the source
-            x, y = y, x
-        word, cond, over = _sum(kind, op, x, y, wo, table[k, base + N.P_KA],
-                                table[k, base + N.P_KB], s, rnd, table[k, base + N.P_SAT],
-                                vcheck, check)
+        word, cond, over = sum_op(table, k, base, kind, x, y)
     elif kind == K_CMP:
         xa, xb = shift_long(x, table[k, base + N.P_KA]), shift_long(y, table[k, base + N.P_KB])
         if xa < xb:
@@ -327,9 +350,7 @@ def native_op(table, k, base, x, y, n, sine_col, ub):
     elif kind == K_F2I:
         integer, cond, over = tail(x, s, 32, ZERO, check)
     elif kind == K_MUL16:
-        word, cond, over = tail(x * y, s, wo, rnd, check)
-        if not table[k, base + N.P_CONST]:     # a constant source's bits are in the paths
-            changes = changes16(y)
+        word, cond, over, changes = mul16_op(table, k, base, x, y)
     elif kind == K_MULM:
         word, cond, over, ones = _mulmag(x, y, wo, s, rnd, table[k, base + N.P_SWAP],
                                          table[k, base + N.P_K], check)

@@ -47,17 +47,22 @@ from .divide import div as div_k, quotient_terms
 from .multiply import product_terms
 from .rounding import fit, round_fit, round_q
 from .scaling import Scaling, propose
-from .specialize import INT32_BITS, OVERFLOW as OVERFLOW_CODES, ROUNDING, SATURATE, ZERO
-from .native_ops import native_op
+from .specialize import (FRAC_MAX_WORDS, FRAC_MIN_WORDS, INT32_BITS, OVERFLOW as OVERFLOW_CODES,
+                         ROUNDING, SATURATE, ZERO)
+from .native_ops import IS_SUM, mul16_op, native_op, sum_op
 from .trig import SineTable, interpolate, phase_of, QUARTER, M32
 
-__all__ = ["FixedFormat", "UNIT", "real_op", "value", "COLUMNS", "CODES", "OPTIONS"]
+__all__ = ["FixedFormat", "UNIT", "real_op", "native_real_op", "value", "COLUMNS", "CODES",
+           "OPTIONS"]
 
 from .layout import (CA, CB, CODES, COLUMNS, COST, EXACT, FA, FB, FC, FO, MODE, NATIVE,  # noqa: F401
                      NOT_CONST, N_COLS, NP, OPC, OVF, P_INDEX, P_QUARTER, P_TF, RND, SAT,
                      SINE, SLOT_F, SLOT_OVF, SLOT_RND, SLOT_W, WA, WB, WC, WO)
 
 PREPARED_KEPT = 8        # programs whose prepared tables a unit keeps
+# 2^-f for every fraction length a word may have (specialize item 5): decoding multiplies
+_FRAC_LO, _FRAC_HI = FRAC_MIN_WORDS * 32, FRAC_MAX_WORDS * 32
+_SCALE = np.ldexp(1.0, -np.arange(_FRAC_LO, _FRAC_HI + 1))
 _MEASURED = "smc68k.emulator.calibration.fixed"     # above the formats: named, not imported
 # the unit's setting -> the command-line option that sets it (FixedFormat.add_options)
 OPTIONS = {"word_bits": "--word-bits", "margin_bits": "--margin-bits", "rounding": "--rounding",
@@ -76,9 +81,20 @@ def _path(neg, q, huge, wo):
 
 @njit(cache=True, inline="always")
 def _native(table, k, x, y, n):
-    """The native statement of operation ``k`` (:mod:`.native_ops`) and its clocks."""
-    word, integer, second, cond, ones, changes, divu_clocks, over, zero = native_op(
-        table, k, NP, x, y, n, SINE, 14 - table[0, P_INDEX])
+    """The native statement of operation ``k`` (:mod:`.native_ops`) and its clocks.
+
+    The commonest kinds, 16 x 16 products and sums, inlined here; the others by a call
+    (:func:`.native_ops.native_op`, every kind; inlining them all would make the
+    executor slow to compile, and their calls are few)."""
+    kind = table[k, NP + native.P_KIND]
+    integer, second, ones, changes, divu_clocks, zero = 0, 0, 0, 0, 0, False
+    if kind == native.K_MUL16:
+        word, cond, over, changes = mul16_op(table, k, NP, x, y)
+    elif IS_SUM >> kind & 1:
+        word, cond, over = sum_op(table, k, NP, kind, x, y)
+    else:
+        word, integer, second, cond, ones, changes, divu_clocks, over, zero = native_op(
+            table, k, NP, x, y, n, SINE, 14 - table[0, P_INDEX])
     c = (table[k, COST + cond] + table[k, COST + native_costs.PER_ONE] * ones
          + table[k, COST + native_costs.PER_CHANGE] * changes + divu_clocks)
     flags = DIVZERO if zero else (OVERFLOW if over else 0)
@@ -90,6 +106,19 @@ def real_op(table, k, op, x, y, n):
     """One REAL operation on the words of operation ``k``'s formats (row ``k`` of ``table``)."""
     if table[k, MODE] == NATIVE:
         return _native(table, k, x, y, n)
+    return _exact(table, k, op, x, y, n)
+
+
+@njit(cache=True, inline="always")
+def native_real_op(table, k, op, x, y, n):
+    """:func:`real_op` of a table whose every row is native: a native unit's executor
+    (the loop then holds no exact statement)."""
+    return _native(table, k, x, y, n)
+
+
+@njit(cache=True, inline="always")
+def _exact(table, k, op, x, y, n):
+    """The exact statement of operation ``k`` and its clocks."""
     fa, fb, fo = table[k, FA], table[k, FB], table[k, FO]
     wo, rnd, ovf = table[k, WO], table[k, RND], table[k, OVF]
     z = np.int64(0)
@@ -221,6 +250,8 @@ class FixedFormat(NumberFormat):
         self.word_bits, self.margin_bits = word_bits, margin_bits
         self.rounding, self.overflow, self.code = rounding, overflow, code
         self.scaling = scaling
+        if code == "native":         # its tables' rows are all native (fill_row)
+            self.real_op = native_real_op
         self.sine = sine if sine is not None else SineTable()
         self._prepared = {}          # id(program) -> (program, its table)
         words = f"{word_bits}-bit words" if word_bits else "16- or 32-bit words per value"
@@ -246,6 +277,13 @@ class FixedFormat(NumberFormat):
                                                        self.overflow, None, self.sine, self.code)
                               for w in (16, 32)}
         return self._variants
+
+    @property
+    def jit_key(self) -> str:
+        """The executor's cache name: a native unit's and an exact one's kernels differ
+        (:func:`native_real_op`, :func:`real_op`) in the same module."""
+        key = super().jit_key
+        return key if self.code == "native" else f"{key}-{self.code}"
 
     # -- the command-line options -------------------------------------------------
     def add_options(self, parser) -> None:
@@ -385,8 +423,11 @@ class FixedFormat(NumberFormat):
 
     def decode_slots(self, table, slots, w):
         """Words of real ``slots`` to host floats."""
-        f = self._fracs(table, slots)
-        return np.ldexp(np.asarray(w, np.float64), -np.asarray(f, np.int64))
+        f = np.asarray(self._fracs(table, slots), np.int64)
+        w = np.asarray(w, np.float64)
+        if f.size and _FRAC_LO <= f.min() and f.max() <= _FRAC_HI:
+            return w * _SCALE[f - _FRAC_LO]          # exactly ldexp's (a word times 2^-f)
+        return np.ldexp(w, -f)
 
     def encode(self, x):
         raise ConfigError("arith", "the fixed format's encode_slots (a scale per slot)", "encode")
