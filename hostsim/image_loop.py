@@ -30,7 +30,7 @@ from smc68k.hostsim.iss_loop import close_loop
 from smc68k.hostsim.simulate import plant_setup
 from smc68k.hostsim.trace import Trace
 
-__all__ = ["Probe", "PROBE_TYPES", "HANDLER", "parse_probe", "simulate_image"]
+__all__ = ["Probe", "PROBE_TYPES", "HANDLER", "parse_probe", "handler_span", "simulate_image"]
 
 #: the procedure the board support package's timer interrupt calls (emulator/rom/bsp)
 HANDLER = "timer_handler"
@@ -114,16 +114,19 @@ def _board_for(image, period_clocks: int, procedures):
 
     if not procedures:
         return ImageBoard(image.data, period_clocks)
-    entries = []
     for symbol in (HANDLER, *procedures.values()):
         if symbol not in image.symbols:
             raise ConfigError("procedures", "symbols the image defines (an ELF file's)", symbol)
-        entries.append(image.symbols[symbol])
-    # an alias (Pascal's "public name") has no size of its own: the symbol it aliases has
-    size = max((image.sizes.get(k, 0) for k, a in image.symbols.items() if a == entries[0]),
-               default=0)
-    handler = (entries[0], size)
-    return ProcedureBoard(image.data, period_clocks, handler, entries[1:])
+    return ProcedureBoard(image.data, period_clocks, handler_span(image),
+                          [image.symbols[s] for s in procedures.values()])
+
+
+def handler_span(image) -> tuple:
+    """``(address, bytes)`` of :data:`HANDLER` in ``image`` (an ELF's symbols); an alias
+    (Pascal's ``public name``) has no size of its own, so the symbol it aliases gives it."""
+    start = image.symbols[HANDLER]
+    return start, max((image.sizes.get(k, 0) for k, a in image.symbols.items() if a == start),
+                      default=0)
 
 
 def simulate_image(image, config: Config | None = None, *, probes=(), desired: bool = True,

@@ -77,8 +77,7 @@ def missing() -> str | None:
     if lacking:
         return (f"Free Pascal {VERSION}'s Debian packages are missing ({', '.join(lacking)}): "
                 f"{INSTALL}")
-    absent = toolchain.missing(machine=False, libgcc=False)
-    return absent
+    return toolchain.missing(machine=False, libgcc=False)
 
 
 def found() -> Compiler | None:

@@ -25,7 +25,7 @@ from smc68k.firmware.pascal import shapes
 from smc68k.firmware.pascal.build import BLOCKS, FORMAT_OF, TICK_READ
 from smc68k.emulator.program import C_BLOCK, C_OP
 from smc68k.emulator.rom.image_file import load_elf
-from smc68k.hostsim.image_loop import parse_probe, simulate_image
+from smc68k.hostsim.image_loop import handler_span, parse_probe, simulate_image
 from smc68k.hostsim.simulate import simulate
 from smc68k.hostsim.verdict import verdict
 from smc68k.tools.board.wcet import INTERRUPT_ENTRY, collect_facts
@@ -198,10 +198,8 @@ def statement_shapes(elf, wrappers: dict) -> list:
     routines = sorted((a, n) for n, a in image.symbols.items() if n.startswith("ffp_"))
     spans.append((routines[0][0], entries[0][0] - routines[0][0]))
     spans.append(_span(image, entries[0][1], entries[-1][1]))
-    handler = image.symbols["timer_handler"]
-    size = max(image.sizes.get(n, 0) for n, a in image.symbols.items() if a == handler)
     period = Config().board.budget_cycles
-    board = ProcedureBoard(image.data, period, (handler, size), spans=spans)
+    board = ProcedureBoard(image.data, period, handler_span(image), spans=spans)
     rows = []
     for k, ((statement, calls), span) in enumerate(zip(shapes.SHAPES, spans), start=1):
         op = board.interrupt(k * period).op
