@@ -1,11 +1,12 @@
-"""The float64 range logs a format may ask for, kept per configuration.
+"""The float64 range logs a format may ask for, kept per set of runs they come from.
 
 A fixed-point run needs every real slot's range before it starts: its scaling is proposed
 from float64 runs of the same firmware and board over the default scenarios (the
 configured experiment with and without the 2-kg load).  :func:`attach` returns the
 program with those ranges attached when the format asks for them
-(``unit.wants_ranges(program)``), computing them once per configuration with the
-``log`` function it is given (:func:`hostsim.simulate.range_logs`, passed in by
+(``unit.wants_ranges(program)``), computing them once per set of runs they come from
+(the configuration less the payload those runs set: a sweep over payloads logs them
+once) with the ``log`` function it is given (:func:`hostsim.simulate.range_logs`, passed in by
 ``simulate``, so that this module needs nothing above it).
 """
 from __future__ import annotations
@@ -42,7 +43,9 @@ def scenario_configs(cfg, extra=()) -> list:
 
 
 def _key(cfg):
-    return repr(replace(cfg, scenario=replace(cfg.scenario, arith=REFERENCE)))
+    # the runs the ranges come from: a sweep over payloads (or anything else those runs
+    # set themselves) logs them once
+    return repr(scenario_configs(cfg))
 
 
 def attach(cfg, unit, program, log):

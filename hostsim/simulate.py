@@ -10,7 +10,7 @@ hand-written loop (:mod:`hostsim.reference_loop`) takes it too.
 from __future__ import annotations
 
 from collections import OrderedDict
-from dataclasses import dataclass, fields, replace
+from dataclasses import asdict, dataclass, fields, replace
 from functools import lru_cache
 from types import ModuleType
 
@@ -41,6 +41,8 @@ MAX_DELAY_PERIODS = 100  # the largest --delay-s, in sample periods
 SETUPS_KEPT = 32
 _SETUPS: OrderedDict = OrderedDict()
 _STEP_OVERHEADS: OrderedDict = OrderedDict()
+_REPRS: OrderedDict = OrderedDict()
+_FIRMWARES: OrderedDict = OrderedDict()
 
 
 @lru_cache(maxsize=1)
@@ -224,6 +226,9 @@ class Setup:
     value_formats : list or None
         Each real slot's format in ``unit`` (:meth:`NumberFormat.value_formats`; read
         only: a trace copies it).
+    board_fields : dict
+        The board's fields by name, as a trace records them (read only: a trace copies
+        it).
     """
     config: Config
     world: dict
@@ -242,6 +247,7 @@ class Setup:
     timer: Machine | None
     op_wcet: np.ndarray
     value_formats: list | None
+    board_fields: dict
 
     @property
     def program(self):
@@ -279,30 +285,62 @@ def _timing(cfg: Config, own: loop.MachineRec, own_ports: loop.Ports, timer: Mac
                        own_ports)
 
 
-def _set_up(cfg: Config, world: dict, log_ranges: bool, delay_of, delay_s) -> Setup:
-    """The set-up of ``cfg`` (the controller's model applied) built from nothing."""
+def _firmware(cfg: Config, log_ranges: bool, delay_of) -> dict:
+    """The part of ``cfg``'s set-up its plant does not enter: the firmware loaded in its
+    format (and in ``delay_of``'s), its probes and ports, the loop kernel, the static
+    worst case per operation and the slots' formats."""
     unit = formats.get(cfg.scenario.arith)
     timer = load_firmware(cfg, formats.get(delay_of)) if delay_of is not None else None
-    timer_ports = loop.ports_for(timer) if timer is not None else None
     m = load_firmware(cfg, unit, log_ranges)
     prog = m.program
-    cfg.check_trace_memory(len(prog.probes))
     real_probes = tuple(n for n, (kind, _) in prog.probes.items() if kind == "real")
     int_probes = tuple(n for n, (kind, _) in prog.probes.items() if kind != "real")
-    ports = loop.ports_for(m, real_probes, int_probes)
-    plant = plant_setup(cfg)
-    return Setup(
-        config=cfg, world=world, unit=unit, machine=m, real_probes=real_probes,
-        int_probes=int_probes, ports=ports, plant=plant,
-        board=loop.loop_board(cfg.board, plant.home, plant.substeps, prog),
+    return dict(
+        unit=unit, machine=m, timer=timer, real_probes=real_probes, int_probes=int_probes,
+        ports=loop.ports_for(m, real_probes, int_probes),
+        timer_ports=loop.ports_for(timer) if timer is not None else None,
         kernel=loop.loop_for(unit, log_ranges, timer.unit if timer is not None else None),
-        timing=_timing(cfg, loop.machine_rec(m), ports, timer, timer_ports, delay_s),
-        delay_of=timer.unit.name if timer is not None else None,
-        delay_s=None if delay_s is None else float(delay_s), log_ranges=log_ranges, timer=timer,
         # priced before a run's range log is attached: a fixed-point unit without a scaling
         # would propose one from those ranges (in its words), not the one it ran with
         op_wcet=overheads.op_wcet(unit, prog, cfg.board.wait_states),
         value_formats=unit.value_formats(prog))
+
+
+def _firmware_key(cfg: Config, units, log_ranges: bool):
+    """What :func:`_firmware` depends on: the firmware, the board, the code profile, the
+    range logging, the formats (by identity) and, for a format scaled from float64
+    ranges, the runs those come from (:func:`hostsim.ranges.scenario_configs`): a sweep
+    over payloads loads its firmware once."""
+    key = [repr((cfg.firmware, cfg.board, cfg.scenario.code_profile)), bool(log_ranges)]
+    for u in units:
+        wants = u is not None and u.wants_ranges(
+            program_for(cfg.firmware, cfg.board, u.capabilities))
+        key += [id(u), repr(ranges.scenario_configs(cfg)) if wants else None]
+    return tuple(key)
+
+
+def _set_up(cfg: Config, world: dict, log_ranges: bool, delay_of, delay_s, units=None) -> Setup:
+    """The set-up of ``cfg`` (the controller's model applied): its firmware's part kept per
+    :func:`_firmware_key` when ``units`` (the formats) are given, the rest built."""
+    if units is None:
+        fw = _firmware(cfg, log_ranges, delay_of)
+    else:
+        # the units kept with the entry, so that the ids in its key stay theirs
+        _, fw = _kept(_FIRMWARES, _firmware_key(cfg, units, log_ranges),
+                      lambda: (units, _firmware(cfg, log_ranges, delay_of)))
+    m, timer, ports = fw["machine"], fw["timer"], fw["ports"]
+    cfg.check_trace_memory(len(m.program.probes))
+    plant = plant_setup(cfg)
+    return Setup(
+        config=cfg, world=world, unit=fw["unit"], machine=m, real_probes=fw["real_probes"],
+        int_probes=fw["int_probes"], ports=ports, plant=plant,
+        board=loop.loop_board(cfg.board, plant.home, plant.substeps, m.program),
+        kernel=fw["kernel"],
+        timing=_timing(cfg, loop.machine_rec(m), ports, timer, fw["timer_ports"], delay_s),
+        delay_of=timer.unit.name if timer is not None else None,
+        delay_s=None if delay_s is None else float(delay_s), log_ranges=log_ranges, timer=timer,
+        op_wcet=fw["op_wcet"], value_formats=fw["value_formats"],
+        board_fields=asdict(cfg.board))
 
 
 def _for_run(kept: Setup, world: dict) -> Setup:
@@ -324,7 +362,10 @@ def _key(cfg: Config, log_ranges: bool, delay_of, delay_s):
     except TypeError:
         return None
     units = (formats.get(cfg.scenario.arith), formats.get(delay_of) if delay_of else None)
-    return (repr(cfg), bool(log_ranges), delay_of, repr(delay_s), *(id(u) for u in units)), units
+    # the repr kept with the configuration it is of (so that its id stays its own): a
+    # configuration run again pays for its repr once
+    _, text = _kept(_REPRS, id(cfg), lambda: (cfg, repr(cfg)))
+    return (text, bool(log_ranges), delay_of, repr(delay_s), *(id(u) for u in units)), units
 
 
 def prepare(config: Config | None = None, *, log_ranges: bool = False, delay_of=None,
@@ -333,8 +374,11 @@ def prepare(config: Config | None = None, *, log_ranges: bool = False, delay_of=
 
     What does not change between runs of one configuration (the traced program, the
     machine and its tables, the kernels, the port and board records, the plant's world)
-    is built once per process and kept (the :data:`SETUPS_KEPT` most recently used); each
-    call gets machines of its own, so a run starts from power-up however many ran before.
+    is built once per process and kept (the :data:`SETUPS_KEPT` most recently used), and
+    its firmware's part (the loaded program, its kernels, worst cases and slot formats)
+    once per firmware, board, code profile and format, so that configurations differing
+    only in what the plant sees (a payload sweep) share it; each call gets machines of
+    its own, so a run starts from power-up however many ran before.
 
     Parameters
     ----------
@@ -364,7 +408,7 @@ def prepare(config: Config | None = None, *, log_ranges: bool = False, delay_of=
     key, units = key
     # the units kept with the set-up, so that the ids in its key stay theirs
     _, kept = _kept(_SETUPS, key, lambda: (units, _set_up(cfg, world, log_ranges, delay_of,
-                                                           delay_s)))
+                                                           delay_s, units)))
     return _for_run(kept, world)
 
 

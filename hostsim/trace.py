@@ -3,7 +3,7 @@ from __future__ import annotations
 
 import json
 import zipfile
-from dataclasses import asdict, dataclass, field
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -356,7 +356,7 @@ def _meta(setup) -> dict:
             "dac_max": board.dac_max, "dac_volts": board.dac_volts,
             "switching": getattr(fw, "switching", None), "factored": getattr(fw, "factored", None),
             "profile": setup.program.code_profile, "range_checks": sc.code_profile.range_checks,
-            "substeps": setup.plant.substeps, "board": asdict(board),
+            "substeps": setup.plant.substeps, "board": dict(setup.board_fields),
             "speed_estimate": speed_estimate,
             "speed_filter_s": fw.speed_filter_s if speed_estimate == "filtered" else None,
             "world": setup.world,

@@ -12,7 +12,7 @@ from numba import njit
 
 from smc68k.emulator import ops
 from smc68k.emulator.calibration import sampling
-from smc68k.emulator.formats.ieee32 import compiled, costs, program
+from smc68k.emulator.formats.ieee32 import compiled, costs, program, replay
 from smc68k.emulator.iss import toolchain
 
 ROUTINE_OPS = tuple(program.ROUTINES)
@@ -127,3 +127,50 @@ def test_a_table_of_another_image_is_replayed(TABLE):
     assert costs.compiled_routine(TABLE, ops.ADD, x, y, STEPS)[1] > 0
     assert (tuple(costs.routine(other, ops.ADD, x, y)) == tuple(costs.routine(TABLE, ops.ADD, x, y))
             == tuple(costs.replay_routine(TABLE, ops.ADD, x, y, STEPS)))
+
+
+@pytest.mark.parametrize("op", ROUTINE_OPS, ids=IDS)
+def test_a_run_reads_no_stack_it_has_not_written(TABLE, op):
+    """The compiled runs share the table's scratch memory without clearing its stack: with
+    every stack byte set to a pattern first (and again between pairs, as other runs leave
+    it), each run still gives the zeroed stack's interpreted numbers."""
+    table = TABLE.copy()
+    s = table[costs.SCRATCH]
+    a, b = sampling.operands(op, 200, 7)
+    for pattern in (0xA5, 0xFF, 0x00):
+        for x, y in zip(a, b):
+            table[s + 1:s + 1 + replay.STACK_BYTES] = pattern
+            assert (tuple(costs.compiled_routine(table, op, x, y, STEPS))
+                    == tuple(costs.replay_routine(TABLE, op, x, y, STEPS)))
+
+
+def test_the_blocks_are_laid_out_to_spare_the_dispatch(TABLE):
+    """Most blocks are written where they are entered, the multiply's and divide's bit
+    loops run as loops of their own, and no condition is looked up (each is an expression
+    checked against the interpreter's table as the source is made)."""
+    prog = program.decoded()
+    shape = compiled.layout(prog)
+    for name, s in shape.items():
+        assert s["dispatched"] + s["written_in_place"] <= s["blocks"] + s["copied"], name
+        assert s["written_in_place"] > s["blocks"] / 3, (name, s)
+    assert shape["mulsf3"]["loops"] >= 1 and shape["divsf3"]["loops"] >= 1
+    assert shape["mulsf3"]["copied"] >= 1
+    assert "holds(" not in compiled.source(prog)
+
+
+def test_a_run_that_writes_the_data_marks_it_and_the_next_run_reloads_it(TABLE):
+    """lb1sf68's exception paths change its data (the exception record); the compiled run
+    marks the scratch memory then, and the next run starts from the data as loaded (an
+    ordinary run writes its exception word too, with the value it has: no mark)."""
+    table = TABLE.copy()
+    s = table[costs.SCRATCH]
+    lo = s + 1 + replay.STACK_BYTES
+    data = slice(lo, lo + len(program.decoded().data))
+    as_loaded = table[data].copy()
+    big, one, two = 0x7F000000, 0x3F800000, 0x40000000
+    assert (tuple(costs.compiled_routine(table, ops.MUL, big, big, STEPS))
+            == tuple(costs.replay_routine(TABLE, ops.MUL, big, big, STEPS)))
+    assert table[s] == 1 and not np.array_equal(table[data], as_loaded)
+    assert (tuple(costs.compiled_routine(table, ops.ADD, one, two, STEPS))
+            == tuple(costs.replay_routine(TABLE, ops.ADD, one, two, STEPS)))
+    assert table[s] == 0 and np.array_equal(table[data], as_loaded)

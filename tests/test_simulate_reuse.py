@@ -81,3 +81,47 @@ def test_set_ups_of_one_configuration_share_no_state_a_run_changes():
     assert a.timing.machine.iv is a.timer.iv and a.timing.machine.iv is not b.timing.machine.iv
     own = prepare(cfg)
     assert own.timing.machine.rw is own.machine.rw
+
+
+def test_a_sweep_over_payloads_logs_the_fixed_ranges_once():
+    """The float64 ranges a fixed-point run is scaled from come from runs that set their
+    own payloads: configurations that differ only in the payload share them."""
+    from smc68k.emulator import formats
+    from smc68k.hostsim import ranges
+    from smc68k.hostsim.simulate import program_for, range_logs
+
+    logged = []
+
+    def log(configs):
+        logged.append(configs)
+        return range_logs(configs)
+
+    unit = formats.get("fixed")
+    cfg = Config(scenario=Scenario(duration_s=0.3, arith="fixed"))
+    program = program_for(cfg.firmware, cfg.board, unit.capabilities)
+    ranged = [ranges.attach(replace(cfg, scenario=replace(cfg.scenario, payload_kg=kg)), unit,
+                            program, log) for kg in (0.25, 0.75, 1.5)]
+    assert len(logged) == 1
+    assert all(r is ranged[0] for r in ranged)
+    ranges.attach(replace(cfg, scenario=replace(cfg.scenario, duration_s=0.2)), unit, program,
+                  log)
+    assert len(logged) == 2                 # another duration: other runs, other ranges
+
+
+@pytest.mark.parametrize("arith", ["ffp", "fixed"])
+def test_configurations_differing_in_the_payload_share_the_firmware_and_nothing_a_run_changes(
+        arith):
+    """A payload sweep loads its firmware once (the same program, table and worst cases
+    in every set-up); each run still gives what a set-up built afresh gives."""
+    cfgs = [_config(arith, payload_kg=kg) for kg in (0.3, 1.1, 1.7)]
+    setups = [prepare(c) for c in cfgs]
+    for s in setups[1:]:
+        assert s.machine.program is setups[0].machine.program
+        assert s.machine.table is setups[0].machine.table and s.op_wcet is setups[0].op_wcet
+        assert s.machine.rw is not setups[0].machine.rw
+    runs = [_run(c) for c in cfgs]
+    for c, run in zip(cfgs, runs):
+        _same(run, _run(_fresh(c)))
+    assert not np.array_equal(runs[0].q, runs[2].q)
+    other = prepare(_config(arith, payload_kg=0.3, initial_offset=(0.05, -0.05)))
+    assert (other.machine.program is setups[0].machine.program) == (arith != "fixed")

@@ -97,7 +97,8 @@ def check_run(elf, real: str, cfg) -> dict:
         ``blocks`` name -> ``{fpc, profile}`` per-sample clocks (arrays; the image's
         ``handler`` row is its own code, the profile's ``frame`` row the rest of its step),
         ``calls`` name -> runtime calls of the block in the traced law, ``handler`` the
-        image's clocks per sample from the interrupt to RTE.
+        image's clocks per sample from the interrupt to RTE, ``traced`` the traced law's
+        own closed-loop run (``cfg`` in ``real``'s format, :func:`traced_config`).
     """
     image = load_elf(elf)
     tick_read = parse_probe(f"{TICK_READ}:int32:1", image)
@@ -121,7 +122,8 @@ def check_run(elf, real: str, cfg) -> dict:
                                            "profile": exe["total"] - in_blocks}
     return {"trace": trace, "verdict": verdict(trace.summary()),
             "agreement": code_agreement(trace, program, exe), "blocks": blocks,
-            "calls": calls, "handler": trace.cycles, "profile_total": exe["total"]}
+            "calls": calls, "handler": trace.cycles, "profile_total": exe["total"],
+            "traced": traced}
 
 
 def block_rows(run: dict, bounds: dict, profile_blocks: dict) -> list:
@@ -139,11 +141,12 @@ def block_rows(run: dict, bounds: dict, profile_blocks: dict) -> list:
     return rows
 
 
-def profile_worst_cases(cfg, real: str) -> dict:
+def profile_worst_cases(cfg, real: str, traced=None) -> dict:
     """The ``--code pascal`` budget of the traced law: ``blocks`` name -> static worst case
     (:func:`block_of_op`'s blocks), ``total`` the step's with the board overheads and
-    ``fits`` (``smc68k budget --code pascal``'s figures)."""
-    profiled = profile(traced_config(cfg, real))
+    ``fits`` (``smc68k budget --code pascal``'s figures); ``traced``: the traced law's run
+    of ``cfg`` already made (:func:`check_run`'s), else it is run."""
+    profiled = profile(traced_config(cfg, real), trace=traced)
     data = budget_report(profiled=profiled).data
     _, program, _, _, op_wcet = profiled
     owner = block_of_op(program)

@@ -52,7 +52,7 @@ from .program import ROUTINES
 
 __all__ = ["TABLE_PATH", "BUS_PATH", "with_wait_states", "SFCALLS", "PASCAL_CALLS", "ROUTINES",
            "table_path", "call_statements", "load_table", "load_json", "cycles", "routine", "routines",
-           "compiled_routine", "replay_routine", "FINGERPRINT",
+           "compiled_routine", "replay_routine", "FINGERPRINT", "SCRATCH",
            "wcet", "meta", "py_cycles", "py_wcet", "SUPPORTED", "WRAPPER", "WCET", "MIN"]
 
 TABLE_PATH = Path(__file__).resolve().parent / "lb1sf68.json"
@@ -69,6 +69,9 @@ _N_META = 4
  _H_DATA, _H_META, _H_ENTRY) = range(13)
 #: The header slot of the decoded image's fingerprint (:attr:`.program.Program.fingerprint`).
 FINGERPRINT = 13
+#: The header slot of where the compiled routines' memory starts (:func:`compiled_routine`),
+#: one byte a word: a mark, the :data:`.replay.STACK_BYTES` of the stack, then the data.
+SCRATCH = 14
 _HEADER = 16
 _MAX_STEPS = 100_000        # far above any routine's longest path (about 1,500 instructions)
 
@@ -133,7 +136,9 @@ def load_table(path: str | None = None, profile=None) -> np.ndarray:
         off += part.size
     header[_H_META] = off
     header[_H_ENTRY] = off + meta.size
-    return np.concatenate([header, *parts, meta.ravel(), entries])
+    header[SCRATCH] = off + meta.size + entries.size
+    scratch = np.concatenate([np.zeros(1 + replay.STACK_BYTES, np.int64), data])
+    return np.concatenate([header, *parts, meta.ravel(), entries, scratch])
 
 
 def meta(table: np.ndarray, opcode: int, field: int) -> int:
@@ -187,31 +192,42 @@ def replay_routine(table, opcode, a, b, max_steps):
 
 
 @njit(cache=True)
-def _compiled_run(fingerprint, opcode, memory, data_lo, a, b, nargs, wait_states, max_steps):
-    # the generated code's one caller, always with these types (int64, uint8 ``memory``):
-    # numba compiles that code once, for this function, and caches it with it
-    return compiled.run(fingerprint, opcode, memory, data_lo, a, b, nargs, wait_states,
-                        max_steps)
+def _compiled_run(fingerprint, opcode, memory, at, ndata, data_lo, a, b, nargs, wait_states,
+                  max_steps):
+    # the generated code's one caller, always with these types (int64, ``memory`` the
+    # table's words, compiled.words_at): numba compiles that code once, for this function,
+    # and caches it with it
+    return compiled.run(fingerprint, opcode, memory, at, ndata, data_lo, a, b, nargs,
+                        wait_states, max_steps)
 
 
-@njit(cache=True)
+# compiled_routine, routine and cycles are written into their callers (numba's inlining):
+# a call passing the table down would count its references (atomic operations) each time
+@njit(cache=True, inline="always")
 def compiled_routine(table, opcode, a, b, max_steps):
     """:func:`replay_routine`'s numbers from the routine's compiled code (:mod:`.compiled`),
     or clocks :data:`.compiled.ESCAPE` for a run that code does not follow (a table of
     another image, an unknown return or jump address)."""
     if table[table[_H_ENTRY] + opcode] < 0:
         return np.int64(0), np.int64(-1), np.int64(0), np.int64(0)
-    n, o = table[_H_NDATA], table[_H_DATA]
-    memory = np.zeros(replay.STACK_BYTES + n, np.uint8)    # one allocation: stack, then data
-    for k in range(n):
-        memory[replay.STACK_BYTES + k] = table[o + k]
-    return _compiled_run(np.int64(table[FINGERPRINT]), np.int64(opcode), memory,
-                         np.int64(table[_H_WRITABLE]), np.int64(a), np.int64(b),
+    # the run's memory is the table's scratch (no allocation per call; jitted code holds
+    # the GIL, so no two runs use it at once).  A run reads only stack it has written (the
+    # tests hold it to the interpreter's zeroed stack after other runs); the data is
+    # reloaded only after a run that changed it (lb1sf68's exception paths), which marks it.
+    n, o, s = table[_H_NDATA], table[_H_DATA], table[SCRATCH]
+    if table[s] != 0:
+        for k in range(n):
+            table[s + 1 + replay.STACK_BYTES + k] = table[o + k]
+        table[s] = 0
+    return _compiled_run(np.int64(table[FINGERPRINT]), np.int64(opcode),
+                         compiled.words_at(table.ctypes.data),
+                         np.int64(s + 1), np.int64(n), np.int64(table[_H_WRITABLE]),
+                         np.int64(a), np.int64(b),
                          np.int64(_nargs(opcode)), np.int64(table[_H_WAIT]),
                          np.int64(max_steps))
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def routine(table, opcode, a, b):
     """(D0, clocks, bus reads, bus writes) of ``opcode``'s lb1sf68 routine on ``a``, ``b``
     (clocks -1 if it has none), the table's wait states included in the clocks.
@@ -238,7 +254,7 @@ def routines(table, opcode, a, b):
     return out
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def cycles(table, opcode, a, b):
     """Clocks of REAL ``opcode`` on binary32 words ``a``, ``b`` (-1 for an opcode without a
     routine: a program holding one is refused before it runs, so no run asks)."""

@@ -31,7 +31,8 @@ from .lb1sf68_rows import (COND_TABLE, D_BIT, D_COUNTER, D_FLAGS, F_COND, F_CYC,
 
 __all__ = ["run", "STACK_BYTES", "STACK_LO", "RETURN",
            # the operations on values, shared with the compiled routines (.compiled)
-           "mask", "sext", "read_mem", "write_mem", "ccr", "holds", "flags_nz", "shift",
+           "mask", "sext", "read_span", "write_span", "read_mem", "write_mem", "ccr", "holds",
+           "flags_nz", "shift",
            "through_an", "effective_address", "load", "store", "register_key", "decrement",
            "register_form", "with_low", "register_op", "value_op", "unary_op", "address_op",
            "swap_ext", "push_call"]
@@ -67,25 +68,39 @@ def sext(v, size):
 
 
 @njit(cache=True)
-def read_mem(mem, lo, addr, size):
-    """Big-endian read of ``size`` bytes at ``addr`` from the scratch memory ``mem``."""
+def read_span(mem, at, length, lo, addr, size):
+    """Big-endian read of ``size`` bytes at ``addr`` from the ``length`` bytes of ``mem``
+    from index ``at``, which hold the addresses from ``lo`` (-1 outside them)."""
     o = addr - lo
-    if o < 0 or o + size > mem.shape[0]:
+    if o < 0 or o + size > length:
         return -1
     v = 0
     for i in range(size):
-        v = (v << 8) | mem[o + i]
+        v = (v << 8) | mem[at + o + i]
     return v
 
 
 @njit(cache=True)
-def write_mem(mem, lo, addr, size, v):
+def write_span(mem, at, length, lo, addr, size, v):
+    """Big-endian write of ``v``'s ``size`` bytes at ``addr`` into the ``length`` bytes of
+    ``mem`` from index ``at`` (addresses from ``lo``); False outside them."""
     o = addr - lo
-    if o < 0 or o + size > mem.shape[0]:
+    if o < 0 or o + size > length:
         return False
     for i in range(size):
-        mem[o + size - 1 - i] = (v >> (8 * i)) & 0xFF
+        mem[at + o + size - 1 - i] = (v >> (8 * i)) & 0xFF
     return True
+
+
+@njit(cache=True)
+def read_mem(mem, lo, addr, size):
+    """Big-endian read of ``size`` bytes at ``addr`` from the scratch memory ``mem``."""
+    return read_span(mem, 0, mem.shape[0], lo, addr, size)
+
+
+@njit(cache=True)
+def write_mem(mem, lo, addr, size, v):
+    return write_span(mem, 0, mem.shape[0], lo, addr, size, v)
 
 
 @njit(cache=True, inline="always")
@@ -388,17 +403,18 @@ def _movem(rows, i, d, a, stack):
 
 
 @njit(cache=True)
-def push_call(stack, arg0, arg1, nargs):
-    """The C caller's pushes onto the empty ``stack``: the arguments right to left, then
-    the return address :data:`RETURN`; returns A7."""
+def push_call(mem, at, arg0, arg1, nargs):
+    """The C caller's pushes onto the empty stack, the :data:`STACK_BYTES` of ``mem`` from
+    index ``at``: the arguments right to left, then the return address :data:`RETURN`;
+    returns A7."""
     sp = STACK_LO + STACK_BYTES
     if nargs == 2:
         sp -= 4
-        write_mem(stack, STACK_LO, sp, 4, arg1 & 0xFFFFFFFF)
+        write_span(mem, at, STACK_BYTES, STACK_LO, sp, 4, arg1 & 0xFFFFFFFF)
     sp -= 4
-    write_mem(stack, STACK_LO, sp, 4, arg0 & 0xFFFFFFFF)
+    write_span(mem, at, STACK_BYTES, STACK_LO, sp, 4, arg0 & 0xFFFFFFFF)
     sp -= 4
-    write_mem(stack, STACK_LO, sp, 4, RETURN)
+    write_span(mem, at, STACK_BYTES, STACK_LO, sp, 4, RETURN)
     return sp
 
 
@@ -426,7 +442,7 @@ def run(rows, pcidx, dyn, base, data, data_lo, entry, arg0, arg1, nargs, wait_st
     ram = np.empty(data.shape[0], np.uint8)
     for k in range(data.shape[0]):
         ram[k] = data[k]
-    a[7] = push_call(stack, arg0, arg1, nargs)
+    a[7] = push_call(stack, 0, arg0, arg1, nargs)
     x = n = z = v = cy = 0
     clocks = reads = writes = 0
     fail = (np.int64(0), np.int64(-1), np.int64(0), np.int64(0))
