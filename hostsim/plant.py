@@ -43,7 +43,7 @@ from smc68k.hostsim.drive import D_GAIN, D_IMAX, D_KE, D_KT, D_L, D_R, D_VMAX, N
 
 __all__ = [
     "ArmParams", "rigid_body_parameters", "TwoLinkArm", "no_disturbance",
-    "mass_matrix_k", "coriolis_k", "gravity_k", "friction_k", "disturbance_k",
+    "mass_matrix_k", "mass_matrices_k", "coriolis_k", "gravity_k", "friction_k", "disturbance_k",
     "derivatives", "derivatives_electric", "rk4_advance",
 ]
 
@@ -106,6 +106,17 @@ def mass_matrix_k(p, q, out):
     out[0, 1] = d12
     out[1, 0] = d12
     out[1, 1] = d22
+
+
+@njit(cache=True)
+def mass_matrices_k(p, q2, out):
+    """Write D at each pose of ``q2`` (θ2; D depends on it alone) into ``out`` (n x 2 x 2)."""
+    for i in range(q2.shape[0]):
+        d11, d12, d22 = _mass_entries(p, q2[i])
+        out[i, 0, 0] = d11
+        out[i, 0, 1] = d12
+        out[i, 1, 0] = d12
+        out[i, 1, 1] = d22
 
 
 @njit(cache=True)
@@ -306,6 +317,13 @@ class TwoLinkArm:
         """D(q), the links' inertia matrix (drive inertia not included)."""
         out = np.empty((2, 2))
         mass_matrix_k(self.p, _vector("q", q, 2), out)
+        return out
+
+    def mass_matrices(self, q2) -> np.ndarray:
+        """D at each pose θ2 of the array ``q2`` (n x 2 x 2; :meth:`mass_matrix` for each)."""
+        q2 = np.ascontiguousarray(q2, dtype=np.float64)
+        out = np.empty((q2.shape[0], 2, 2))
+        mass_matrices_k(self.p, q2, out)
         return out
 
     def mass_matrix_dot(self, q, qd) -> np.ndarray:

@@ -45,8 +45,8 @@ def epsilon_bar(arm: ArmParams, firmware: FirmwareConfig) -> float:
 def gamma_bar(arm: ArmParams, firmware: FirmwareConfig) -> float:
     """γ̄ = σd / max over :data:`POSES` of λ_max(D(q)) (1/s)."""
     _checked(arm, firmware)
-    plant = TwoLinkArm(arm)
-    top = max(float(np.linalg.eigvalsh(plant.mass_matrix((0.0, q2)))[-1]) for q2 in POSES)
+    # one stacked call: LAPACK's routine matrix by matrix, as a call per pose would run it
+    top = float(np.linalg.eigvalsh(TwoLinkArm(arm).mass_matrices(POSES))[:, -1].max())
     return firmware.sigma_d / top
 
 

@@ -95,3 +95,20 @@ def test_float64_loop_at_a_fine_period_stays_within_theorem_4_3(arm):
     assert tr.status == "ok"
     measured, bound = s_max(tr), run_s_bound(cfg)
     assert measured < bound, f"max ||s|| {measured:.4f} rad/s above the bound {bound:.4f}"
+
+
+@settings(max_examples=15, deadline=None)
+@given(arm=eq37_arms())
+def test_the_stacked_inertia_matrices_are_the_pose_by_pose_ones(arm):
+    """Theorem 4.3's λ_max(D) over the poses comes from one stacked eigenvalue call: the
+    same matrices, and the same largest eigenvalue bit for bit, as a call per pose."""
+    import numpy as np
+
+    from smc68k.hostsim.plant import TwoLinkArm
+    from smc68k.hostsim.ultimate_bound import POSES
+    plant = TwoLinkArm(arm)
+    stacked = plant.mass_matrices(POSES)
+    assert all(np.array_equal(stacked[i], plant.mass_matrix((0.0, q2)))
+               for i, q2 in enumerate(POSES))
+    one_by_one = max(float(np.linalg.eigvalsh(plant.mass_matrix((0.0, q2)))[-1]) for q2 in POSES)
+    assert float(np.linalg.eigvalsh(stacked)[:, -1].max()) == one_by_one

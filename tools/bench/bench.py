@@ -20,13 +20,16 @@ import time
 from smc68k.emulator import formats
 from smc68k.tools.cli.options import integer_range
 
-__all__ = ["MAX_REPEATS", "SHORT_RUN_S", "realtime_factor", "best_times", "warm_cli_seconds",
+__all__ = ["MAX_REPEATS", "SHORT_RUN_S", "SHORT_REPEATS", "realtime_factor", "best_times", "warm_cli_seconds",
            "add_args", "main"]
 
 # best of N: past a hundred or so the best time no longer improves on a shared machine
 MAX_REPEATS = 1000
 #: The short runs timed beside the long one: the paper's experiment, and one sample.
 SHORT_RUN_S = 4.0
+#: The fewest timed runs of each short run (a millisecond or less: a few would give the
+#: machine's noise, not the run's cost).
+SHORT_REPEATS = 100
 
 
 def _config(duration_s: float, arith: str | None = None):
@@ -120,11 +123,13 @@ def main(args) -> int:
     jobs["hand-written"], jobs["hand-written law"], readings = _reference_jobs(args.duration)
     jobs.update({f"step {name}": step_job(name, *readings) for name in names})
     one = _one_sample_s(_config(SHORT_RUN_S).board.period_s)
-    jobs["short hand-written"] = _reference_jobs(SHORT_RUN_S)[0]
+    short_jobs = {"short hand-written": _reference_jobs(SHORT_RUN_S)[0]}
     for name in names:
-        jobs[f"short {name}"] = _simulate_job(name, SHORT_RUN_S)
-        jobs[f"one {name}"] = _simulate_job(name, one)
+        short_jobs[f"short {name}"] = _simulate_job(name, SHORT_RUN_S)
+        short_jobs[f"one {name}"] = _simulate_job(name, one)
     times = best_times(jobs, args.repeats)
+    short_repeats = max(args.repeats, SHORT_REPEATS)
+    times.update(best_times(short_jobs, short_repeats))
     ref_wall, ref_steps = times.pop("hand-written")
     law_wall, _ = times.pop("hand-written law")
     ref_per, law_per = ref_wall / ref_steps * 1e6, law_wall / ref_steps * 1e6
@@ -148,9 +153,9 @@ def main(args) -> int:
               f"{step_per[name] / law_per:24.1f}")
     print("step: the firmware step alone (tools.bench.bench_steps) on the hand-written loop's port "
           "readings, against the hand-written law on the same readings")
-    print(f"short runs, warm, in this process (the configuration built once, then simulate): "
-          f"the hand-written loop's {SHORT_RUN_S:g}-s run {short_ref * 1e3:.3f} ms "
-          f"({short_steps} samples)")
+    print(f"short runs, warm, in this process (the configuration built once, then simulate; "
+          f"best of {short_repeats} interleaved): the hand-written loop's {SHORT_RUN_S:g}-s run "
+          f"{short_ref * 1e3:.3f} ms ({short_steps} samples)")
     print(f"{'arith':8s} {f'{SHORT_RUN_S:g}-s run ms':>11s} {'/ hand-written':>15s} "
           f"{'1-sample run ms':>16s} {'/ hand-written':>15s}")
     for name, ((wall4, _), (wall1, _)) in short.items():
