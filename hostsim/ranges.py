@@ -18,7 +18,7 @@ import numpy as np
 
 from smc68k.emulator.errors import ConfigError
 
-__all__ = ["DEFAULT_PAYLOADS", "REFERENCE", "CACHE_KEPT", "scenario_configs", "attach"]
+__all__ = ["DEFAULT_PAYLOADS", "REFERENCE", "CACHE_KEPT", "scenario_configs", "key", "attach"]
 
 #: The paper's experiment with its 2-kg load and without it.
 DEFAULT_PAYLOADS = (2.0, 0.0)
@@ -42,9 +42,10 @@ def scenario_configs(cfg, extra=()) -> list:
     return out
 
 
-def _key(cfg):
-    # the runs the ranges come from: a sweep over payloads (or anything else those runs
-    # set themselves) logs them once
+def key(cfg) -> str:
+    """What ``cfg``'s ranges depend on: the runs they come from (:func:`scenario_configs`),
+    so that a sweep over payloads (or anything else those runs set themselves) logs them
+    once."""
     return repr(scenario_configs(cfg))
 
 
@@ -55,14 +56,14 @@ def attach(cfg, unit, program, log):
     """
     if not unit.wants_ranges(program):
         return program
-    key = _key(cfg)
-    if key not in _CACHE:
+    k = key(cfg)
+    if k not in _CACHE:
         p, max_abs, _ = log(scenario_configs(cfg))
-        _CACHE[key] = (p.fingerprint(), max_abs, {})
+        _CACHE[k] = (p.fingerprint(), max_abs, {})
         while len(_CACHE) > CACHE_KEPT:
             _CACHE.popitem(last=False)
-    _CACHE.move_to_end(key)
-    fp, max_abs, made = _CACHE[key]
+    _CACHE.move_to_end(k)
+    fp, max_abs, made = _CACHE[k]
     hit = made.get(id(program))
     if hit is not None and hit[0] is program:   # the same object each run: a format's
         return hit[1]                           # prepared table is kept for it

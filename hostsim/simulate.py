@@ -309,13 +309,13 @@ def _firmware(cfg: Config, log_ranges: bool, delay_of) -> dict:
 def _firmware_key(cfg: Config, units, log_ranges: bool):
     """What :func:`_firmware` depends on: the firmware, the board, the code profile, the
     range logging, the formats (by identity) and, for a format scaled from float64
-    ranges, the runs those come from (:func:`hostsim.ranges.scenario_configs`): a sweep
-    over payloads loads its firmware once."""
+    ranges, what those depend on (:func:`hostsim.ranges.key`): a sweep over payloads
+    loads its firmware once."""
     key = [repr((cfg.firmware, cfg.board, cfg.scenario.code_profile)), bool(log_ranges)]
     for u in units:
         wants = u is not None and u.wants_ranges(
             program_for(cfg.firmware, cfg.board, u.capabilities))
-        key += [id(u), repr(ranges.scenario_configs(cfg)) if wants else None]
+        key += [id(u), ranges.key(cfg) if wants else None]
     return tuple(key)
 
 

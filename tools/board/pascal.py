@@ -109,14 +109,13 @@ def _compare(args, compiler) -> int:
         built = build.build(out, args.real, compiler=compiler)
         elf = built.image.elf
         bounds = pascal_check.static_bounds(elf)
-        runs, default = {}, Config()
+        runs, default, traced = {}, Config(), None
         for kg in payloads:
             cfg = configure(payload_kg=kg)
             runs[kg] = pascal_check.check_run(elf, args.real, cfg)
-        # the budget is the paper's experiment's: its traced run, if one of those above
-        same = [r["traced"] for kg, r in runs.items() if repr(configure(payload_kg=kg))
-                == repr(default)]
-        worst = pascal_check.profile_worst_cases(default, args.real, *same[:1])
+            if repr(cfg) == repr(default):  # the budget's run: the paper's experiment
+                traced = runs[kg]["traced"]
+        worst = pascal_check.profile_worst_cases(default, args.real, traced)
         shape_rows = None
         if args.real == shapes.REAL:     # the profile's statements call its entries
             shaped = build.build(out / "shapes", shapes.REAL, compiler=compiler,
